@@ -1,0 +1,14 @@
+// The meshlm subcommands: each registers its options on the CLI and runs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace meshlm::cli {
+
+// Each returns the action to run when its subcommand was chosen; the action
+// returns the process exit status.
+std::function<int()> add_tokenize_command(CLI::App& app);
+std::function<int()> add_detokenize_command(CLI::App& app);
+
+}  // namespace meshlm::cli

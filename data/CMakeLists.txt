@@ -1,0 +1,22 @@
+# meshlm_data: mesh I/O, cleaning, quantization, tokenizers. No torch here.
+add_library(meshlm_data
+  merge_vertices.cpp
+  mesh_io.cpp
+  quantize.cpp
+  clean.cpp
+  sort.cpp
+  load_quantized.cpp
+  triangle_set.cpp
+  tokenizer.cpp
+  mesh_files.cpp
+  token_jsonl.cpp
+  tokenizers/adjacent_strips.cpp
+  tokenizers/strip_codec.cpp
+  tokenizers/naive.cpp
+  tokenizers/unsort.cpp
+  tokenizers/amt.cpp
+  tokenizers/amt_swap.cpp
+  tokenizers/polygen_amt.cpp
+)
+target_include_directories(meshlm_data PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)

@@ -1,0 +1,71 @@
+#include "data/clean.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <vector>
+
+namespace meshlm {
+namespace {
+
+bool has_zero_area(const IntVertices& v, int a, int b, int c) {
+  std::int64_t e1[3], e2[3];
+  for (int k = 0; k < 3; ++k) {
+    e1[k] = v(b, k) - v(a, k);
+    e2[k] = v(c, k) - v(a, k);
+  }
+  return e1[1] * e2[2] - e1[2] * e2[1] == 0 && e1[2] * e2[0] - e1[0] * e2[2] == 0 &&
+         e1[0] * e2[1] - e1[1] * e2[0] == 0;
+}
+
+}  // namespace
+
+QuantizedMesh clean(const QuantizedMesh& mesh) {
+  // Merge vertices with equal coordinates (first occurrence wins).
+  std::map<std::array<int, 3>, int> index_of;
+  std::vector<int> remap(mesh.vertices.rows());
+  std::vector<std::array<int, 3>> merged;
+  for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
+    const std::array<int, 3> key{mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2)};
+    auto [it, inserted] = index_of.emplace(key, static_cast<int>(merged.size()));
+    if (inserted) merged.push_back(key);
+    remap[i] = it->second;
+  }
+  IntVertices vertices(static_cast<Eigen::Index>(merged.size()), 3);
+  for (std::size_t i = 0; i < merged.size(); ++i)
+    for (int c = 0; c < 3; ++c) vertices(i, c) = merged[i][c];
+
+  // Drop degenerate and duplicate faces.
+  std::set<std::array<int, 3>> seen;
+  std::vector<std::array<int, 3>> faces;
+  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
+    const int a = remap[mesh.faces(f, 0)], b = remap[mesh.faces(f, 1)], c = remap[mesh.faces(f, 2)];
+    if (a == b || b == c || a == c || has_zero_area(vertices, a, b, c)) continue;
+    std::array<int, 3> key{a, b, c};
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) continue;
+    faces.push_back({a, b, c});
+  }
+
+  // Drop unreferenced vertices, keeping the order of the rest.
+  std::vector<int> used(vertices.rows(), -1);
+  for (const auto& f : faces)
+    for (int v : f) used[v] = 0;
+  int next = 0;
+  for (int& u : used)
+    if (u == 0) u = next++;
+
+  QuantizedMesh out;
+  out.bins = mesh.bins;
+  out.vertices.resize(next, 3);
+  for (Eigen::Index i = 0; i < vertices.rows(); ++i)
+    if (used[i] >= 0) out.vertices.row(used[i]) = vertices.row(i);
+  out.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int c = 0; c < 3; ++c) out.faces(f, c) = used[faces[f][c]];
+  return out;
+}
+
+}  // namespace meshlm

@@ -1,0 +1,122 @@
+#include "data/mesh_io.hpp"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+
+#include "data/error.hpp"
+#include "data/merge_vertices.hpp"
+
+namespace meshlm {
+namespace {
+
+struct DoubleTraits : public OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// OpenMesh reports through global streams, and its reader registry is a
+// singleton that is not safe to initialise from two threads at once.
+std::mutex& openmesh_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+void silence_openmesh() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    omerr().disable();
+    omlog().disable();
+    omout().disable();
+  });
+}
+
+}  // namespace
+
+bool is_mesh_file(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off";
+}
+
+Mesh load_mesh(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  MESHLM_CHECK(fs::exists(path, ec), path << ": no such file");
+  MESHLM_CHECK(fs::is_regular_file(path, ec), path << ": not a regular file");
+  MESHLM_CHECK(is_mesh_file(path), path << ": unsupported extension '" << lower_extension(path)
+                                        << "' (expected .obj, .ply, .stl or .off)");
+  MESHLM_CHECK(fs::file_size(path, ec) > 0, path << ": file is empty");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    MESHLM_CHECK(probe.good(), path << ": cannot open for reading");
+  }
+
+  silence_openmesh();
+  OmMesh om;
+  bool ok;
+  {
+    std::lock_guard<std::mutex> lock(openmesh_mutex());
+    OpenMesh::IO::Options options;
+    ok = OpenMesh::IO::read_mesh(om, path, options);
+  }
+  MESHLM_CHECK(ok, path << ": not a readable mesh (corrupt, truncated or unsupported content)");
+  MESHLM_CHECK(om.n_faces() > 0, path << ": no faces");
+
+  Mesh raw;
+  raw.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
+  for (auto vh : om.vertices()) {
+    const auto& p = om.point(vh);
+    for (int c = 0; c < 3; ++c) {
+      MESHLM_CHECK(std::isfinite(p[c]), path << ": vertex " << vh.idx() << " has a non-finite coordinate");
+      raw.vertices(vh.idx(), c) = p[c];
+    }
+  }
+  raw.faces.resize(static_cast<Eigen::Index>(om.n_faces()), 3);
+  Eigen::Index row = 0;
+  for (auto fh : om.faces()) {
+    int c = 0;
+    for (auto vh : om.fv_range(fh)) {
+      if (c < 3) raw.faces(row, c) = vh.idx();
+      ++c;
+    }
+    MESHLM_CHECK(c == 3, path << ": face " << fh.idx() << " is not a triangle");
+    ++row;
+  }
+  // OpenMesh stores faces at non-manifold ("complex") edges over duplicated
+  // vertices; merging undoes that and matches trimesh's load-time merge.
+  return drop_unreferenced_vertices(merge_close_vertices(raw, 8));
+}
+
+void write_obj(const std::string& path, const Mesh& mesh) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    MESHLM_CHECK(out.good(), path << ": cannot open for writing");
+    out.precision(9);
+    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
+      out << "v " << mesh.vertices(i, 0) << ' ' << mesh.vertices(i, 1) << ' ' << mesh.vertices(i, 2) << '\n';
+    for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
+      out << "f " << mesh.faces(f, 0) + 1 << ' ' << mesh.faces(f, 1) + 1 << ' ' << mesh.faces(f, 2) + 1 << '\n';
+    out.flush();
+    MESHLM_CHECK(out.good(), path << ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  MESHLM_CHECK(!ec, path << ": cannot rename temporary file: " << ec.message());
+}
+
+}  // namespace meshlm

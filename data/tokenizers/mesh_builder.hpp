@@ -1,0 +1,47 @@
+// Collects decoded vertices (merged by coordinates) and faces into a mesh.
+#pragma once
+
+#include <array>
+#include <map>
+#include <vector>
+
+#include "data/clean.hpp"
+#include "data/mesh.hpp"
+
+namespace meshlm {
+
+class MeshBuilder {
+ public:
+  explicit MeshBuilder(int bins) : bins_(bins) {}
+
+  int add_vertex(int x, int y, int z) {
+    const std::array<int, 3> key{x, y, z};
+    auto [it, inserted] = index_of_.emplace(key, static_cast<int>(vertices_.size()));
+    if (inserted) vertices_.push_back(key);
+    return it->second;
+  }
+  void add_face(int a, int b, int c) { faces_.push_back({a, b, c}); }
+  int num_vertices() const { return static_cast<int>(vertices_.size()); }
+
+  // Cleaned, so that a face repeating a vertex or another face disappears
+  // the same way it would from a loaded mesh.
+  QuantizedMesh finish() const {
+    QuantizedMesh m;
+    m.bins = bins_;
+    m.vertices.resize(static_cast<Eigen::Index>(vertices_.size()), 3);
+    for (std::size_t i = 0; i < vertices_.size(); ++i)
+      for (int c = 0; c < 3; ++c) m.vertices(i, c) = vertices_[i][c];
+    m.faces.resize(static_cast<Eigen::Index>(faces_.size()), 3);
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      for (int c = 0; c < 3; ++c) m.faces(f, c) = faces_[f][c];
+    return clean(m);
+  }
+
+ private:
+  int bins_;
+  std::map<std::array<int, 3>, int> index_of_;
+  std::vector<std::array<int, 3>> vertices_;
+  std::vector<std::array<int, 3>> faces_;
+};
+
+}  // namespace meshlm

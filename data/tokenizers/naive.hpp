@@ -1,0 +1,25 @@
+// The paper's Baseline: every face as its three vertices, 9 tokens per face.
+//
+// Grammar: (x y z){3} repeated, one group of 9 per face, every token a
+// coordinate in [0, bins). Roles: 4 + position within the face (4..12).
+#pragma once
+
+#include "data/tokenizer.hpp"
+
+namespace meshlm {
+
+class NaiveTokenizer : public Tokenizer {
+ public:
+  using Tokenizer::Tokenizer;
+  std::string name() const override { return "naive"; }
+  int alphabet_size() const override { return bins(); }
+  int num_roles() const override { return 13; }
+  Encoded encode(const QuantizedMesh& mesh) const override;
+  QuantizedMesh decode(const std::vector<int>& tokens) const override;
+
+ protected:
+  // Emits the faces of `mesh` in its stored order, vertices as stored.
+  Encoded encode_in_stored_order(const QuantizedMesh& mesh) const;
+};
+
+}  // namespace meshlm
