@@ -2,6 +2,7 @@
 add_library(meshlm_data
   merge_vertices.cpp
   mesh_io.cpp
+  text_mesh_readers.cpp
   quantize.cpp
   clean.cpp
   sort.cpp

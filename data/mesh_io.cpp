@@ -14,6 +14,7 @@
 
 #include "data/error.hpp"
 #include "data/merge_vertices.hpp"
+#include "data/text_mesh_readers.hpp"
 
 namespace meshlm {
 namespace {
@@ -45,6 +46,33 @@ void silence_openmesh() {
   });
 }
 
+Mesh read_with_openmesh(const std::string& path) {
+  silence_openmesh();
+  OmMesh om;
+  bool ok;
+  {
+    std::lock_guard<std::mutex> lock(openmesh_mutex());
+    OpenMesh::IO::Options options;
+    ok = OpenMesh::IO::read_mesh(om, path, options);
+  }
+  MESHLM_CHECK(ok, path << ": not a readable mesh (corrupt, truncated or unsupported content)");
+  Mesh raw;
+  raw.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
+  for (auto vh : om.vertices()) {
+    const auto& p = om.point(vh);
+    for (int c = 0; c < 3; ++c) raw.vertices(vh.idx(), c) = p[c];
+  }
+  raw.faces.resize(static_cast<Eigen::Index>(om.n_faces()), 3);
+  for (auto fh : om.faces()) {
+    int c = 0;
+    for (auto vh : om.fv_range(fh)) {
+      MESHLM_CHECK(c < 3, path << ": face " << fh.idx() << " is not a triangle");
+      raw.faces(fh.idx(), c++) = vh.idx();
+    }
+  }
+  return raw;
+}
+
 }  // namespace
 
 bool is_mesh_file(const std::string& path) {
@@ -65,39 +93,13 @@ Mesh load_mesh(const std::string& path) {
     MESHLM_CHECK(probe.good(), path << ": cannot open for reading");
   }
 
-  silence_openmesh();
-  OmMesh om;
-  bool ok;
-  {
-    std::lock_guard<std::mutex> lock(openmesh_mutex());
-    OpenMesh::IO::Options options;
-    ok = OpenMesh::IO::read_mesh(om, path, options);
-  }
-  MESHLM_CHECK(ok, path << ": not a readable mesh (corrupt, truncated or unsupported content)");
-  MESHLM_CHECK(om.n_faces() > 0, path << ": no faces");
-
-  Mesh raw;
-  raw.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
-  for (auto vh : om.vertices()) {
-    const auto& p = om.point(vh);
-    for (int c = 0; c < 3; ++c) {
-      MESHLM_CHECK(std::isfinite(p[c]), path << ": vertex " << vh.idx() << " has a non-finite coordinate");
-      raw.vertices(vh.idx(), c) = p[c];
-    }
-  }
-  raw.faces.resize(static_cast<Eigen::Index>(om.n_faces()), 3);
-  Eigen::Index row = 0;
-  for (auto fh : om.faces()) {
-    int c = 0;
-    for (auto vh : om.fv_range(fh)) {
-      if (c < 3) raw.faces(row, c) = vh.idx();
-      ++c;
-    }
-    MESHLM_CHECK(c == 3, path << ": face " << fh.idx() << " is not a triangle");
-    ++row;
-  }
-  // OpenMesh stores faces at non-manifold ("complex") edges over duplicated
-  // vertices; merging undoes that and matches trimesh's load-time merge.
+  const std::string ext = lower_extension(path);
+  Mesh raw = (ext == ".obj") ? read_obj(path) : (ext == ".off") ? read_off(path) : read_with_openmesh(path);
+  MESHLM_CHECK(raw.faces.rows() > 0, path << ": no faces");
+  for (Eigen::Index i = 0; i < raw.vertices.rows(); ++i)
+    MESHLM_CHECK(raw.vertices.row(i).allFinite(), path << ": vertex " << i + 1 << " has a non-finite coordinate");
+  // Matches trimesh's load-time merge; it also undoes OpenMesh's habit of
+  // storing faces at non-manifold ("complex") edges over duplicated vertices.
   return drop_unreferenced_vertices(merge_close_vertices(raw, 8));
 }
 
