@@ -1,1 +1,22 @@
+find_package(Catch2 REQUIRED)
 
+add_executable(meshlm_tests
+  main.cpp
+  test_quantize.cpp
+  test_clean_sort.cpp
+  test_amt_cases.cpp
+  test_other_tokenizers.cpp
+  test_roundtrip_property.cpp
+  test_decode_errors.cpp
+  test_mesh_io.cpp
+  test_reference_conformance.cpp
+  test_cli.cpp
+)
+target_link_libraries(meshlm_tests PRIVATE meshlm_data Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(meshlm_tests PRIVATE
+  MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MESHLM_BINARY="$<TARGET_FILE:meshlm>")
+add_dependencies(meshlm_tests meshlm)
+
+include(Catch)
+catch_discover_tests(meshlm_tests)

@@ -1,0 +1,112 @@
+// The meshlm binary as a user runs it: tokenize a folder with a bad file in
+// it, detokenize the JSONL, and the exit statuses.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "data/load_quantized.hpp"
+#include "data/mesh_io.hpp"
+#include "data/tokenizer.hpp"
+#include "data/triangle_set.hpp"
+#include "tests/temp_dir.hpp"
+
+using meshlm::test::TempDir;
+
+namespace {
+struct Run {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+Run run(const std::string& args) {
+  const std::string cmd = std::string(MESHLM_BINARY) + " " + args + " 2>&1";
+  Run r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.output.append(buf, n);
+  const int raw = pclose(p);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+const char* kTetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+const char* kQuad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+}  // namespace
+
+TEST_CASE("meshlm tokenize writes JSONL, reports bad files and carries on", "[cli]") {
+  TempDir dir;
+  dir.file("in/tetra.obj", kTetra);
+  dir.file("in/sub/quad.obj", kQuad);
+  dir.file("in/broken.obj", "v 0 0 0\nf 1 2 3\n");
+  const std::string out = dir.path("tokens.jsonl");
+  const Run r = run("tokenize --method amt --output " + out + " " + dir.path("in"));
+  INFO(r.output);
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("broken.obj") && Catch::Contains("failed: 1"));
+  std::ifstream in(out);
+  std::string line;
+  std::vector<nlohmann::json> lines;
+  while (std::getline(in, line)) lines.push_back(nlohmann::json::parse(line));
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[1]["name"] == "tetra.obj");
+  CHECK(lines[1]["faces"] == 4);
+  CHECK(lines[1]["vertices"] == 4);
+  CHECK(lines[1]["roundtrip"] == true);
+  CHECK(lines[1]["s_ratio"].get<double>() == Approx(18.0 / 36.0));
+  CHECK(lines[0]["name"] == "quad.obj");
+
+  const Run strict = run("tokenize --strict --method amt " + dir.path("in"));
+  CHECK(strict.status == 1);
+  const Run none = run("tokenize --method amt " + dir.path("in/broken.obj"));
+  CHECK(none.status == 1);
+  const Run bad_method = run("tokenize --method amtt " + dir.path("in"));
+  CHECK(bad_method.status == 1);
+  CHECK_THAT(bad_method.output, Catch::Contains("unknown tokenizer 'amtt'"));
+}
+
+TEST_CASE("meshlm tokenize --method all prints the five-method table", "[cli]") {
+  TempDir dir;
+  dir.file("tetra.obj", kTetra);
+  const Run r = run("tokenize --method all " + dir.path("tetra.obj"));
+  INFO(r.output);
+  CHECK(r.status == 0);
+  for (const char* m : {"naive", "unsort", "polygen_amt", "amt", "amt_swap"}) CHECK_THAT(r.output, Catch::Contains(m));
+}
+
+TEST_CASE("meshlm detokenize writes OBJs and names undecodable lines", "[cli]") {
+  TempDir dir;
+  const std::string mesh = dir.file("tetra.obj", kTetra);
+  const std::string jsonl = dir.path("t.jsonl");
+  REQUIRE(run("tokenize --method amt_swap --output " + jsonl + " " + mesh).status == 0);
+  {
+    std::ofstream app(jsonl, std::ios::app);
+    app << R"({"name": "bad.obj", "tokens": [1, 2, 3, 129]})" << "\n";
+    app << "not json\n";
+  }
+  const Run r = run("detokenize --method amt_swap --out " + dir.path("out") + " " + jsonl);
+  INFO(r.output);
+  // The malformed JSON line is an error of the file itself: named with its line.
+  CHECK(r.status == 1);
+  CHECK_THAT(r.output, Catch::Contains("t.jsonl:2") && Catch::Contains("bad.obj") && Catch::Contains("token 3"));
+  CHECK_THAT(r.output, Catch::Contains("t.jsonl:3") && Catch::Contains("not valid JSON"));
+
+  // Without the broken JSON line it succeeds, and the OBJ is the same mesh.
+  const std::string clean_jsonl = dir.path("c.jsonl");
+  REQUIRE(run("tokenize --method amt_swap --output " + clean_jsonl + " " + mesh).status == 0);
+  const Run ok = run("detokenize --method amt_swap --out " + dir.path("out2") + " " + clean_jsonl);
+  INFO(ok.output);
+  CHECK(ok.status == 0);
+  // Written as the reference de-quantizes, q / 128 - 0.5: (v + 0.5) * 128 is q exactly.
+  const auto original = meshlm::load_quantized(mesh, 128);
+  const meshlm::Mesh written = meshlm::load_mesh(dir.path("out2/tetra.obj"));
+  meshlm::QuantizedMesh back;
+  back.vertices = ((written.vertices.array() + 0.5) * 128.0).round().cast<int>().matrix();
+  CHECK(((written.vertices.array() + 0.5) * 128.0 - back.vertices.cast<double>().array()).abs().maxCoeff() < 1e-9);
+  back.faces = written.faces;
+  CHECK(meshlm::same_triangles(back, original));
+}

@@ -1,0 +1,92 @@
+// decode never crashes: random and mutated sequences either decode or throw a
+// DecodeError whose position lies inside the sequence (or at its end).
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "data/error.hpp"
+#include "data/tokenizer.hpp"
+#include "tests/test_meshes.hpp"
+
+using namespace meshlm;
+
+namespace {
+std::size_t error_position(const Tokenizer& t, const std::vector<int>& tokens) {
+  try {
+    t.decode(tokens);
+  } catch (const DecodeError& e) {
+    return e.position();
+  }
+  return static_cast<std::size_t>(-1);
+}
+}  // namespace
+
+TEST_CASE("decode errors name the offending position", "[decode]") {
+  const auto amt = make_tokenizer("amt");
+  CHECK(error_position(*amt, {}) == 0);
+  CHECK(error_position(*amt, {128}) == 0);                                    // '&' first
+  CHECK(error_position(*amt, {1, 2, 3, 4, 5, 6, 128}) == 6);                  // strip of 2 vertices
+  CHECK(error_position(*amt, {1, 2, 3, 4, 5, 6, 7, 8, 9, 128, 128}) == 10);   // '&' '&'
+  CHECK(error_position(*amt, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}) == 10);         // ends inside a vertex
+  CHECK(error_position(*amt, {1, 2, 3, 4, 5, 6, 7, 8, 9, 128}) == 10);        // ends with '&'
+  CHECK(error_position(*amt, {1, 2, 3, 4, 500, 6, 7, 8, 9}) == 4);            // outside the alphabet
+  CHECK(error_position(*amt, {1, 2, 3, 4, 128, 6, 7, 8, 9}) == 4);            // '&' inside a vertex
+  CHECK(error_position(*amt, {1, 2, -1}) == 2);
+
+  const auto swap = make_tokenizer("amt_swap");
+  CHECK(error_position(*swap, {1, 2, 3, 129, 4, 5, 6, 7, 8, 9}) == 3);        // '$' before the first face
+  CHECK(error_position(*swap, {1, 2, 3, 4, 5, 6, 7, 8, 9, 129, 129}) == 10);  // '$' '$'
+  CHECK(error_position(*swap, {1, 2, 3, 4, 5, 6, 7, 8, 9, 129}) == 10);       // ends after '$'
+
+  const auto naive = make_tokenizer("naive");
+  CHECK(error_position(*naive, {1, 2, 3, 4, 5, 6, 7, 8}) == 8);
+  CHECK(error_position(*naive, {1, 2, 3, 4, 5, 6, 7, 8, 128}) == 8);
+
+  const auto poly = make_tokenizer("polygen_amt");
+  CHECK(error_position(*poly, {1, 2, 3, 4, 5, 6, 7, 8, 9}) == 9);             // no '#'
+  CHECK(error_position(*poly, {129, 130, 131, 132}) == 0);                    // no vertex
+  CHECK(error_position(*poly, {1, 2, 3, 4, 5, 6, 7, 8, 9, 129, 130, 131, 133}) == 12);  // index 3 of 3
+  CHECK(error_position(*poly, {1, 2, 3, 4, 5, 6, 7, 8, 9, 129, 130, 131}) == 12);       // 2-vertex strip
+  CHECK(error_position(*poly, {1, 2, 3, 4, 5, 6, 7, 8, 9, 129}) == 10);                 // no face
+}
+
+TEST_CASE("decode survives random and mutated sequences", "[decode][property]") {
+  std::mt19937 rng(77);
+  test::RandomMeshes gen(99);
+  for (const auto& name : tokenizer_names()) {
+    const auto t = make_tokenizer(name);
+    std::uniform_int_distribution<int> any(-3, t->alphabet_size() + 3);
+    std::uniform_int_distribution<int> near_special(124, 134);
+    int decoded = 0, rejected = 0;
+    for (int i = 0; i < 3000; ++i) {
+      std::vector<int> tokens;
+      if (i % 2 == 0) {
+        const int n = std::uniform_int_distribution<int>(0, 60)(rng);
+        for (int k = 0; k < n; ++k) tokens.push_back(k % 3 == 0 ? near_special(rng) : any(rng) % 140);
+      } else {  // a valid sequence with a few tokens changed, dropped or cut
+        tokens = t->encode(gen.next()).tokens;
+        const int edits = std::uniform_int_distribution<int>(1, 3)(rng);
+        for (int k = 0; k < edits && !tokens.empty(); ++k) {
+          const std::size_t at = std::uniform_int_distribution<std::size_t>(0, tokens.size() - 1)(rng);
+          switch (k % 3) {
+            case 0: tokens[at] = near_special(rng); break;
+            case 1: tokens.erase(tokens.begin() + static_cast<long>(at)); break;
+            default: tokens.resize(at); break;
+          }
+        }
+      }
+      try {
+        const QuantizedMesh m = t->decode(tokens);
+        for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+          for (int c = 0; c < 3; ++c) REQUIRE((m.faces(f, c) >= 0 && m.faces(f, c) < m.vertices.rows()));
+        ++decoded;
+      } catch (const DecodeError& e) {
+        REQUIRE(e.position() <= tokens.size());
+        ++rejected;
+      }
+    }
+    INFO(name << ": decoded " << decoded << ", rejected " << rejected);
+    CHECK(decoded > 0);
+    CHECK(rejected > 0);
+  }
+}

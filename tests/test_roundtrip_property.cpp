@@ -1,0 +1,33 @@
+// decode(encode(m)) == m, as triangle sets, for every method on thousands of
+// random meshes (fixed seed).
+#include <catch2/catch.hpp>
+
+#include "data/tokenizer.hpp"
+#include "data/triangle_set.hpp"
+#include "tests/test_meshes.hpp"
+
+using namespace meshlm;
+
+TEST_CASE("every tokenizer round-trips thousands of random meshes", "[property][roundtrip]") {
+  for (int bins : {8, 128}) {
+    TokenizerOptions opt;
+    opt.bins = bins;
+    test::RandomMeshes gen(1234u + static_cast<unsigned>(bins), bins);
+    std::vector<std::unique_ptr<Tokenizer>> toks;
+    for (const auto& n : tokenizer_names()) toks.push_back(make_tokenizer(n, opt));
+    int meshes = 0;
+    for (int i = 0; i < 2500; ++i) {
+      const QuantizedMesh m = gen.next();
+      if (m.faces.rows() == 0) continue;
+      ++meshes;
+      for (const auto& t : toks) {
+        INFO("bins " << bins << ", mesh " << i << ", method " << t->name());
+        const Encoded e = t->encode(m);
+        REQUIRE(e.roles.size() == e.tokens.size());
+        for (int tok : e.tokens) REQUIRE((tok >= 0 && tok < t->alphabet_size()));
+        REQUIRE(same_triangles(t->decode(e.tokens), m));
+      }
+    }
+    CHECK(meshes > 2000);
+  }
+}
