@@ -117,10 +117,11 @@ int run(const Options& opt) {
   std::printf("\nmeshes read: %zu   tokenized: %d   failed: %zu   time: %.2f s   (%.1f meshes/s)\n", files.size(),
               tokenized, failures.size(), elapsed, elapsed > 0 ? tokenized / elapsed : 0.0);
   for (const auto& f : failures) std::printf("  failed: %s: %s\n", f.path.c_str(), f.reason.c_str());
-  std::printf("\n%-12s %8s %10s %10s %11s %12s\n", "method", "meshes", "mean S_R", "median S_R", "roundtrip!", "encode ms/mesh");
+  std::printf("\n%-12s %8s %10s %10s %12s %14s\n", "method", "meshes", "mean S_R", "median S_R", "rt failures",
+              "ms/mesh (enc+dec)");
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const auto& s = stats[m];
-    std::printf("%-12s %8zu %10.4f %10.4f %11d %12.4f\n", methods[m].c_str(), s.ratios.size(), mean(s.ratios),
+    std::printf("%-12s %8zu %10.4f %10.4f %12d %14.4f\n", methods[m].c_str(), s.ratios.size(), mean(s.ratios),
                 median(s.ratios), s.roundtrip_failures,
                 s.ratios.empty() ? 0.0 : 1000.0 * s.seconds / static_cast<double>(s.ratios.size()));
   }

@@ -1,7 +1,8 @@
 #include "data/sort.hpp"
 
 #include <algorithm>
-#include <numeric>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "data/error.hpp"
@@ -23,32 +24,47 @@ AxisOrder parse_axis_order(const std::string& text) {
   return axes;
 }
 
+namespace {
+
+// Packs three values below 2^21 into one integer that compares like the
+// tuple, so the sorts below compare single integers.
+std::uint64_t pack(std::uint64_t a, std::uint64_t b, std::uint64_t c) { return (a << 42) | (b << 21) | c; }
+constexpr std::int64_t kPackLimit = std::int64_t{1} << 21;
+
+}  // namespace
+
 QuantizedMesh sort_mesh(const QuantizedMesh& mesh, const AxisOrder& axes) {
   const Eigen::Index n = mesh.vertices.rows();
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    for (int axis : axes)
-      if (mesh.vertices(a, axis) != mesh.vertices(b, axis)) return mesh.vertices(a, axis) < mesh.vertices(b, axis);
-    return a < b;
-  });
+  MESHLM_CHECK(n < kPackLimit && mesh.bins <= kPackLimit, "sort_mesh: at most 2^21 vertices and bins, got " << n
+                                                                  << " vertices and " << mesh.bins << " bins");
+  // (key, index) pairs: ties cannot happen in a cleaned mesh, the index keeps
+  // the order deterministic anyway.
+  std::vector<std::pair<std::uint64_t, int>> keyed(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    keyed[i] = {pack(mesh.vertices(i, axes[0]), mesh.vertices(i, axes[1]), mesh.vertices(i, axes[2])),
+                static_cast<int>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
   std::vector<int> rank(n);
   QuantizedMesh out;
   out.bins = mesh.bins;
   out.vertices.resize(n, 3);
   for (Eigen::Index i = 0; i < n; ++i) {
-    rank[order[i]] = static_cast<int>(i);
-    out.vertices.row(i) = mesh.vertices.row(order[i]);
+    rank[keyed[i].second] = static_cast<int>(i);
+    out.vertices.row(i) = mesh.vertices.row(keyed[i].second);
   }
-  std::vector<std::array<int, 3>> faces(mesh.faces.rows());
+  std::vector<std::uint64_t> faces(mesh.faces.rows());
   for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
-    faces[f] = {rank[mesh.faces(f, 0)], rank[mesh.faces(f, 1)], rank[mesh.faces(f, 2)]};
-    std::sort(faces[f].begin(), faces[f].end());
+    int v[3] = {rank[mesh.faces(f, 0)], rank[mesh.faces(f, 1)], rank[mesh.faces(f, 2)]};
+    std::sort(v, v + 3);
+    faces[f] = pack(v[0], v[1], v[2]);
   }
   std::sort(faces.begin(), faces.end());
   out.faces.resize(mesh.faces.rows(), 3);
+  const std::uint64_t mask = kPackLimit - 1;
   for (std::size_t f = 0; f < faces.size(); ++f)
-    for (int c = 0; c < 3; ++c) out.faces(f, c) = faces[f][c];
+    out.faces.row(f) << static_cast<int>(faces[f] >> 42), static_cast<int>((faces[f] >> 21) & mask),
+        static_cast<int>(faces[f] & mask);
   return out;
 }
 

@@ -1,52 +1,58 @@
 #include "data/tokenizers/adjacent_strips.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <tuple>
 
 namespace meshlm {
 namespace {
 
-struct EdgeEntry {
-  std::int64_t edge;  // min * V + max
-  int third;
-  int face;
-  bool operator<(const EdgeEntry& o) const { return std::tie(edge, third) < std::tie(o.edge, o.third); }
-};
-
+// For each vertex u, the faces on edges (u, v) with u < v, as (v, third, face)
+// sorted by (v, third): a bucket per vertex in one array (CSR), so a lookup
+// is a short scan of one bucket instead of a search of all 3F entries.
 class EdgeTable {
  public:
-  explicit EdgeTable(const QuantizedMesh& m) : num_vertices_(m.vertices.rows()) {
-    entries_.reserve(static_cast<std::size_t>(m.faces.rows()) * 3);
-    for (int f = 0; f < m.faces.rows(); ++f) {
-      const int v[3] = {m.faces(f, 0), m.faces(f, 1), m.faces(f, 2)};
-      entries_.push_back({key(v[0], v[1]), v[2], f});
-      entries_.push_back({key(v[0], v[2]), v[1], f});
-      entries_.push_back({key(v[1], v[2]), v[0], f});
+  explicit EdgeTable(const QuantizedMesh& m) : start_(m.vertices.rows() + 1, 0) {
+    const int num_faces = static_cast<int>(m.faces.rows());
+    for (int f = 0; f < num_faces; ++f) {
+      ++start_[m.faces(f, 0) + 1];  // faces are ascending: (v0, v1), (v0, v2), (v1, v2)
+      ++start_[m.faces(f, 0) + 1];
+      ++start_[m.faces(f, 1) + 1];
     }
-    std::sort(entries_.begin(), entries_.end());
+    for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+    entries_.resize(static_cast<std::size_t>(num_faces) * 3);
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (int f = 0; f < num_faces; ++f) {
+      const int a = m.faces(f, 0), b = m.faces(f, 1), c = m.faces(f, 2);
+      entries_[fill[a]++] = {b, c, f};
+      entries_[fill[a]++] = {c, b, f};
+      entries_[fill[b]++] = {c, a, f};
+    }
+    for (std::size_t u = 0; u + 1 < start_.size(); ++u)
+      std::sort(entries_.begin() + start_[u], entries_.begin() + start_[u + 1]);
   }
 
   // The unvisited face on edge (u, v) with the smallest third vertex, or -1.
   int first_unvisited(int u, int v, const std::vector<char>& visited, int* third) const {
-    const std::int64_t k = key(u, v);
-    auto it = std::lower_bound(entries_.begin(), entries_.end(), EdgeEntry{k, -1, -1});
-    for (; it != entries_.end() && it->edge == k; ++it) {
-      if (!visited[it->face]) {
-        *third = it->third;
-        return it->face;
+    if (u > v) std::swap(u, v);
+    for (int k = start_[u]; k < start_[u + 1]; ++k) {
+      const Entry& e = entries_[k];
+      if (e.other == v && !visited[e.face]) {
+        *third = e.third;
+        return e.face;
       }
     }
     return -1;
   }
 
  private:
-  std::int64_t key(int u, int v) const {
-    if (u > v) std::swap(u, v);
-    return static_cast<std::int64_t>(u) * num_vertices_ + v;
-  }
-  std::int64_t num_vertices_;
-  std::vector<EdgeEntry> entries_;
+  struct Entry {
+    int other;
+    int third;
+    int face;
+    bool operator<(const Entry& o) const { return std::tie(other, third) < std::tie(o.other, o.third); }
+  };
+  std::vector<int> start_;
+  std::vector<Entry> entries_;
 };
 
 }  // namespace

@@ -27,6 +27,11 @@ void StripFaces::add(int vertex, bool swap, MeshBuilder& builder) {
 Encoded encode_coordinate_strips(const QuantizedMesh& sorted, const std::vector<Strip>& strips, int restart_token,
                                  int swap_token) {
   Encoded out;
+  std::size_t size = strips.empty() ? 0 : strips.size() - 1;
+  for (const Strip& strip : strips)
+    for (const StripStep& step : strip) size += step.swap ? 4 : 3;
+  out.tokens.reserve(size);
+  out.roles.reserve(size);
   for (std::size_t s = 0; s < strips.size(); ++s) {
     if (s > 0) {
       out.tokens.push_back(restart_token);

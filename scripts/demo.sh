@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The main job on the bundled default data. For now: fetch real artist meshes
+# from two Debian data packages (minetest-data, minetest-mod-pipeworks; see
+# README for licences), tokenize them with all five methods and print the
+# S_Ratio comparison. Later stages (prepare, train, eval) extend this script.
+set -euo pipefail
+BUILD_DIR=${1:-build}
+OUT=${2:-demo-out}
+PACKAGES=(minetest-data minetest-mod-pipeworks)
+
+mkdir -p "$OUT/debs" "$OUT/assets"
+if [ -z "$(find "$OUT/assets" -name '*.obj' -print -quit)" ]; then
+  echo "demo: fetching ${PACKAGES[*]} (meshes only, nothing is installed)"
+  (cd "$OUT/debs" && { apt-get download "${PACKAGES[@]}" >/dev/null 2>&1 ||
+    { [ "$(id -u)" -eq 0 ] && apt-get update -qq && apt-get download "${PACKAGES[@]}" >/dev/null 2>&1; } ||
+    { echo "demo: apt-get download ${PACKAGES[*]} failed; run 'apt-get update' and retry" >&2; exit 1; }; })
+  for deb in "$OUT"/debs/*.deb; do
+    dpkg-deb -x "$deb" "$OUT/debs/extracted"
+  done
+  find "$OUT/debs/extracted" -iname '*.obj' -exec cp {} "$OUT/assets/" \;
+fi
+echo "demo: $(find "$OUT/assets" -name '*.obj' | wc -l) meshes in $OUT/assets"
+
+"$BUILD_DIR/meshlm" tokenize --method all --output "$OUT/tokens.jsonl" "$OUT/assets" | tee "$OUT/report.txt"
+"$BUILD_DIR/meshlm" detokenize --method amt --out "$OUT/decoded" "$OUT/tokens.jsonl"
+echo
+echo "demo: report in $OUT/report.txt, tokens in $OUT/tokens.jsonl, decoded AMT meshes in $OUT/decoded/"
