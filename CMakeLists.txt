@@ -14,6 +14,13 @@ endif()
 
 add_compile_options(-Wall -Wextra)
 
+option(MESHLM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+if(MESHLM_FUZZ)
+  # Instrument the libraries too, or the fuzzer sees no coverage inside them.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -3,8 +3,9 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= demo-out
+FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench fuzz clean
 
 all: build
 
@@ -27,6 +28,13 @@ demo: build
 
 bench: build
 	$(BUILD_DIR)/bench/bench_tokenizers
+
+# libFuzzer targets for decode and the loaders (clang), each run briefly.
+fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMESHLM_FUZZ=ON
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_decode fuzz_load
+	build-fuzz/fuzz/fuzz_decode -max_total_time=$(FUZZ_SECONDS)
+	build-fuzz/fuzz/fuzz_load -max_total_time=$(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD_DIR)

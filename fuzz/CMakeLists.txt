@@ -1,1 +1,11 @@
-
+# libFuzzer targets, built with `make fuzz` (clang, -DMESHLM_FUZZ=ON).
+if(MESHLM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MESHLM_FUZZ needs clang (configure with CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  foreach(target fuzz_decode fuzz_load)
+    add_executable(${target} ${target}.cpp)
+    target_link_libraries(${target} PRIVATE meshlm_data)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
