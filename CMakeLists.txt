@@ -17,7 +17,7 @@ add_compile_options(-Wall -Wextra)
 option(MESHLM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 if(MESHLM_FUZZ)
   # Instrument the libraries too, or the fuzzer sees no coverage inside them.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

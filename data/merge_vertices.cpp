@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <map>
 #include <vector>
 
@@ -10,12 +9,14 @@ namespace meshlm {
 
 Mesh merge_close_vertices(const Mesh& mesh, int digits) {
   const double scale = std::pow(10.0, digits);
-  std::map<std::array<std::int64_t, 3>, int> first_of_key;
+  // Keys stay doubles: rounded values compare exactly, and a huge coordinate
+  // cannot overflow an integer conversion.
+  std::map<std::array<double, 3>, int> first_of_key;
   std::vector<int> remap(mesh.vertices.rows());
   std::vector<int> kept;
   for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
-    std::array<std::int64_t, 3> key;
-    for (int c = 0; c < 3; ++c) key[c] = static_cast<std::int64_t>(std::nearbyint(mesh.vertices(i, c) * scale));
+    std::array<double, 3> key;
+    for (int c = 0; c < 3; ++c) key[c] = std::nearbyint(mesh.vertices(i, c) * scale);
     auto [it, inserted] = first_of_key.emplace(key, static_cast<int>(kept.size()));
     if (inserted) kept.push_back(static_cast<int>(i));
     remap[i] = it->second;

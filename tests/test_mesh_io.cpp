@@ -60,6 +60,14 @@ TEST_CASE("load merges vertices equal to 8 decimals and drops unreferenced ones"
   CHECK(m.faces(1, 0) == 1);
 }
 
+TEST_CASE("huge but finite coordinates load, and a box of infinite extent is refused", "[io]") {
+  TempDir dir;
+  const Mesh m = load_mesh(dir.file("huge.obj", "v -1.01e30 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n"));
+  CHECK(m.vertices.rows() == 3);
+  CHECK_THROWS_WITH(load_quantized(dir.file("wide.obj", "v -1e308 0 0\nv 1e308 0 0\nv 0 1 0\nf 1 2 3\n"), 128),
+                    Catch::Contains("extent"));
+}
+
 TEST_CASE("OFF, PLY (ascii and binary) and STL load", "[io]") {
   TempDir dir;
   const Mesh off = load_mesh(dir.file("a.off", "OFF\n# c\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"));
