@@ -13,15 +13,7 @@ namespace meshlm::test {
 
 inline QuantizedMesh make_mesh(const std::vector<std::array<int, 3>>& v, const std::vector<std::array<int, 3>>& f,
                                int bins = 128) {
-  QuantizedMesh m;
-  m.bins = bins;
-  m.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (int c = 0; c < 3; ++c) m.vertices(i, c) = v[i][c];
-  m.faces.resize(static_cast<Eigen::Index>(f.size()), 3);
-  for (std::size_t i = 0; i < f.size(); ++i)
-    for (int c = 0; c < 3; ++c) m.faces(i, c) = f[i][c];
-  return m;
+  return quantized_mesh_from_lists(v, f, bins);
 }
 
 // Random meshes of the shapes that stress strip walks: triangle soups, bumpy

@@ -25,17 +25,7 @@ class MeshBuilder {
 
   // Cleaned, so that a face repeating a vertex or another face disappears
   // the same way it would from a loaded mesh.
-  QuantizedMesh finish() const {
-    QuantizedMesh m;
-    m.bins = bins_;
-    m.vertices.resize(static_cast<Eigen::Index>(vertices_.size()), 3);
-    for (std::size_t i = 0; i < vertices_.size(); ++i)
-      for (int c = 0; c < 3; ++c) m.vertices(i, c) = vertices_[i][c];
-    m.faces.resize(static_cast<Eigen::Index>(faces_.size()), 3);
-    for (std::size_t f = 0; f < faces_.size(); ++f)
-      for (int c = 0; c < 3; ++c) m.faces(f, c) = faces_[f][c];
-    return clean(m);
-  }
+  QuantizedMesh finish() const { return clean(quantized_mesh_from_lists(vertices_, faces_, bins_)); }
 
  private:
   int bins_;
