@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <map>
-#include <set>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
+
+#include "data/error.hpp"
+#include "data/pack.hpp"
 
 namespace meshlm {
 namespace {
@@ -23,14 +26,19 @@ bool has_zero_area(const IntVertices& v, int a, int b, int c) {
 }  // namespace
 
 QuantizedMesh clean(const QuantizedMesh& mesh) {
+  MESHLM_CHECK(mesh.bins <= kPackLimit && mesh.vertices.rows() < kPackLimit,
+               "clean: at most 2^21 bins and vertices, got " << mesh.bins << " and " << mesh.vertices.rows());
   // Merge vertices with equal coordinates (first occurrence wins).
-  std::map<std::array<int, 3>, int> index_of;
+  std::unordered_map<std::uint64_t, int> index_of;
+  index_of.reserve(static_cast<std::size_t>(mesh.vertices.rows()));
   std::vector<int> remap(mesh.vertices.rows());
   std::vector<std::array<int, 3>> merged;
   for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
-    const std::array<int, 3> key{mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2)};
-    auto [it, inserted] = index_of.emplace(key, static_cast<int>(merged.size()));
-    if (inserted) merged.push_back(key);
+    const std::array<int, 3> xyz{mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2)};
+    MESHLM_CHECK(xyz[0] >= 0 && xyz[1] >= 0 && xyz[2] >= 0 && xyz[0] < mesh.bins && xyz[1] < mesh.bins && xyz[2] < mesh.bins,
+                 "clean: vertex " << i << " lies outside [0, " << mesh.bins << ")");
+    auto [it, inserted] = index_of.emplace(pack3(xyz[0], xyz[1], xyz[2]), static_cast<int>(merged.size()));
+    if (inserted) merged.push_back(xyz);
     remap[i] = it->second;
   }
   IntVertices vertices(static_cast<Eigen::Index>(merged.size()), 3);
@@ -38,14 +46,15 @@ QuantizedMesh clean(const QuantizedMesh& mesh) {
     for (int c = 0; c < 3; ++c) vertices(i, c) = merged[i][c];
 
   // Drop degenerate and duplicate faces.
-  std::set<std::array<int, 3>> seen;
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(static_cast<std::size_t>(mesh.faces.rows()));
   std::vector<std::array<int, 3>> faces;
   for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
     const int a = remap[mesh.faces(f, 0)], b = remap[mesh.faces(f, 1)], c = remap[mesh.faces(f, 2)];
     if (a == b || b == c || a == c || has_zero_area(vertices, a, b, c)) continue;
     std::array<int, 3> key{a, b, c};
     std::sort(key.begin(), key.end());
-    if (!seen.insert(key).second) continue;
+    if (!seen.insert(pack3(key[0], key[1], key[2])).second) continue;
     faces.push_back({a, b, c});
   }
 

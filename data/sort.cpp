@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "data/error.hpp"
+#include "data/pack.hpp"
 
 namespace meshlm {
 
@@ -24,15 +25,6 @@ AxisOrder parse_axis_order(const std::string& text) {
   return axes;
 }
 
-namespace {
-
-// Packs three values below 2^21 into one integer that compares like the
-// tuple, so the sorts below compare single integers.
-std::uint64_t pack(std::uint64_t a, std::uint64_t b, std::uint64_t c) { return (a << 42) | (b << 21) | c; }
-constexpr std::int64_t kPackLimit = std::int64_t{1} << 21;
-
-}  // namespace
-
 QuantizedMesh sort_mesh(const QuantizedMesh& mesh, const AxisOrder& axes) {
   const Eigen::Index n = mesh.vertices.rows();
   MESHLM_CHECK(n < kPackLimit && mesh.bins <= kPackLimit, "sort_mesh: at most 2^21 vertices and bins, got " << n
@@ -41,7 +33,7 @@ QuantizedMesh sort_mesh(const QuantizedMesh& mesh, const AxisOrder& axes) {
   // the order deterministic anyway.
   std::vector<std::pair<std::uint64_t, int>> keyed(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    keyed[i] = {pack(mesh.vertices(i, axes[0]), mesh.vertices(i, axes[1]), mesh.vertices(i, axes[2])),
+    keyed[i] = {pack3(mesh.vertices(i, axes[0]), mesh.vertices(i, axes[1]), mesh.vertices(i, axes[2])),
                 static_cast<int>(i)};
   }
   std::sort(keyed.begin(), keyed.end());
@@ -57,14 +49,12 @@ QuantizedMesh sort_mesh(const QuantizedMesh& mesh, const AxisOrder& axes) {
   for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
     int v[3] = {rank[mesh.faces(f, 0)], rank[mesh.faces(f, 1)], rank[mesh.faces(f, 2)]};
     std::sort(v, v + 3);
-    faces[f] = pack(v[0], v[1], v[2]);
+    faces[f] = pack3(v[0], v[1], v[2]);
   }
   std::sort(faces.begin(), faces.end());
   out.faces.resize(mesh.faces.rows(), 3);
-  const std::uint64_t mask = kPackLimit - 1;
   for (std::size_t f = 0; f < faces.size(); ++f)
-    out.faces.row(f) << static_cast<int>(faces[f] >> 42), static_cast<int>((faces[f] >> 21) & mask),
-        static_cast<int>(faces[f] & mask);
+    out.faces.row(f) << unpack3(faces[f], 0), unpack3(faces[f], 1), unpack3(faces[f], 2);
   return out;
 }
 

@@ -2,11 +2,12 @@
 #pragma once
 
 #include <array>
-#include <map>
+#include <unordered_map>
 #include <vector>
 
 #include "data/clean.hpp"
 #include "data/mesh.hpp"
+#include "data/pack.hpp"
 
 namespace meshlm {
 
@@ -15,9 +16,8 @@ class MeshBuilder {
   explicit MeshBuilder(int bins) : bins_(bins) {}
 
   int add_vertex(int x, int y, int z) {
-    const std::array<int, 3> key{x, y, z};
-    auto [it, inserted] = index_of_.emplace(key, static_cast<int>(vertices_.size()));
-    if (inserted) vertices_.push_back(key);
+    auto [it, inserted] = index_of_.emplace(pack3(x, y, z), static_cast<int>(vertices_.size()));
+    if (inserted) vertices_.push_back({x, y, z});
     return it->second;
   }
   void add_face(int a, int b, int c) { faces_.push_back({a, b, c}); }
@@ -29,7 +29,7 @@ class MeshBuilder {
 
  private:
   int bins_;
-  std::map<std::array<int, 3>, int> index_of_;
+  std::unordered_map<std::uint64_t, int> index_of_;  // callers pass coordinates in [0, bins)
   std::vector<std::array<int, 3>> vertices_;
   std::vector<std::array<int, 3>> faces_;
 };
