@@ -11,6 +11,7 @@ add_library(meshlm_data
   tokenizer.cpp
   mesh_files.cpp
   token_jsonl.cpp
+  config_reader.cpp
   tokenizers/adjacent_strips.cpp
   tokenizers/strip_codec.cpp
   tokenizers/naive.cpp
@@ -20,4 +21,4 @@ add_library(meshlm_data
   tokenizers/polygen_amt.cpp
 )
 target_include_directories(meshlm_data PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen yaml-cpp PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)

@@ -28,6 +28,21 @@ struct Encoded {
   std::vector<int> roles;  // same length as tokens
 };
 
+// What may come next while a sequence is generated: the masks that keep a
+// sampler inside the tokenizer's grammar. Any sequence built only from
+// allowed tokens and ended where `can_end()` holds decodes without error.
+class GrammarState {
+ public:
+  virtual ~GrammarState() = default;
+  // allowed[t] for every raw token t in [0, alphabet_size()); resized here.
+  virtual void allowed(std::vector<char>* allowed) const = 0;
+  // Whether the sequence may end (eos) here.
+  virtual bool can_end() const = 0;
+  // Consumes one token; throws Error when the token is not allowed.
+  virtual void advance(int token) = 0;
+  virtual std::unique_ptr<GrammarState> clone() const = 0;
+};
+
 class Tokenizer {
  public:
   explicit Tokenizer(const TokenizerOptions& options) : options_(options) {}
@@ -47,6 +62,9 @@ class Tokenizer {
   // cleaned. Throws DecodeError (position and reason) for any sequence that
   // the method's grammar does not accept; never reads out of bounds.
   virtual QuantizedMesh decode(const std::vector<int>& tokens) const = 0;
+
+  // A fresh grammar state at the start of a sequence.
+  virtual std::unique_ptr<GrammarState> grammar() const = 0;
 
   const TokenizerOptions& options() const { return options_; }
   int bins() const { return options_.bins; }

@@ -90,3 +90,54 @@ TEST_CASE("decode survives random and mutated sequences", "[decode][property]") 
     CHECK(rejected > 0);
   }
 }
+
+TEST_CASE("every encoded sequence is accepted by its tokenizer's grammar", "[grammar]") {
+  test::RandomMeshes gen(4242);
+  std::vector<std::unique_ptr<Tokenizer>> toks;
+  for (const auto& n : tokenizer_names()) toks.push_back(make_tokenizer(n));
+  for (int i = 0; i < 800; ++i) {
+    const QuantizedMesh m = gen.next();
+    if (m.faces.rows() == 0) continue;
+    for (const auto& t : toks) {
+      INFO("mesh " << i << " " << t->name());
+      const auto tokens = t->encode(m).tokens;
+      auto g = t->grammar();
+      for (std::size_t k = 0; k < tokens.size(); ++k) {
+        INFO("token " << k);
+        REQUIRE_NOTHROW(g->advance(tokens[k]));
+      }
+      REQUIRE(g->can_end());
+    }
+  }
+}
+
+TEST_CASE("random walks through a grammar always decode", "[grammar][property]") {
+  std::mt19937 rng(5);
+  for (int bins : {4, 128}) {
+    TokenizerOptions opt;
+    opt.bins = bins;
+    opt.max_vertices = 64;
+    for (const auto& name : tokenizer_names()) {
+      const auto t = make_tokenizer(name, opt);
+      for (int walk = 0; walk < 300; ++walk) {
+        auto g = t->grammar();
+        std::vector<int> tokens;
+        std::vector<char> ok;
+        const int length = std::uniform_int_distribution<int>(1, 300)(rng);
+        while (true) {
+          g->allowed(&ok);
+          std::vector<int> choices;
+          for (std::size_t k = 0; k < ok.size(); ++k)
+            if (ok[k]) choices.push_back(static_cast<int>(k));
+          if ((static_cast<int>(tokens.size()) >= length && g->can_end()) || choices.empty()) break;
+          const int tok = choices[std::uniform_int_distribution<std::size_t>(0, choices.size() - 1)(rng)];
+          g->advance(tok);
+          tokens.push_back(tok);
+        }
+        INFO(name << " bins " << bins << " walk " << walk << " length " << tokens.size());
+        REQUIRE(g->can_end());  // never stuck with nothing allowed
+        REQUIRE_NOTHROW(t->decode(tokens));
+      }
+    }
+  }
+}

@@ -22,6 +22,9 @@ class AmtTokenizer : public Tokenizer {
     const QuantizedMesh sorted = sort_mesh(mesh, options().axes);
     return encode_coordinate_strips(sorted, adjacent_strips(sorted, false), bins(), -1);
   }
+  std::unique_ptr<GrammarState> grammar() const override {
+    return coordinate_strip_grammar(options(), bins(), -1);
+  }
   QuantizedMesh decode(const std::vector<int>& tokens) const override {
     return decode_coordinate_strips(tokens, bins(), bins(), -1);
   }

@@ -16,8 +16,12 @@ class NaiveTokenizer : public Tokenizer {
   int num_roles() const override { return 13; }
   Encoded encode(const QuantizedMesh& mesh) const override;
   QuantizedMesh decode(const std::vector<int>& tokens) const override;
+  // Within a face the vertices ascend in sort order; each face's first vertex
+  // is not before the previous face's; the end only after a whole face.
+  std::unique_ptr<GrammarState> grammar() const override { return face_list_grammar(true); }
 
  protected:
+  std::unique_ptr<GrammarState> face_list_grammar(bool sorted) const;
   // Emits the faces of `mesh` in its stored order, vertices as stored.
   Encoded encode_in_stored_order(const QuantizedMesh& mesh) const;
 };

@@ -9,6 +9,7 @@
 #include "data/error.hpp"
 #include "data/tokenizers/factories.hpp"
 #include "data/tokenizers/strip_codec.hpp"
+#include "data/tokenizers/vertex_order.hpp"
 
 namespace meshlm {
 namespace {
@@ -16,6 +17,79 @@ namespace {
 constexpr int kRoleSeparator = 7;
 constexpr int kRoleStartIndex = 8;
 constexpr int kRoleAddedIndex = 9;
+
+// Vertices strictly ascending in sort order, at least 3 and at most
+// max_vertices; '#'; strips whose first three indices ascend, each strip's
+// first index not below the previous strip's; indices only of listed vertices.
+class PolygenGrammar : public GrammarState {
+ public:
+  explicit PolygenGrammar(const TokenizerOptions& o) : bins_(o.bins), axes_(o.axes), max_vertices_(o.max_vertices) {}
+
+  void allowed(std::vector<char>* allowed) const override {
+    allowed->assign(static_cast<std::size_t>(bins_ + 2 + max_vertices_), 0);
+    if (!faces_) {
+      if (num_vertices_ < max_vertices_) {
+        const std::int64_t hi = num_ranks(bins_) - 1 - std::max(0, 2 - num_vertices_);
+        const std::int64_t lo = num_vertices_ > 0 ? sort_rank(last_vertex_, axes_, bins_) + 1 : 0;
+        for (int t = 0; t < bins_; ++t) (*allowed)[t] = vertex_.can_complete_with(t, lo, hi, axes_, bins_);
+      }
+      if (vertex_.written == 0 && num_vertices_ >= 3) (*allowed)[bins_ + 1] = 1;
+      return;
+    }
+    int lo = 0, hi = num_vertices_ - 1;
+    if (strip_count_ == 0) {
+      lo = prev_start_;
+      hi = num_vertices_ - 3;
+    } else if (strip_count_ < 3) {
+      lo = last_index_ + 1;
+      hi = num_vertices_ - 3 + strip_count_;
+    }
+    for (int i = std::max(lo, 0); i <= hi; ++i) (*allowed)[bins_ + 2 + i] = 1;
+    if (strip_count_ >= 3) (*allowed)[bins_] = 1;
+  }
+
+  bool can_end() const override { return faces_ && strip_count_ >= 3; }
+
+  void advance(int token) override {
+    std::vector<char> ok;
+    allowed(&ok);
+    MESHLM_CHECK(token >= 0 && token < static_cast<int>(ok.size()) && ok[token],
+                 "token " << token << " is not allowed here by the grammar");
+    if (!faces_) {
+      if (token == bins_ + 1) {
+        faces_ = true;
+        return;
+      }
+      vertex_.xyz[vertex_.written++] = token;
+      if (vertex_.written == 3) {
+        last_vertex_ = vertex_.xyz;
+        vertex_ = PartialVertex{};
+        ++num_vertices_;
+      }
+      return;
+    }
+    if (token == bins_) {
+      prev_start_ = strip_first_;
+      strip_count_ = 0;
+      return;
+    }
+    last_index_ = token - bins_ - 2;
+    if (strip_count_ == 0) strip_first_ = last_index_;
+    ++strip_count_;
+  }
+
+  std::unique_ptr<GrammarState> clone() const override { return std::make_unique<PolygenGrammar>(*this); }
+
+ private:
+  int bins_;
+  AxisOrder axes_;
+  int max_vertices_;
+  bool faces_ = false;
+  PartialVertex vertex_;
+  int num_vertices_ = 0;
+  std::array<int, 3> last_vertex_{};
+  int strip_count_ = 0, last_index_ = -1, strip_first_ = 0, prev_start_ = 0;
+};
 
 class PolygenAmtTokenizer : public Tokenizer {
  public:
@@ -51,6 +125,8 @@ class PolygenAmtTokenizer : public Tokenizer {
     }
     return out;
   }
+
+  std::unique_ptr<GrammarState> grammar() const override { return std::make_unique<PolygenGrammar>(options()); }
 
   QuantizedMesh decode(const std::vector<int>& tokens) const override {
     if (tokens.empty()) throw DecodeError(0, "empty sequence");

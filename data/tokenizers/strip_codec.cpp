@@ -3,6 +3,7 @@
 #include <string>
 
 #include "data/error.hpp"
+#include "data/tokenizers/vertex_order.hpp"
 
 namespace meshlm {
 
@@ -96,6 +97,77 @@ QuantizedMesh decode_coordinate_strips(const std::vector<int>& tokens, int bins,
   if (strip.count() < 3)
     throw DecodeError(tokens.size(), "sequence ends in a strip of " + std::to_string(strip.count()) + " vertices (needs 3)");
   return builder.finish();
+}
+
+namespace {
+
+class CoordinateStripGrammar : public GrammarState {
+ public:
+  CoordinateStripGrammar(const TokenizerOptions& options, int restart_token, int swap_token)
+      : bins_(options.bins), axes_(options.axes), restart_(restart_token), swap_(swap_token) {}
+
+  void allowed(std::vector<char>* allowed) const override {
+    allowed->assign(static_cast<std::size_t>((swap_ >= 0 ? swap_ : restart_) + 1), 0);
+    for (int t = 0; t < bins_; ++t) (*allowed)[t] = coordinate_ok(t);
+    if (vertex_.written == 0 && !pending_swap_ && strip_count_ >= 3) {
+      (*allowed)[restart_] = 1;
+      if (swap_ >= 0) (*allowed)[swap_] = 1;
+    }
+  }
+
+  bool can_end() const override { return vertex_.written == 0 && !pending_swap_ && strip_count_ >= 3; }
+
+  void advance(int token) override {
+    std::vector<char> ok;
+    allowed(&ok);
+    MESHLM_CHECK(token >= 0 && token < static_cast<int>(ok.size()) && ok[token],
+                 "token " << token << " is not allowed here by the grammar");
+    if (token == restart_) {
+      prev_start_ = strip_first_;
+      has_prev_start_ = true;
+      strip_count_ = 0;
+    } else if (token == swap_) {
+      pending_swap_ = true;
+    } else {
+      vertex_.xyz[vertex_.written++] = token;
+      if (vertex_.written == 3) {
+        if (strip_count_ == 0) strip_first_ = vertex_.xyz;
+        last_vertex_ = vertex_.xyz;
+        ++strip_count_;
+        pending_swap_ = false;
+        vertex_ = PartialVertex{};
+      }
+    }
+  }
+
+  std::unique_ptr<GrammarState> clone() const override { return std::make_unique<CoordinateStripGrammar>(*this); }
+
+ private:
+  // A strip's first three vertices ascend, the first not before the previous
+  // strip's first, and each leaves room for the ones still to come.
+  bool coordinate_ok(int t) const {
+    if (strip_count_ >= 3) return true;
+    const std::int64_t hi = num_ranks(bins_) - 1 - (2 - strip_count_);
+    std::int64_t lo = 0;
+    if (strip_count_ == 0 && has_prev_start_) lo = sort_rank(prev_start_, axes_, bins_);
+    if (strip_count_ > 0) lo = sort_rank(last_vertex_, axes_, bins_) + 1;
+    return vertex_.can_complete_with(t, lo, hi, axes_, bins_);
+  }
+
+  int bins_;
+  AxisOrder axes_;
+  int restart_, swap_;
+  PartialVertex vertex_;
+  int strip_count_ = 0;
+  bool pending_swap_ = false;
+  bool has_prev_start_ = false;
+  std::array<int, 3> strip_first_{}, prev_start_{}, last_vertex_{};
+};
+
+}  // namespace
+
+std::unique_ptr<GrammarState> coordinate_strip_grammar(const TokenizerOptions& options, int restart_token, int swap_token) {
+  return std::make_unique<CoordinateStripGrammar>(options, restart_token, swap_token);
 }
 
 }  // namespace meshlm

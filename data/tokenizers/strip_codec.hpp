@@ -40,4 +40,11 @@ Encoded encode_coordinate_strips(const QuantizedMesh& sorted, const std::vector<
 // grammar has no swap. Throws DecodeError at the first violation.
 QuantizedMesh decode_coordinate_strips(const std::vector<int>& tokens, int bins, int restart_token, int swap_token);
 
+// The grammar of encode_coordinate_strips, for masking while generating: a
+// strip's first three vertices ascend in sort order, each strip starts at a
+// vertex not before the previous strip's start, '&' (and '$') only between
+// whole vertices once a strip has a face, nothing after '$' but a vertex,
+// and the end only where a '&' could stand. `swap_token` < 0: no swap.
+std::unique_ptr<GrammarState> coordinate_strip_grammar(const TokenizerOptions& options, int restart_token, int swap_token);
+
 }  // namespace meshlm

@@ -11,6 +11,8 @@ class UnsortTokenizer : public NaiveTokenizer {
   using NaiveTokenizer::NaiveTokenizer;
   std::string name() const override { return "unsort"; }
   Encoded encode(const QuantizedMesh& mesh) const override { return encode_in_stored_order(mesh); }
+  // No order to keep: any 9 coordinates are a face.
+  std::unique_ptr<GrammarState> grammar() const override { return face_list_grammar(false); }
 };
 
 }  // namespace

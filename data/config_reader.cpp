@@ -1,0 +1,103 @@
+#include "data/config_reader.hpp"
+
+#include <algorithm>
+#include <fstream>
+
+namespace meshlm {
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+ConfigReader ConfigReader::from_file(const std::string& path) {
+  std::ifstream probe(path);
+  MESHLM_CHECK(probe.good(), path << ": cannot open config file");
+  try {
+    YAML::Node node = YAML::LoadFile(path);
+    MESHLM_CHECK(!node || node.IsMap(), path << ": a config file must be a YAML mapping");
+    return ConfigReader(node ? node : YAML::Node(YAML::NodeType::Map), std::make_shared<Shared>(Shared{path, {}}), "");
+  } catch (const YAML::Exception& e) {
+    MESHLM_FAIL(path << ":" << e.mark.line + 1 << ": invalid YAML: " << e.msg);
+  }
+}
+
+ConfigReader ConfigReader::from_string(const std::string& text, const std::string& name) {
+  try {
+    YAML::Node node = YAML::Load(text);
+    MESHLM_CHECK(!node || node.IsMap(), name << ": a config must be a YAML mapping");
+    return ConfigReader(node ? node : YAML::Node(YAML::NodeType::Map), std::make_shared<Shared>(Shared{name, {}}), "");
+  } catch (const YAML::Exception& e) {
+    MESHLM_FAIL(name << ":" << e.mark.line + 1 << ": invalid YAML: " << e.msg);
+  }
+}
+
+ConfigReader::ConfigReader(YAML::Node node, std::shared_ptr<Shared> shared, std::string prefix)
+    : node_(std::move(node)), shared_(std::move(shared)), prefix_(std::move(prefix)) {}
+
+YAML::Node ConfigReader::lookup(const std::string& key) {
+  used_->insert(key);
+  return node_[key];
+}
+
+bool ConfigReader::has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+ConfigReader ConfigReader::child(const std::string& key) {
+  YAML::Node value = lookup(key);
+  MESHLM_CHECK(!value || value.IsMap(), where(key) << ": expected a mapping of settings");
+  ConfigReader c(value ? value : YAML::Node(YAML::NodeType::Map), shared_, prefix_ + key + ".");
+  children_->push_back(c);
+  return c;
+}
+
+std::string ConfigReader::where(const std::string& key) const {
+  std::string out = shared_->file;
+  const YAML::Node value = node_[key];
+  const YAML::Mark mark = value ? value.Mark() : node_.Mark();
+  if (mark.line >= 0) out += ":" + std::to_string(mark.line + 1);
+  return out + ": " + prefix_ + key;
+}
+
+void ConfigReader::collect_unknown(std::vector<std::string>* out) const {
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (used_->count(key)) continue;
+    std::string best;
+    std::size_t best_distance = 3;
+    for (const auto& known : *used_) {
+      const std::size_t d = edit_distance(key, known);
+      if (d < best_distance) {
+        best_distance = d;
+        best = known;
+      }
+    }
+    std::string msg = shared_->file + ":" + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" + prefix_ + key + "'";
+    if (!best.empty()) msg += " (did you mean '" + prefix_ + best + "'?)";
+    out->push_back(msg);
+  }
+  for (const auto& c : *children_) c.collect_unknown(out);
+}
+
+void ConfigReader::finish() const {
+  std::vector<std::string> unknown;
+  collect_unknown(&unknown);
+  if (unknown.empty()) return;
+  std::string msg;
+  for (const auto& u : unknown) msg += (msg.empty() ? "" : "\n") + u;
+  throw Error(msg);
+}
+
+}  // namespace meshlm
