@@ -30,6 +30,7 @@ find_package(yaml-cpp REQUIRED)
 enable_testing()
 
 add_subdirectory(data)
+add_subdirectory(model)
 add_subdirectory(apps)
 add_subdirectory(tests)
 add_subdirectory(bench)

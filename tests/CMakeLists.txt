@@ -20,3 +20,15 @@ add_dependencies(meshlm_tests meshlm)
 
 include(Catch)
 catch_discover_tests(meshlm_tests)
+
+# Tests of the torch layers, in their own binary so that the data tests
+# build without torch.
+add_executable(meshlm_model_tests
+  main.cpp
+  test_safetensors.cpp
+  test_model_parity.cpp
+)
+target_link_libraries(meshlm_model_tests PRIVATE meshlm_model Catch2::Catch2)
+target_compile_definitions(meshlm_model_tests PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(meshlm_model_tests REUSE_FROM meshlm_model)
+catch_discover_tests(meshlm_model_tests)

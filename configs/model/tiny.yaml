@@ -1,0 +1,7 @@
+# A few million parameters: tests, the demo, CPU sweeps.
+model:
+  tokenizer: amt
+  bins: 128
+  max_faces: 800
+  decoder: {layers: 4, hidden: 256, heads: 4, ffn: 1024, pre_layer_norm: true, dropout: 0.0}
+  encoder: {width: 128, heads: 4, num_latents: 32, encoder_layers: 2, decoder_layers: 2, embed_dim: 16, trainable: true}

@@ -1,0 +1,15 @@
+# meshlm_model: the torch modules, weights I/O and generation. The only
+# library whose sources include <torch/torch.h>, through one precompiled header.
+find_package(Torch REQUIRED)
+add_library(meshlm_model
+  model_config.cpp
+  attention.cpp
+  opt_decoder.cpp
+  point_encoder.cpp
+  mesh_lm.cpp
+  safetensors.cpp
+  weights.cpp
+)
+target_link_libraries(meshlm_model PUBLIC meshlm_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})
+target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)

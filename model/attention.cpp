@@ -1,0 +1,28 @@
+#include "model/attention.hpp"
+
+#include <limits>
+
+namespace meshlm {
+
+torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
+                        const AttentionOptions& options) {
+  torch::Tensor scores = torch::matmul(q, k.transpose(-2, -1));  // (B, H, Tq, Tk)
+  const int64_t tq = q.size(2), tk = k.size(2);
+  torch::Tensor allowed;
+  if (options.causal) {
+    // Key j is visible to query i when j <= i + (tk - tq).
+    allowed = torch::ones({tq, tk}, torch::TensorOptions().dtype(torch::kBool).device(q.device())).tril(tk - tq);
+  }
+  if (options.key_mask.defined()) {
+    torch::Tensor keys = options.key_mask.to(torch::kBool).view({options.key_mask.size(0), 1, 1, tk});
+    allowed = allowed.defined() ? allowed.logical_and(keys) : keys;
+  }
+  if (allowed.defined()) scores = scores.masked_fill(allowed.logical_not(), -std::numeric_limits<float>::infinity());
+  torch::Tensor weights = torch::softmax(scores, -1);
+  // A query with no visible key (a padded position) gets zeros, not NaN.
+  if (allowed.defined()) weights = weights.nan_to_num(0.0);
+  if (options.dropout > 0 && options.training) weights = torch::dropout(weights, options.dropout, true);
+  return torch::matmul(weights, v);
+}
+
+}  // namespace meshlm

@@ -1,0 +1,75 @@
+// MeshLM: point-cloud prefix + (optional face-count token) + OPT decoder +
+// LM head, the MeshAnything V2 model. Token ids here are the model
+// vocabulary: raw tokenizer tokens + 3, with 0 bos, 1 eos, 2 pad.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <memory>
+
+#include "data/tokenizer.hpp"
+#include "model/model_config.hpp"
+#include "model/opt_decoder.hpp"
+#include "model/point_encoder.hpp"
+
+namespace meshlm {
+
+inline constexpr int kBos = 0, kEos = 1, kPad = 2, kTokenShift = 3;
+
+// A batch of mesh sequences laid out as the reference trains on them.
+struct TokenBatch {
+  torch::Tensor tokens;  // (B, L) int64: bos, tokens + 3, eos, then pad
+  torch::Tensor roles;   // (B, L) int64: 0 bos, tokenizer roles, 1 eos, 2 pad
+  torch::Tensor mask;    // (B, L) bool: true up to and including eos
+};
+
+// Lays out encoded sequences (raw tokens and roles) with bos, eos and padding.
+TokenBatch make_token_batch(const std::vector<Encoded>& sequences);
+
+struct LossOutput {
+  torch::Tensor loss;     // mean cross entropy over predicted positions
+  torch::Tensor logits;   // (B, L, vocab): logits[:, j] predicts tokens[:, j]
+  int64_t tokens = 0;     // positions counted in the loss
+};
+
+class MeshLMImpl : public torch::nn::Module {
+ public:
+  explicit MeshLMImpl(const ModelConfig& config);
+
+  const ModelConfig& config() const { return config_; }
+  int vocab_size() const { return vocab_size_; }
+  int num_roles() const { return num_roles_; }
+
+  // (B, P, 6) points with normals -> (B, prefix_length, hidden). `face_ids`:
+  // (B) int64 indices into the face-count book (max_faces = no condition),
+  // used only with face_count_condition.
+  torch::Tensor encode_prefix(const torch::Tensor& points, const torch::Tensor& face_ids = {});
+
+  // Teacher-forced logits for a batch: bos is predicted from the last prefix
+  // position, each later token from the one before it.
+  LossOutput forward(const torch::Tensor& points, const TokenBatch& batch, const torch::Tensor& face_ids = {});
+
+  // Runs the prefix through the decoder, filling `cache`; returns the logits
+  // of the last prefix position (B, vocab).
+  torch::Tensor start(const torch::Tensor& prefix, KVCache* cache);
+  // One step: tokens and roles (B) at the next position; returns (B, vocab).
+  torch::Tensor step(const torch::Tensor& tokens, const torch::Tensor& roles, KVCache* cache);
+
+  // Book index for a face count: noise and dropout in training (config).
+  torch::Tensor face_count_ids(const std::vector<int>& counts, bool training, torch::Generator gen = {}) const;
+
+  OptCausalLM transformer{nullptr};
+  PointEncoder point_encoder{nullptr};
+  torch::nn::Linear cond_head_proj{nullptr}, cond_proj{nullptr};
+  torch::nn::Embedding face_count_embed{nullptr};
+
+ private:
+  torch::Tensor decoder_logits(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
+                               const torch::Tensor& key_mask, KVCache* cache);
+  ModelConfig config_;
+  int vocab_size_;
+  int num_roles_;
+};
+TORCH_MODULE(MeshLM);
+
+}  // namespace meshlm

@@ -1,0 +1,66 @@
+#include "model/model_config.hpp"
+
+#include "data/error.hpp"
+#include "data/tokenizer.hpp"
+
+namespace meshlm {
+
+ModelConfig ModelConfig::read(ConfigReader r) {
+  ModelConfig c;
+  ConfigReader d = r.child("decoder");
+  c.decoder.layers = d.get("layers", c.decoder.layers);
+  c.decoder.hidden = d.get("hidden", c.decoder.hidden);
+  c.decoder.heads = d.get("heads", c.decoder.heads);
+  c.decoder.ffn = d.get("ffn", c.decoder.ffn);
+  c.decoder.pre_layer_norm = d.get("pre_layer_norm", c.decoder.pre_layer_norm);
+  c.decoder.dropout = d.get("dropout", c.decoder.dropout);
+  c.decoder.attention_dropout = d.get("attention_dropout", c.decoder.attention_dropout);
+  ConfigReader e = r.child("encoder");
+  c.encoder.width = e.get("width", c.encoder.width);
+  c.encoder.heads = e.get("heads", c.encoder.heads);
+  c.encoder.num_latents = e.get("num_latents", c.encoder.num_latents);
+  c.encoder.encoder_layers = e.get("encoder_layers", c.encoder.encoder_layers);
+  c.encoder.decoder_layers = e.get("decoder_layers", c.encoder.decoder_layers);
+  c.encoder.embed_dim = e.get("embed_dim", c.encoder.embed_dim);
+  c.encoder.num_freqs = e.get("num_freqs", c.encoder.num_freqs);
+  c.encoder.include_pi = e.get("include_pi", c.encoder.include_pi);
+  c.encoder.qkv_bias = e.get("qkv_bias", c.encoder.qkv_bias);
+  c.encoder.trainable = e.get("trainable", c.encoder.trainable);
+  c.tokenizer = r.get("tokenizer", c.tokenizer);
+  c.bins = r.get("bins", c.bins);
+  c.max_faces = r.get("max_faces", c.max_faces);
+  c.max_seq_ratio = r.get("max_seq_ratio", c.max_seq_ratio);
+  c.face_count_condition = r.get("face_count_condition", c.face_count_condition);
+  c.face_count_drop_prob = r.get("face_count_drop_prob", c.face_count_drop_prob);
+  c.face_count_noise = r.get("face_count_noise", c.face_count_noise);
+  c.validate();
+  return c;
+}
+
+ModelConfig ModelConfig::from_file(const std::string& path) {
+  ConfigReader r = ConfigReader::from_file(path);
+  ModelConfig c = read(r.child("model"));
+  r.finish();
+  return c;
+}
+
+void ModelConfig::validate() const {
+  auto positive = [](int v, const char* key) { MESHLM_CHECK(v > 0, "model." << key << " must be positive, got " << v); };
+  positive(decoder.layers, "decoder.layers");
+  positive(decoder.hidden, "decoder.hidden");
+  positive(decoder.heads, "decoder.heads");
+  positive(decoder.ffn, "decoder.ffn");
+  MESHLM_CHECK(decoder.hidden % decoder.heads == 0,
+               "model.decoder.hidden (" << decoder.hidden << ") must be a multiple of model.decoder.heads (" << decoder.heads << ")");
+  MESHLM_CHECK(encoder.width % encoder.heads == 0,
+               "model.encoder.width (" << encoder.width << ") must be a multiple of model.encoder.heads (" << encoder.heads << ")");
+  positive(encoder.num_latents, "encoder.num_latents");
+  positive(encoder.embed_dim, "encoder.embed_dim");
+  MESHLM_CHECK(decoder.dropout >= 0 && decoder.dropout < 1, "model.decoder.dropout must be in [0, 1)");
+  MESHLM_CHECK(max_seq_ratio > 0 && max_seq_ratio <= 1.5, "model.max_seq_ratio must be in (0, 1.5]");
+  positive(max_faces, "max_faces");
+  MESHLM_CHECK(face_count_drop_prob >= 0 && face_count_drop_prob <= 1, "model.face_count_drop_prob must be in [0, 1]");
+  make_tokenizer(tokenizer, TokenizerOptions{bins});  // throws for an unknown name
+}
+
+}  // namespace meshlm

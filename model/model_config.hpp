@@ -1,0 +1,61 @@
+// The sizes and switches of a MeshLM, read from configs/model/*.yaml.
+// Defaults are MeshAnything V2's (OPT-350M decoder, shapevae-256 encoder).
+#pragma once
+
+#include <string>
+
+#include "data/config_reader.hpp"
+
+namespace meshlm {
+
+struct DecoderConfig {
+  int layers = 24;
+  int hidden = 1024;
+  int heads = 16;
+  int ffn = 4096;
+  bool pre_layer_norm = false;  // OPT-350M: do_layer_norm_before = false
+  double dropout = 0.1;
+  double attention_dropout = 0.0;
+};
+
+// Michelangelo's AlignedShapeLatentPerceiver, as MeshAnything uses it.
+struct EncoderConfig {
+  int width = 768;
+  int heads = 12;
+  int num_latents = 256;   // plus one shape-embedding query
+  int encoder_layers = 8;  // self-attention blocks after the cross-attention
+  int decoder_layers = 16; // to_shape_latents' transformer
+  int embed_dim = 64;      // KL bottleneck (pre_kl -> 2 * embed_dim)
+  int num_freqs = 8;
+  bool include_pi = false;
+  bool qkv_bias = false;
+  bool trainable = false;  // the released training code freezes it
+};
+
+struct ModelConfig {
+  DecoderConfig decoder;
+  EncoderConfig encoder;
+  std::string tokenizer = "amt";
+  int bins = 128;
+  int max_faces = 1600;
+  double max_seq_ratio = 0.70;
+  // Face-count condition (paper, not in the public code): one embedded token
+  // after the point prefix; entry max_faces is "no condition".
+  bool face_count_condition = false;
+  double face_count_drop_prob = 0.1;
+  double face_count_noise = 0.1;  // relative std-dev of the count's noise in training
+
+  int cond_length() const { return encoder.num_latents + 1; }
+  int prefix_length() const { return cond_length() + (face_count_condition ? 1 : 0); }
+  // Longest mesh-token sequence (bos ... eos) the positions allow.
+  int max_mesh_tokens() const { return static_cast<int>(max_faces * 9 * max_seq_ratio) + 3; }
+  int max_positions() const { return max_mesh_tokens() + prefix_length(); }
+
+  // Reads the `model:` mapping of a config; unknown keys are left for the
+  // caller's finish() so that one file can hold several sections.
+  static ModelConfig read(ConfigReader section);
+  static ModelConfig from_file(const std::string& path);
+  void validate() const;
+};
+
+}  // namespace meshlm

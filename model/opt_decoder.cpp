@@ -1,0 +1,95 @@
+#include "model/opt_decoder.hpp"
+
+#include <cmath>
+
+#include "model/attention.hpp"
+
+namespace meshlm {
+
+namespace nn = torch::nn;
+
+OptAttentionImpl::OptAttentionImpl(int hidden, int heads, double dropout) : heads_(heads), dropout_(dropout) {
+  q_proj = register_module("q_proj", nn::Linear(hidden, hidden));
+  k_proj = register_module("k_proj", nn::Linear(hidden, hidden));
+  v_proj = register_module("v_proj", nn::Linear(hidden, hidden));
+  out_proj = register_module("out_proj", nn::Linear(hidden, hidden));
+}
+
+torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
+                                        torch::Tensor* cache_v) {
+  const int64_t b = x.size(0), t = x.size(1), hidden = x.size(2), d = hidden / heads_;
+  auto split = [&](const torch::Tensor& y) { return y.view({b, t, heads_, d}).transpose(1, 2); };
+  // OPT scales the query projection by head_dim^-0.5 before the product.
+  torch::Tensor q = split(q_proj(x) * (1.0 / std::sqrt(static_cast<double>(d))));
+  torch::Tensor k = split(k_proj(x));
+  torch::Tensor v = split(v_proj(x));
+  if (cache_k) {
+    if (cache_k->defined()) {
+      k = torch::cat({*cache_k, k}, 2);
+      v = torch::cat({*cache_v, v}, 2);
+    }
+    *cache_k = k;
+    *cache_v = v;
+  }
+  AttentionOptions opt;
+  opt.causal = true;
+  opt.key_mask = key_mask;
+  opt.dropout = dropout_;
+  opt.training = is_training();
+  torch::Tensor out = attention(q, k, v, opt).transpose(1, 2).reshape({b, t, hidden});
+  return out_proj(out);
+}
+
+OptLayerImpl::OptLayerImpl(const DecoderConfig& c) : pre_ln_(c.pre_layer_norm), dropout_(c.dropout) {
+  self_attn = register_module("self_attn", OptAttention(c.hidden, c.heads, c.attention_dropout));
+  self_attn_layer_norm = register_module("self_attn_layer_norm", nn::LayerNorm(nn::LayerNormOptions({c.hidden})));
+  fc1 = register_module("fc1", nn::Linear(c.hidden, c.ffn));
+  fc2 = register_module("fc2", nn::Linear(c.ffn, c.hidden));
+  final_layer_norm = register_module("final_layer_norm", nn::LayerNorm(nn::LayerNormOptions({c.hidden})));
+}
+
+torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
+                                    torch::Tensor* cache_v) {
+  torch::Tensor h = pre_ln_ ? self_attn_layer_norm(x) : x;
+  h = torch::dropout(self_attn(h, key_mask, cache_k, cache_v), dropout_, is_training());
+  x = x + h;
+  if (!pre_ln_) x = self_attn_layer_norm(x);
+  h = pre_ln_ ? final_layer_norm(x) : x;
+  h = torch::dropout(fc2(torch::relu(fc1(h))), dropout_, is_training());
+  x = x + h;
+  if (!pre_ln_) x = final_layer_norm(x);
+  return x;
+}
+
+OptDecoderImpl::OptDecoderImpl(const DecoderConfig& c, int vocab_size, int num_roles, int max_positions)
+    : hidden_(c.hidden), pre_ln_(c.pre_layer_norm), dropout_(c.dropout) {
+  embed_tokens = register_module("embed_tokens", nn::Embedding(nn::EmbeddingOptions(vocab_size, c.hidden).padding_idx(2)));
+  // OPT keeps two extra rows: positions are looked up at index + 2.
+  embed_positions = register_module("embed_positions", nn::Embedding(max_positions + 2, c.hidden));
+  token_embed_positions = register_module("token_embed_positions", nn::Embedding(num_roles, c.hidden));
+  cond_embed = register_module("cond_embed", nn::Embedding(2, c.hidden));
+  layers = register_module("layers", nn::ModuleList());
+  for (int i = 0; i < c.layers; ++i) layers->push_back(OptLayer(c));
+  if (pre_ln_) final_layer_norm = register_module("final_layer_norm", nn::LayerNorm(nn::LayerNormOptions({c.hidden})));
+}
+
+torch::Tensor OptDecoderImpl::embed(const torch::Tensor& tokens, const torch::Tensor& roles) {
+  return embed_tokens(tokens) + token_embed_positions(roles);
+}
+
+torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
+                                      const torch::Tensor& key_mask, KVCache* cache) {
+  x = x + cond_embed(segment) + embed_positions(positions + 2);
+  if (cache && cache->keys.empty()) {
+    cache->keys.resize(layers->size());
+    cache->values.resize(layers->size());
+  }
+  for (std::size_t i = 0; i < layers->size(); ++i) {
+    x = layers[i]->as<OptLayer>()->forward(x, key_mask, cache ? &cache->keys[i] : nullptr,
+                                           cache ? &cache->values[i] : nullptr);
+  }
+  if (pre_ln_) x = final_layer_norm(x);
+  return x;
+}
+
+}  // namespace meshlm

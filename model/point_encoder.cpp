@@ -1,0 +1,129 @@
+#include "model/point_encoder.hpp"
+
+#include <cmath>
+
+namespace meshlm {
+
+namespace nn = torch::nn;
+
+namespace {
+
+// softmax((q s)(k s)^T) v with s = head_dim^-1/4, Michelangelo's scaling.
+torch::Tensor perceiver_attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v) {
+  const double s = 1.0 / std::sqrt(std::sqrt(static_cast<double>(q.size(-1))));
+  torch::Tensor w = torch::softmax(torch::matmul(q * s, (k * s).transpose(-2, -1)), -1);
+  return torch::matmul(w, v);
+}
+
+}  // namespace
+
+PerceiverSelfAttentionImpl::PerceiverSelfAttentionImpl(int width, int heads, bool qkv_bias) : heads_(heads) {
+  c_qkv = register_module("c_qkv", nn::Linear(nn::LinearOptions(width, 3 * width).bias(qkv_bias)));
+  c_proj = register_module("c_proj", nn::Linear(width, width));
+}
+
+torch::Tensor PerceiverSelfAttentionImpl::forward(const torch::Tensor& x) {
+  const int64_t b = x.size(0), t = x.size(1), width = x.size(2), d = width / heads_;
+  // (B, T, H, 3D) split into q, k, v of (B, T, H, D), then heads first.
+  std::vector<torch::Tensor> qkv = c_qkv(x).view({b, t, heads_, 3 * d}).split(d, -1);
+  torch::Tensor out = perceiver_attention(qkv[0].transpose(1, 2), qkv[1].transpose(1, 2), qkv[2].transpose(1, 2));
+  return c_proj(out.transpose(1, 2).reshape({b, t, width}));
+}
+
+PerceiverCrossAttentionImpl::PerceiverCrossAttentionImpl(int width, int heads, bool qkv_bias) : heads_(heads) {
+  c_q = register_module("c_q", nn::Linear(nn::LinearOptions(width, width).bias(qkv_bias)));
+  c_kv = register_module("c_kv", nn::Linear(nn::LinearOptions(width, 2 * width).bias(qkv_bias)));
+  c_proj = register_module("c_proj", nn::Linear(width, width));
+}
+
+torch::Tensor PerceiverCrossAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& data) {
+  const int64_t b = x.size(0), t = x.size(1), width = x.size(2), d = width / heads_, n = data.size(1);
+  torch::Tensor q = c_q(x).view({b, t, heads_, d}).transpose(1, 2);
+  std::vector<torch::Tensor> kv = c_kv(data).view({b, n, heads_, 2 * d}).split(d, -1);
+  torch::Tensor out = perceiver_attention(q, kv[0].transpose(1, 2), kv[1].transpose(1, 2));
+  return c_proj(out.transpose(1, 2).reshape({b, t, width}));
+}
+
+PerceiverMlpImpl::PerceiverMlpImpl(int width) {
+  c_fc = register_module("c_fc", nn::Linear(width, 4 * width));
+  c_proj = register_module("c_proj", nn::Linear(4 * width, width));
+}
+
+torch::Tensor PerceiverMlpImpl::forward(const torch::Tensor& x) { return c_proj(torch::gelu(c_fc(x))); }
+
+ResidualAttentionBlockImpl::ResidualAttentionBlockImpl(int width, int heads, bool qkv_bias) {
+  attn = register_module("attn", PerceiverSelfAttention(width, heads, qkv_bias));
+  ln_1 = register_module("ln_1", nn::LayerNorm(nn::LayerNormOptions({width})));
+  mlp = register_module("mlp", PerceiverMlp(width));
+  ln_2 = register_module("ln_2", nn::LayerNorm(nn::LayerNormOptions({width})));
+}
+
+torch::Tensor ResidualAttentionBlockImpl::forward(torch::Tensor x) {
+  x = x + attn(ln_1(x));
+  return x + mlp(ln_2(x));
+}
+
+ResidualCrossAttentionBlockImpl::ResidualCrossAttentionBlockImpl(int width, int heads, bool qkv_bias) {
+  attn = register_module("attn", PerceiverCrossAttention(width, heads, qkv_bias));
+  ln_1 = register_module("ln_1", nn::LayerNorm(nn::LayerNormOptions({width})));
+  ln_2 = register_module("ln_2", nn::LayerNorm(nn::LayerNormOptions({width})));
+  mlp = register_module("mlp", PerceiverMlp(width));
+  ln_3 = register_module("ln_3", nn::LayerNorm(nn::LayerNormOptions({width})));
+}
+
+torch::Tensor ResidualCrossAttentionBlockImpl::forward(torch::Tensor x, const torch::Tensor& data) {
+  x = x + attn(ln_1(x), ln_2(data));
+  return x + mlp(ln_3(x));
+}
+
+PerceiverTransformerImpl::PerceiverTransformerImpl(int width, int heads, int layers, bool qkv_bias) {
+  resblocks = register_module("resblocks", nn::ModuleList());
+  for (int i = 0; i < layers; ++i) resblocks->push_back(ResidualAttentionBlock(width, heads, qkv_bias));
+}
+
+torch::Tensor PerceiverTransformerImpl::forward(torch::Tensor x) {
+  for (const auto& block : *resblocks) x = block->as<ResidualAttentionBlock>()->forward(x);
+  return x;
+}
+
+CrossAttentionEncoderImpl::CrossAttentionEncoderImpl(const EncoderConfig& c)
+    : num_freqs_(c.num_freqs), include_pi_(c.include_pi) {
+  query = register_parameter("query", torch::randn({c.num_latents + 1, c.width}) * 0.02);
+  const int fourier_dim = 3 * (2 * c.num_freqs + 1);
+  input_proj = register_module("input_proj", nn::Linear(fourier_dim + 3, c.width));
+  cross_attn = register_module("cross_attn", ResidualCrossAttentionBlock(c.width, c.heads, c.qkv_bias));
+  self_attn = register_module("self_attn", PerceiverTransformer(c.width, c.heads, c.encoder_layers, c.qkv_bias));
+  ln_post = register_module("ln_post", nn::LayerNorm(nn::LayerNormOptions({c.width})));
+}
+
+torch::Tensor CrossAttentionEncoderImpl::forward(const torch::Tensor& points) {
+  using torch::indexing::Slice;
+  const torch::Tensor xyz = points.index({"...", Slice(0, 3)});
+  const torch::Tensor normals = points.index({"...", Slice(3, 6)});
+  // Fourier features: per coordinate, frequencies 2^0..2^(F-1) (times pi when
+  // configured); laid out as [xyz, sin(all), cos(all)] like Michelangelo.
+  torch::Tensor freqs = torch::pow(2.0, torch::arange(num_freqs_, points.options()));
+  if (include_pi_) freqs = freqs * M_PI;
+  const torch::Tensor scaled = (xyz.unsqueeze(-1) * freqs).flatten(-2);
+  const torch::Tensor data = input_proj(torch::cat({xyz, scaled.sin(), scaled.cos(), normals}, -1));
+  torch::Tensor latents = query.unsqueeze(0).expand({points.size(0), query.size(0), query.size(1)});
+  latents = self_attn(cross_attn(latents, data));
+  return ln_post(latents);
+}
+
+ShapePerceiverImpl::ShapePerceiverImpl(const EncoderConfig& c) : embed_dim_(c.embed_dim) {
+  encoder = register_module("encoder", CrossAttentionEncoder(c));
+  pre_kl = register_module("pre_kl", nn::Linear(c.width, 2 * c.embed_dim));
+  post_kl = register_module("post_kl", nn::Linear(c.embed_dim, c.width));
+  transformer = register_module("transformer", PerceiverTransformer(c.width, c.heads, c.decoder_layers, c.qkv_bias));
+}
+
+torch::Tensor ShapePerceiverImpl::encode_latents(const torch::Tensor& points) { return encoder(points); }
+
+torch::Tensor ShapePerceiverImpl::to_shape_latents(const torch::Tensor& latents) {
+  using torch::indexing::Slice;
+  const torch::Tensor mean = pre_kl(latents).index({"...", Slice(0, embed_dim_)});
+  return transformer(post_kl(mean));
+}
+
+}  // namespace meshlm

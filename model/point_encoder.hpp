@@ -1,0 +1,136 @@
+// Michelangelo's shape encoder (AlignedShapeLatentPerceiver, shapevae-256) as
+// MeshAnything V2 uses it, with the official parameter names under
+// point_encoder.model.shape_model.*. Only the parts MeshAnything runs:
+// encode_latents and to_shape_latents (the geometry decoder is not built).
+#pragma once
+
+#include <torch/torch.h>
+
+#include "model/model_config.hpp"
+
+namespace meshlm {
+
+// Self-attention with the interleaved per-head qkv layout of c_qkv:
+// Linear(width, 3 width) viewed as (heads, [q | k | v]); q and k are each
+// scaled by head_dim^-1/4.
+class PerceiverSelfAttentionImpl : public torch::nn::Module {
+ public:
+  PerceiverSelfAttentionImpl(int width, int heads, bool qkv_bias);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  int heads_;
+  torch::nn::Linear c_qkv{nullptr}, c_proj{nullptr};
+};
+TORCH_MODULE(PerceiverSelfAttention);
+
+class PerceiverCrossAttentionImpl : public torch::nn::Module {
+ public:
+  PerceiverCrossAttentionImpl(int width, int heads, bool qkv_bias);
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& data);
+
+ private:
+  int heads_;
+  torch::nn::Linear c_q{nullptr}, c_kv{nullptr}, c_proj{nullptr};
+};
+TORCH_MODULE(PerceiverCrossAttention);
+
+// c_fc -> exact GELU -> c_proj, width -> 4 width -> width.
+class PerceiverMlpImpl : public torch::nn::Module {
+ public:
+  explicit PerceiverMlpImpl(int width);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Linear c_fc{nullptr}, c_proj{nullptr};
+};
+TORCH_MODULE(PerceiverMlp);
+
+// Pre-LN block: x + attn(ln_1 x); x + mlp(ln_2 x).
+class ResidualAttentionBlockImpl : public torch::nn::Module {
+ public:
+  ResidualAttentionBlockImpl(int width, int heads, bool qkv_bias);
+  torch::Tensor forward(torch::Tensor x);
+
+ private:
+  PerceiverSelfAttention attn{nullptr};
+  torch::nn::LayerNorm ln_1{nullptr}, ln_2{nullptr};
+  PerceiverMlp mlp{nullptr};
+};
+TORCH_MODULE(ResidualAttentionBlock);
+
+// A stack of blocks named resblocks.N.
+class PerceiverTransformerImpl : public torch::nn::Module {
+ public:
+  PerceiverTransformerImpl(int width, int heads, int layers, bool qkv_bias);
+  torch::Tensor forward(torch::Tensor x);
+
+ private:
+  torch::nn::ModuleList resblocks;
+};
+TORCH_MODULE(PerceiverTransformer);
+
+// x + attn(ln_1 x, ln_2 data); x + mlp(ln_3 x).
+class ResidualCrossAttentionBlockImpl : public torch::nn::Module {
+ public:
+  ResidualCrossAttentionBlockImpl(int width, int heads, bool qkv_bias);
+  torch::Tensor forward(torch::Tensor x, const torch::Tensor& data);
+
+ private:
+  PerceiverCrossAttention attn{nullptr};
+  torch::nn::LayerNorm ln_1{nullptr}, ln_2{nullptr}, ln_3{nullptr};
+  PerceiverMlp mlp{nullptr};
+};
+TORCH_MODULE(ResidualCrossAttentionBlock);
+
+// Queries attend to the embedded point cloud once, then self-attention.
+class CrossAttentionEncoderImpl : public torch::nn::Module {
+ public:
+  explicit CrossAttentionEncoderImpl(const EncoderConfig& c);
+  // points: (B, P, 6) xyz + normal -> (B, 1 + num_latents, width)
+  torch::Tensor forward(const torch::Tensor& points);
+
+ private:
+  int num_freqs_;
+  bool include_pi_;
+  torch::Tensor query;
+  torch::nn::Linear input_proj{nullptr};
+  ResidualCrossAttentionBlock cross_attn{nullptr};
+  PerceiverTransformer self_attn{nullptr};
+  torch::nn::LayerNorm ln_post{nullptr};
+};
+TORCH_MODULE(CrossAttentionEncoder);
+
+class ShapePerceiverImpl : public torch::nn::Module {
+ public:
+  explicit ShapePerceiverImpl(const EncoderConfig& c);
+  // (B, P, 6) -> (B, 1 + num_latents, width): shape embedding, then latents.
+  torch::Tensor encode_latents(const torch::Tensor& points);
+  // (B, num_latents, width) -> (B, num_latents, width): the KL bottleneck's
+  // mean (no sampling) through post_kl and the latent transformer.
+  torch::Tensor to_shape_latents(const torch::Tensor& latents);
+
+ private:
+  int embed_dim_;
+  CrossAttentionEncoder encoder{nullptr};
+  torch::nn::Linear pre_kl{nullptr}, post_kl{nullptr};
+  PerceiverTransformer transformer{nullptr};
+};
+TORCH_MODULE(ShapePerceiver);
+
+// point_encoder.model.shape_model, as the official checkpoint nests it.
+struct ShapeModelHolderImpl : torch::nn::Module {
+  explicit ShapeModelHolderImpl(const EncoderConfig& c)
+      : shape_model(register_module("shape_model", ShapePerceiver(c))) {}
+  ShapePerceiver shape_model;
+};
+TORCH_MODULE(ShapeModelHolder);
+
+struct PointEncoderImpl : torch::nn::Module {
+  explicit PointEncoderImpl(const EncoderConfig& c) : model(register_module("model", ShapeModelHolder(c))) {}
+  ShapePerceiver& shape() { return model->shape_model; }
+  ShapeModelHolder model;
+};
+TORCH_MODULE(PointEncoder);
+
+}  // namespace meshlm
