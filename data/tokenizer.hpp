@@ -38,6 +38,8 @@ class GrammarState {
   virtual void allowed(std::vector<char>* allowed) const = 0;
   // Whether the sequence may end (eos) here.
   virtual bool can_end() const = 0;
+  // The role id `token` gets when appended here (an allowed token).
+  virtual int role_of(int token) const = 0;
   // Consumes one token; throws Error when the token is not allowed.
   virtual void advance(int token) = 0;
   virtual std::unique_ptr<GrammarState> clone() const = 0;

@@ -9,6 +9,7 @@ add_library(meshlm_model
   mesh_lm.cpp
   safetensors.cpp
   weights.cpp
+  generator.cpp
 )
 target_link_libraries(meshlm_model PUBLIC meshlm_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -91,7 +91,7 @@ TEST_CASE("decode survives random and mutated sequences", "[decode][property]") 
   }
 }
 
-TEST_CASE("every encoded sequence is accepted by its tokenizer's grammar", "[grammar]") {
+TEST_CASE("every encoded sequence is accepted by its grammar, which gives the same roles", "[grammar]") {
   test::RandomMeshes gen(4242);
   std::vector<std::unique_ptr<Tokenizer>> toks;
   for (const auto& n : tokenizer_names()) toks.push_back(make_tokenizer(n));
@@ -100,10 +100,12 @@ TEST_CASE("every encoded sequence is accepted by its tokenizer's grammar", "[gra
     if (m.faces.rows() == 0) continue;
     for (const auto& t : toks) {
       INFO("mesh " << i << " " << t->name());
-      const auto tokens = t->encode(m).tokens;
+      const Encoded e = t->encode(m);
+      const auto& tokens = e.tokens;
       auto g = t->grammar();
       for (std::size_t k = 0; k < tokens.size(); ++k) {
         INFO("token " << k);
+        REQUIRE(g->role_of(tokens[k]) == e.roles[k]);
         REQUIRE_NOTHROW(g->advance(tokens[k]));
       }
       REQUIRE(g->can_end());

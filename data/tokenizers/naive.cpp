@@ -56,6 +56,7 @@ class FaceListGrammar : public GrammarState {
     for (int t = 0; t < bins_; ++t) (*allowed)[t] = coordinate_ok(t);
   }
   bool can_end() const override { return vertex_.written == 0 && corner_ == 0 && faces_ > 0; }
+  int role_of(int) const override { return 4 + 3 * corner_ + vertex_.written; }
   void advance(int token) override {
     MESHLM_CHECK(token >= 0 && token < bins_ && coordinate_ok(token), "token " << token << " is not allowed here by the grammar");
     vertex_.xyz[vertex_.written++] = token;

@@ -50,6 +50,12 @@ class PolygenGrammar : public GrammarState {
 
   bool can_end() const override { return faces_ && strip_count_ >= 3; }
 
+  int role_of(int token) const override {
+    if (!faces_) return token == bins_ + 1 ? kRoleSeparator : role::kStartX + vertex_.written;
+    if (token == bins_) return role::kRestart;
+    return strip_count_ < 3 ? kRoleStartIndex : kRoleAddedIndex;
+  }
+
   void advance(int token) override {
     std::vector<char> ok;
     allowed(&ok);

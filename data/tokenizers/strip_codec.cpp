@@ -117,6 +117,12 @@ class CoordinateStripGrammar : public GrammarState {
 
   bool can_end() const override { return vertex_.written == 0 && !pending_swap_ && strip_count_ >= 3; }
 
+  int role_of(int token) const override {
+    if (token == restart_) return role::kRestart;
+    if (token == swap_) return role::kSwap;
+    return (strip_count_ < 3 ? role::kStartX : role::kAddedX) + vertex_.written;
+  }
+
   void advance(int token) override {
     std::vector<char> ok;
     allowed(&ok);
