@@ -10,5 +10,7 @@ namespace meshlm::cli {
 // returns the process exit status.
 std::function<int()> add_tokenize_command(CLI::App& app);
 std::function<int()> add_detokenize_command(CLI::App& app);
+std::function<int()> add_generate_command(CLI::App& app);
+std::function<int()> add_init_model_command(CLI::App& app);
 
 }  // namespace meshlm::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   };
   add(meshlm::cli::add_tokenize_command);
   add(meshlm::cli::add_detokenize_command);
+  add(meshlm::cli::add_generate_command);
+  add(meshlm::cli::add_init_model_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

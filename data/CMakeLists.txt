@@ -12,6 +12,8 @@ add_library(meshlm_data
   mesh_files.cpp
   token_jsonl.cpp
   config_reader.cpp
+  point_cloud.cpp
+  npy.cpp
   tokenizers/adjacent_strips.cpp
   tokenizers/strip_codec.cpp
   tokenizers/naive.cpp

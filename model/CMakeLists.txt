@@ -10,6 +10,8 @@ add_library(meshlm_model
   safetensors.cpp
   weights.cpp
   generator.cpp
+  model_file.cpp
+  mesh_generation.cpp
 )
 target_link_libraries(meshlm_model PUBLIC meshlm_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -9,32 +9,9 @@
 
 #include "data/tokenizer.hpp"
 #include "model/mesh_lm.hpp"
+#include "model/sampling.hpp"
 
 namespace meshlm {
-
-struct SamplingOptions {
-  bool greedy = false;
-  double temperature = 1.0;
-  int top_k = 50;       // 0: off (the reference samples with 50)
-  double top_p = 0.95;  // 1: off (the reference samples with 0.95)
-  bool use_grammar = true;
-  bool use_cache = true;
-  int max_tokens = 0;   // mesh tokens after bos; 0: what the positions allow
-  uint64_t seed = 0;
-};
-
-enum class GenerationStatus {
-  kEos,           // ended with eos where the grammar allows it
-  kLengthLimit,   // no eos before the limit: cut back to the last point where one was allowed
-  kInvalidToken,  // without masking, sampled a token the grammar forbids: cut there
-};
-std::string to_string(GenerationStatus status);
-
-struct Generated {
-  std::vector<int> tokens;  // raw tokenizer alphabet, without bos and eos
-  GenerationStatus status = GenerationStatus::kEos;
-  int steps = 0;            // decoder steps taken
-};
 
 // `prefix`: (B, prefix_length, hidden) from MeshLM::encode_prefix.
 std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const torch::Tensor& prefix,

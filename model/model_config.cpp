@@ -44,6 +44,39 @@ ModelConfig ModelConfig::from_file(const std::string& path) {
   return c;
 }
 
+std::string ModelConfig::to_yaml() const {
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "tokenizer" << YAML::Value << tokenizer << YAML::Key << "bins" << YAML::Value << bins;
+  out << YAML::Key << "max_faces" << YAML::Value << max_faces << YAML::Key << "max_seq_ratio" << YAML::Value << max_seq_ratio;
+  out << YAML::Key << "face_count_condition" << YAML::Value << face_count_condition;
+  out << YAML::Key << "face_count_drop_prob" << YAML::Value << face_count_drop_prob;
+  out << YAML::Key << "face_count_noise" << YAML::Value << face_count_noise;
+  out << YAML::Key << "decoder" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "layers" << YAML::Value << decoder.layers << YAML::Key << "hidden" << YAML::Value << decoder.hidden;
+  out << YAML::Key << "heads" << YAML::Value << decoder.heads << YAML::Key << "ffn" << YAML::Value << decoder.ffn;
+  out << YAML::Key << "pre_layer_norm" << YAML::Value << decoder.pre_layer_norm;
+  out << YAML::Key << "dropout" << YAML::Value << decoder.dropout;
+  out << YAML::Key << "attention_dropout" << YAML::Value << decoder.attention_dropout << YAML::EndMap;
+  out << YAML::Key << "encoder" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "width" << YAML::Value << encoder.width << YAML::Key << "heads" << YAML::Value << encoder.heads;
+  out << YAML::Key << "num_latents" << YAML::Value << encoder.num_latents;
+  out << YAML::Key << "encoder_layers" << YAML::Value << encoder.encoder_layers;
+  out << YAML::Key << "decoder_layers" << YAML::Value << encoder.decoder_layers;
+  out << YAML::Key << "embed_dim" << YAML::Value << encoder.embed_dim << YAML::Key << "num_freqs" << YAML::Value << encoder.num_freqs;
+  out << YAML::Key << "include_pi" << YAML::Value << encoder.include_pi << YAML::Key << "qkv_bias" << YAML::Value << encoder.qkv_bias;
+  out << YAML::Key << "trainable" << YAML::Value << encoder.trainable << YAML::EndMap;
+  out << YAML::EndMap << YAML::EndMap;
+  return out.c_str();
+}
+
+ModelConfig ModelConfig::from_yaml_text(const std::string& text, const std::string& source) {
+  ConfigReader r = ConfigReader::from_string(text, source);
+  ModelConfig c = read(r.child("model"));
+  r.finish();
+  return c;
+}
+
 void ModelConfig::validate() const {
   auto positive = [](int v, const char* key) { MESHLM_CHECK(v > 0, "model." << key << " must be positive, got " << v); };
   positive(decoder.layers, "decoder.layers");

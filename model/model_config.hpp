@@ -55,6 +55,9 @@ struct ModelConfig {
   // caller's finish() so that one file can hold several sections.
   static ModelConfig read(ConfigReader section);
   static ModelConfig from_file(const std::string& path);
+  // The `model:` section as YAML text, and back (checkpoints carry it).
+  std::string to_yaml() const;
+  static ModelConfig from_yaml_text(const std::string& text, const std::string& source);
   void validate() const;
 };
 

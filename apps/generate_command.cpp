@@ -1,0 +1,83 @@
+// meshlm generate: a point cloud (or a mesh to sample one from) -> a mesh.
+// meshlm init-model: a freshly initialised model file for a config.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "data/error.hpp"
+#include "data/load_quantized.hpp"
+#include "data/mesh_io.hpp"
+#include "data/npy.hpp"
+#include "data/quantize.hpp"
+#include "model/mesh_generation.hpp"
+
+namespace meshlm::cli {
+namespace {
+
+struct GenerateOptions {
+  std::string checkpoint, model_config, points, mesh, out = "out.obj";
+  int faces = -1;
+  int num_points = 8192;
+  SamplingOptions sampling;
+};
+
+int run_generate(const GenerateOptions& o) {
+  MESHLM_CHECK(o.points.empty() != o.mesh.empty(), "give exactly one of --points and --mesh");
+  const std::string ext = std::filesystem::path(o.out).extension().string();
+  MESHLM_CHECK(ext == ".obj", o.out << ": only .obj output is supported");
+  MeshGenerator generator(o.checkpoint, o.model_config);
+  // Points from a mesh are sampled on its normalized surface, as data preparation does.
+  const PointCloud points = !o.points.empty() ? read_npy_points(o.points)
+                                              : sample_surface(normalize_to_unit_box(load_mesh(o.mesh)), o.num_points,
+                                                               o.sampling.seed);
+  const MeshGenerationResult r = generator.generate(points, o.faces, o.sampling);
+  std::printf("generated %zu tokens in %d steps (%s)\n", r.generated.tokens.size(), r.generated.steps,
+              to_string(r.generated.status).c_str());
+  MESHLM_CHECK(r.mesh.has_value(), "the generated tokens do not decode as " << generator.config().tokenizer << ": "
+                                                                             << r.decode_error);
+  MESHLM_CHECK(r.mesh->faces.rows() > 0, "the generated mesh has no face left after cleaning");
+  write_obj(o.out, dequantize(*r.mesh));
+  std::printf("wrote %s: %ld vertices, %ld faces\n", o.out.c_str(), static_cast<long>(r.mesh->vertices.rows()),
+              static_cast<long>(r.mesh->faces.rows()));
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_generate_command(CLI::App& app) {
+  auto o = std::make_shared<GenerateOptions>();
+  CLI::App* sub = app.add_subcommand("generate", "Generate a mesh for a point cloud or a mesh");
+  sub->add_option("--checkpoint", o->checkpoint, "model weights (.safetensors)")->required();
+  sub->add_option("--model-config", o->model_config, "model config, for weights without meshlm metadata");
+  sub->add_option("--points", o->points, "point cloud .npy, P x 6 (xyz, normal)");
+  sub->add_option("--mesh", o->mesh, "mesh to sample the point cloud from");
+  sub->add_option("--num-points", o->num_points, "points sampled from --mesh")->capture_default_str();
+  sub->add_option("--faces", o->faces, "target face count (models trained with the face-count condition)");
+  sub->add_option("--out", o->out, "output mesh (.obj)")->capture_default_str();
+  sub->add_option("--seed", o->sampling.seed, "sampling seed")->capture_default_str();
+  sub->add_flag("--greedy", o->sampling.greedy, "argmax instead of sampling");
+  sub->add_option("--temperature", o->sampling.temperature)->capture_default_str();
+  sub->add_option("--top-k", o->sampling.top_k)->capture_default_str();
+  sub->add_option("--top-p", o->sampling.top_p)->capture_default_str();
+  sub->add_option("--max-tokens", o->sampling.max_tokens, "token limit (0: the model's)")->capture_default_str();
+  sub->add_flag("!--no-mask", o->sampling.use_grammar, "do not mask tokens the grammar forbids");
+  return [o] { return run_generate(*o); };
+}
+
+std::function<int()> add_init_model_command(CLI::App& app) {
+  auto config = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto seed = std::make_shared<std::uint64_t>(0);
+  CLI::App* sub = app.add_subcommand("init-model", "Write a freshly initialised model for a config");
+  sub->add_option("--config", *config, "model config (configs/model/*.yaml)")->required();
+  sub->add_option("--out", *out, "output .safetensors")->required();
+  sub->add_option("--seed", *seed)->capture_default_str();
+  return [config, out, seed] {
+    write_initialized_model(*config, *out, *seed);
+    std::printf("wrote %s\n", out->c_str());
+    return 0;
+  };
+}
+
+}  // namespace meshlm::cli

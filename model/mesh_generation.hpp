@@ -1,0 +1,45 @@
+// Point cloud -> mesh with a trained MeshLM, behind a torch-free interface
+// (what `meshlm generate` and the evaluator call).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "data/mesh.hpp"
+#include "data/point_cloud.hpp"
+#include "model/model_config.hpp"
+#include "model/sampling.hpp"
+
+namespace meshlm {
+
+struct MeshGenerationResult {
+  Generated generated;
+  std::optional<QuantizedMesh> mesh;  // empty when the tokens do not decode
+  std::string decode_error;
+};
+
+class MeshGenerator {
+ public:
+  // `weights`: a safetensors file, meshlm's (config in its metadata) or the
+  // official checkpoint (then `config_path` names its model config).
+  MeshGenerator(const std::string& weights, const std::string& config_path = "");
+  ~MeshGenerator();
+  MeshGenerator(const MeshGenerator&) = delete;
+  MeshGenerator& operator=(const MeshGenerator&) = delete;
+
+  const ModelConfig& config() const;
+  // `points` as sampled (any frame): normalized for the encoder here.
+  // `faces` < 0: no face-count condition.
+  MeshGenerationResult generate(const PointCloud& points, int faces, const SamplingOptions& options);
+
+ private:
+  struct State;
+  State* state_;
+};
+
+// Writes a freshly initialised model (seeded) for a config: a starting
+// point for training, and for trying generate before any training.
+void write_initialized_model(const std::string& config_path, const std::string& out, std::uint64_t seed);
+
+}  // namespace meshlm
