@@ -11,6 +11,7 @@ add_executable(meshlm_tests
   test_mesh_io.cpp
   test_reference_conformance.cpp
   test_cli.cpp
+  test_config.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_data Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_tests PRIVATE

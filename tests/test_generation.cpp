@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "model/generator.hpp"
+#include "model/weights.hpp"
 
 using namespace meshlm;
 
@@ -93,4 +94,72 @@ TEST_CASE("a seed fixes the samples; without masking invalid tokens are reported
     for (const auto& g : generate(model, *tok, prefix, opt)) invalid += g.status == GenerationStatus::kInvalidToken;
   }
   CHECK(invalid > 0);  // random weights break the grammar quickly when nothing masks them
+}
+
+#include <fstream>
+
+#include "data/npy.hpp"
+#include "model/mesh_generation.hpp"
+#include "model/model_file.hpp"
+#include "tests/temp_dir.hpp"
+
+TEST_CASE("a saved model reloads with its config and generates a decodable mesh", "[generation][model-file]") {
+  test::TempDir dir;
+  ModelConfig c = tiny("amt_swap");
+  {
+    torch::manual_seed(9);
+    MeshLM model(c);
+    save_model(*model, dir.path("m.safetensors"));
+  }
+  MeshGenerator generator(dir.path("m.safetensors"));
+  CHECK(generator.config().tokenizer == "amt_swap");
+  CHECK(generator.config().bins == 16);
+  PointCloud points = PointCloud::Random(64, 6);
+  SamplingOptions opt;
+  opt.max_tokens = 120;
+  opt.seed = 1;
+  const MeshGenerationResult r = generator.generate(points, -1, opt);
+  CHECK(r.mesh.has_value());
+  CHECK(r.decode_error.empty());
+  // Another config's weights are refused with the tensor named.
+  ModelConfig other = c;
+  other.decoder.hidden = 48;
+  {
+    MeshLM model(other);
+    save_model(*model, dir.path("other.safetensors"));
+  }
+  const SafetensorsFile file = read_safetensors(dir.path("other.safetensors"));
+  MeshLM model(c);
+  CHECK_THROWS_WITH(load_weights(*model, file, "other"), Catch::Contains("has shape"));
+}
+
+TEST_CASE(".npy point clouds: float16/32/64 read, bad files refused", "[npy]") {
+  test::TempDir dir;
+  auto npy = [&](const std::string& descr, const std::string& shape, const std::string& data) {
+    std::string header = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }";
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    header += '\n';
+    std::string s = "\x93NUMPY\x01";
+    s.push_back('\0');
+    s.push_back(static_cast<char>(header.size() & 0xff));
+    s.push_back(static_cast<char>(header.size() >> 8));
+    return s + header + data;
+  };
+  float values[12];
+  for (int i = 0; i < 12; ++i) values[i] = 0.25f * static_cast<float>(i);
+  const std::string f32(reinterpret_cast<const char*>(values), sizeof(values));
+  const PointCloud p = read_npy_points(dir.file("a.npy", npy("<f4", "(2, 6)", f32)));
+  CHECK(p.rows() == 2);
+  CHECK(p(1, 5) == 2.75f);
+  const std::uint16_t halves[6] = {0x3c00, 0xc000, 0x3800, 0, 0x7bff, 0x0001};  // 1, -2, 0.5, 0, 65504, 2^-24
+  const PointCloud h = read_npy_points(dir.file("h.npy", npy("<f2", "(1, 6)", std::string(reinterpret_cast<const char*>(halves), 12))));
+  CHECK(h(0, 0) == 1.0f);
+  CHECK(h(0, 1) == -2.0f);
+  CHECK(h(0, 2) == 0.5f);
+  CHECK(h(0, 4) == 65504.0f);
+  CHECK(h(0, 5) == Approx(5.9604645e-8f));
+  CHECK_THROWS_WITH(read_npy_points(dir.file("s.npy", npy("<f4", "(2, 3)", f32))), Catch::Contains("(P, 6)"));
+  CHECK_THROWS_WITH(read_npy_points(dir.file("t.npy", npy("<f4", "(3, 6)", f32))), Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(read_npy_points(dir.file("i.npy", npy("<i8", "(2, 6)", f32))), Catch::Contains("float16, float32 or float64"));
+  CHECK_THROWS_WITH(read_npy_points(dir.file("x.npy", "hello")), Catch::Contains("not a .npy"));
 }
