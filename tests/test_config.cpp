@@ -21,8 +21,8 @@ TEST_CASE("config reader: unknown keys name file, line and a suggestion", "[conf
   ConfigReader r = ConfigReader::from_string("model:\n  decoder:\n    layres: 3\n", "m.yaml");
   ConfigReader d = r.child("model").child("decoder");
   d.get("layers", 2);
-  CHECK_THROWS_WITH(r.finish(), Catch::Contains("m.yaml:3") && Catch::Contains("unknown key 'decoder.layres'") &&
-                                    Catch::Contains("did you mean 'decoder.layers'"));
+  CHECK_THROWS_WITH(r.finish(), Catch::Contains("m.yaml:3") && Catch::Contains("unknown key 'model.decoder.layres'") &&
+                                    Catch::Contains("did you mean 'model.decoder.layers'"));
 }
 
 TEST_CASE("config reader: a wrong type names the key path and line", "[config][bad-input]") {
