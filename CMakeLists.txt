@@ -26,6 +26,8 @@ find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# Imported targets are directory-scoped: found here so that every folder sees them.
+find_package(Torch REQUIRED)
 
 enable_testing()
 

@@ -2,3 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_tokenizers bench_tokenizers.cpp)
 target_link_libraries(bench_tokenizers PRIVATE meshlm_data benchmark::benchmark)
 target_include_directories(bench_tokenizers PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(bench_model bench_model.cpp)
+target_link_libraries(bench_model PRIVATE meshlm_model)
+target_compile_definitions(bench_model PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,5 @@
 # meshlm_model: the torch modules, weights I/O and generation. The only
 # library whose sources include <torch/torch.h>, through one precompiled header.
-find_package(Torch REQUIRED)
 add_library(meshlm_model
   model_config.cpp
   attention.cpp
