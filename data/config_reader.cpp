@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 
 namespace meshlm {
 namespace {
@@ -23,26 +24,28 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-ConfigReader ConfigReader::from_file(const std::string& path) {
-  std::ifstream probe(path);
-  MESHLM_CHECK(probe.good(), path << ": cannot open config file");
-  try {
-    YAML::Node node = YAML::LoadFile(path);
-    MESHLM_CHECK(!node || node.IsMap(), path << ": a config file must be a YAML mapping");
-    return ConfigReader(node ? node : YAML::Node(YAML::NodeType::Map), std::make_shared<Shared>(Shared{path, {}}), "");
-  } catch (const YAML::Exception& e) {
-    MESHLM_FAIL(path << ":" << e.mark.line + 1 << ": invalid YAML: " << e.msg);
-  }
-}
+namespace {
 
-ConfigReader ConfigReader::from_string(const std::string& text, const std::string& name) {
+YAML::Node parse_mapping(const std::function<YAML::Node()>& load, const std::string& name) {
   try {
-    YAML::Node node = YAML::Load(text);
+    YAML::Node node = load();
     MESHLM_CHECK(!node || node.IsMap(), name << ": a config must be a YAML mapping");
-    return ConfigReader(node ? node : YAML::Node(YAML::NodeType::Map), std::make_shared<Shared>(Shared{name, {}}), "");
+    return node ? node : YAML::Node(YAML::NodeType::Map);
   } catch (const YAML::Exception& e) {
     MESHLM_FAIL(name << ":" << e.mark.line + 1 << ": invalid YAML: " << e.msg);
   }
+}
+
+}  // namespace
+
+ConfigReader ConfigReader::from_file(const std::string& path) {
+  std::ifstream probe(path);
+  MESHLM_CHECK(probe.good(), path << ": cannot open config file");
+  return ConfigReader(parse_mapping([&] { return YAML::LoadFile(path); }, path), std::make_shared<Shared>(Shared{path, {}}), "");
+}
+
+ConfigReader ConfigReader::from_string(const std::string& text, const std::string& name) {
+  return ConfigReader(parse_mapping([&] { return YAML::Load(text); }, name), std::make_shared<Shared>(Shared{name, {}}), "");
 }
 
 ConfigReader::ConfigReader(YAML::Node node, std::shared_ptr<Shared> shared, std::string prefix)

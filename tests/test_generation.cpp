@@ -3,25 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include "model/generator.hpp"
+#include "tests/tiny_model_config.hpp"
 #include "model/weights.hpp"
 
 using namespace meshlm;
 
 namespace {
-ModelConfig tiny(const std::string& tokenizer) {
-  ModelConfig c;
-  c.tokenizer = tokenizer;
-  c.bins = 16;
-  c.max_faces = 60;
-  c.decoder = DecoderConfig{2, 32, 4, 64, true, 0.0, 0.0};
-  c.encoder.width = 32;
-  c.encoder.heads = 4;
-  c.encoder.num_latents = 8;
-  c.encoder.encoder_layers = 1;
-  c.encoder.decoder_layers = 1;
-  c.encoder.embed_dim = 8;
-  return c;
-}
+ModelConfig tiny(const std::string& tokenizer) { return test::tiny_model_config(tokenizer, 16, 60); }
 }  // namespace
 
 TEST_CASE("with masking, every sampled sequence decodes (random weights, all tokenizers)", "[generation][property]") {

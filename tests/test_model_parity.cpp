@@ -7,6 +7,7 @@
 
 #include "model/mesh_lm.hpp"
 #include "model/weights.hpp"
+#include "tests/tiny_model_config.hpp"
 
 using namespace meshlm;
 
@@ -14,20 +15,7 @@ namespace {
 
 const std::filesystem::path kGolden = std::filesystem::path(MESHLM_SOURCE_DIR) / "tests" / "golden";
 
-ModelConfig golden_config(bool pre_ln) {
-  ModelConfig c;
-  c.tokenizer = "amt";
-  c.bins = 128;
-  c.max_faces = 20;
-  c.decoder = DecoderConfig{2, 32, 4, 64, pre_ln, 0.0, 0.0};
-  c.encoder.width = 32;
-  c.encoder.heads = 4;
-  c.encoder.num_latents = 8;
-  c.encoder.encoder_layers = 1;
-  c.encoder.decoder_layers = 1;
-  c.encoder.embed_dim = 8;
-  return c;
-}
+ModelConfig golden_config(bool pre_ln) { return test::tiny_model_config("amt", 128, 20, pre_ln); }
 
 double relative_error(const torch::Tensor& a, const torch::Tensor& b) {
   return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>() /
