@@ -25,7 +25,7 @@ struct GenerateOptions {
 int run_generate(const GenerateOptions& o) {
   MESHLM_CHECK(o.points.empty() != o.mesh.empty(), "give exactly one of --points and --mesh");
   const std::string ext = std::filesystem::path(o.out).extension().string();
-  MESHLM_CHECK(ext == ".obj", o.out << ": only .obj output is supported");
+  MESHLM_CHECK(ext == ".obj" || ext == ".ply", o.out << ": the output must be .obj or .ply");
   MeshGenerator generator(o.checkpoint, o.model_config);
   // Points from a mesh are sampled on its normalized surface, as data preparation does.
   const PointCloud points = !o.points.empty() ? read_npy_points(o.points)
@@ -37,7 +37,7 @@ int run_generate(const GenerateOptions& o) {
   MESHLM_CHECK(r.mesh.has_value(), "the generated tokens do not decode as " << generator.config().tokenizer << ": "
                                                                              << r.decode_error);
   MESHLM_CHECK(r.mesh->faces.rows() > 0, "the generated mesh has no face left after cleaning");
-  write_obj(o.out, dequantize(*r.mesh));
+  write_mesh(o.out, dequantize(*r.mesh));
   std::printf("wrote %s: %ld vertices, %ld faces\n", o.out.c_str(), static_cast<long>(r.mesh->vertices.rows()),
               static_cast<long>(r.mesh->faces.rows()));
   return 0;
@@ -54,7 +54,7 @@ std::function<int()> add_generate_command(CLI::App& app) {
   sub->add_option("--mesh", o->mesh, "mesh to sample the point cloud from");
   sub->add_option("--num-points", o->num_points, "points sampled from --mesh")->capture_default_str();
   sub->add_option("--faces", o->faces, "target face count (models trained with the face-count condition)");
-  sub->add_option("--out", o->out, "output mesh (.obj)")->capture_default_str();
+  sub->add_option("--out", o->out, "output mesh (.obj or .ply)")->capture_default_str();
   sub->add_option("--seed", o->sampling.seed, "sampling seed")->capture_default_str();
   sub->add_flag("--greedy", o->sampling.greedy, "argmax instead of sampling");
   sub->add_option("--temperature", o->sampling.temperature)->capture_default_str();

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 
 #include "data/error.hpp"
@@ -103,22 +104,52 @@ Mesh load_mesh(const std::string& path) {
   return drop_unreferenced_vertices(merge_close_vertices(raw, 8));
 }
 
-void write_obj(const std::string& path, const Mesh& mesh) {
+namespace {
+
+// Writes through `path`.tmp renamed into place, so a failed write leaves no partial file.
+void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& body) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
     MESHLM_CHECK(out.good(), path << ": cannot open for writing");
     out.precision(9);
-    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
-      out << "v " << mesh.vertices(i, 0) << ' ' << mesh.vertices(i, 1) << ' ' << mesh.vertices(i, 2) << '\n';
-    for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
-      out << "f " << mesh.faces(f, 0) + 1 << ' ' << mesh.faces(f, 1) + 1 << ' ' << mesh.faces(f, 2) + 1 << '\n';
+    body(out);
     out.flush();
     MESHLM_CHECK(out.good(), path << ": write failed");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   MESHLM_CHECK(!ec, path << ": cannot rename temporary file: " << ec.message());
+}
+
+}  // namespace
+
+void write_obj(const std::string& path, const Mesh& mesh) {
+  write_atomically(path, [&](std::ostream& out) {
+    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
+      out << "v " << mesh.vertices(i, 0) << ' ' << mesh.vertices(i, 1) << ' ' << mesh.vertices(i, 2) << '\n';
+    for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
+      out << "f " << mesh.faces(f, 0) + 1 << ' ' << mesh.faces(f, 1) + 1 << ' ' << mesh.faces(f, 2) + 1 << '\n';
+  });
+}
+
+void write_ply(const std::string& path, const Mesh& mesh) {
+  write_atomically(path, [&](std::ostream& out) {
+    out << "ply\nformat ascii 1.0\nelement vertex " << mesh.vertices.rows()
+        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << mesh.faces.rows()
+        << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
+      out << mesh.vertices(i, 0) << ' ' << mesh.vertices(i, 1) << ' ' << mesh.vertices(i, 2) << '\n';
+    for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
+      out << "3 " << mesh.faces(f, 0) << ' ' << mesh.faces(f, 1) << ' ' << mesh.faces(f, 2) << '\n';
+  });
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".obj") return write_obj(path, mesh);
+  if (ext == ".ply") return write_ply(path, mesh);
+  MESHLM_FAIL(path << ": can write .obj or .ply, not '" << ext << "'");
 }
 
 }  // namespace meshlm

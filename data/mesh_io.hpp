@@ -21,4 +21,10 @@ bool is_mesh_file(const std::string& path);
 // file renamed into place, so that a failed write leaves no partial file.
 void write_obj(const std::string& path, const Mesh& mesh);
 
+// Writes ASCII PLY the same way (vertex x y z as float, faces as int lists).
+void write_ply(const std::string& path, const Mesh& mesh);
+
+// write_obj or write_ply by the file's extension; Error for any other.
+void write_mesh(const std::string& path, const Mesh& mesh);
+
 }  // namespace meshlm

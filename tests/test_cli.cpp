@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -109,4 +110,30 @@ TEST_CASE("meshlm detokenize writes OBJs and names undecodable lines", "[cli]") 
   CHECK(((written.vertices.array() + 0.5) * 128.0 - back.vertices.cast<double>().array()).abs().maxCoeff() < 1e-9);
   back.faces = written.faces;
   CHECK(meshlm::same_triangles(back, original));
+}
+
+TEST_CASE("meshlm init-model and generate, and their errors", "[cli][generation]") {
+  TempDir dir;
+  const std::string config = dir.file("small.yaml",
+                                      "model:\n  tokenizer: amt\n  max_faces: 100\n"
+                                      "  decoder: {layers: 1, hidden: 32, heads: 2, ffn: 64, pre_layer_norm: true}\n"
+                                      "  encoder: {width: 32, heads: 2, num_latents: 8, encoder_layers: 1, decoder_layers: 1, embed_dim: 8}\n");
+  const std::string weights = dir.path("m.safetensors");
+  REQUIRE(run("init-model --config " + config + " --out " + weights).status == 0);
+  const std::string mesh = dir.file("tetra.obj", kTetra);
+  const Run r = run("generate --checkpoint " + weights + " --mesh " + mesh + " --num-points 256 --max-tokens 60 --out " +
+                    dir.path("g.obj"));
+  INFO(r.output);
+  CHECK(r.status == 0);
+  CHECK(std::filesystem::exists(dir.path("g.obj")));
+  const Run bad_key = run("init-model --config " + dir.file("typo.yaml", "model:\n  decodr: {layers: 1}\n") + " --out x");
+  CHECK(bad_key.status == 1);
+  CHECK_THAT(bad_key.output, Catch::Contains("typo.yaml:2") && Catch::Contains("unknown key 'model.decodr'") &&
+                                 Catch::Contains("did you mean 'model.decoder'"));
+  const Run not_weights = run("generate --checkpoint " + mesh + " --mesh " + mesh);
+  CHECK(not_weights.status == 1);
+  CHECK_THAT(not_weights.output, Catch::Contains("tetra.obj"));
+  const Run both = run("generate --checkpoint " + weights + " --mesh " + mesh + " --points x.npy");
+  CHECK(both.status == 1);
+  CHECK_THAT(both.output, Catch::Contains("exactly one of --points and --mesh"));
 }

@@ -114,3 +114,20 @@ TEST_CASE("bad files get an error naming the file and the reason", "[io][bad-inp
   CHECK_THAT(message(dir.file("junk.ply", std::string("\x01\x02garbage\xff", 11))), Catch::Contains("junk.ply"));
   CHECK_THAT(message(dir.file("junk.stl", "solid\nnot really\n")), Catch::Contains("junk.stl"));
 }
+
+TEST_CASE("written OBJ and PLY files load back to the same mesh", "[io]") {
+  TempDir dir;
+  Mesh m;
+  m.vertices.resize(4, 3);
+  m.vertices << 0, 0, 0, 0.25, 0, 0, 0, 0.5, 0, 0, 0, -0.125;
+  m.faces.resize(2, 3);
+  m.faces << 0, 1, 2, 0, 2, 3;
+  for (const char* name : {"m.obj", "m.ply"}) {
+    INFO(name);
+    write_mesh(dir.path(name), m);
+    const Mesh back = load_mesh(dir.path(name));
+    CHECK(back.vertices.isApprox(m.vertices));
+    CHECK(back.faces == m.faces);
+  }
+  CHECK_THROWS_WITH(write_mesh(dir.path("m.stl"), m), Catch::Contains(".obj or .ply"));
+}
