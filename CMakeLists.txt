@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(meshlm LANGUAGES CXX)
+project(meshlm LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +26,13 @@ find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# OpenVDB's own FindOpenVDB wants Boost.Iostreams for features meshlm does
+# not use; its library and TBB are all it needs here.
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+find_package(TBB REQUIRED)
+add_library(meshlm_openvdb INTERFACE)
+target_link_libraries(meshlm_openvdb INTERFACE ${OPENVDB_LIBRARY} TBB::tbb)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
 # Imported targets are directory-scoped: found here so that every folder sees them.
 find_package(Torch REQUIRED)
 

@@ -3,6 +3,7 @@ add_library(meshlm_data
   merge_vertices.cpp
   mesh_io.cpp
   text_mesh_readers.cpp
+  gltf_reader.cpp
   quantize.cpp
   clean.cpp
   sort.cpp
@@ -14,6 +15,8 @@ add_library(meshlm_data
   config_reader.cpp
   point_cloud.cpp
   npy.cpp
+  watertight.cpp
+  chamfer.cpp
   tokenizers/adjacent_strips.cpp
   tokenizers/strip_codec.cpp
   tokenizers/naive.cpp
@@ -23,4 +26,4 @@ add_library(meshlm_data
   tokenizers/polygen_amt.cpp
 )
 target_include_directories(meshlm_data PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen yaml-cpp PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen yaml-cpp PRIVATE meshlm_openvdb OpenMeshCore nlohmann_json::nlohmann_json)
