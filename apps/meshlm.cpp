@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   add(meshlm::cli::add_detokenize_command);
   add(meshlm::cli::add_generate_command);
   add(meshlm::cli::add_init_model_command);
+  add(meshlm::cli::add_prepare_command);
+  add(meshlm::cli::add_merge_datasets_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

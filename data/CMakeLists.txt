@@ -17,6 +17,10 @@ add_library(meshlm_data
   npy.cpp
   watertight.cpp
   chamfer.cpp
+  dedup.cpp
+  dataset.cpp
+  asset_result.cpp
+  prepare.cpp
   tokenizers/adjacent_strips.cpp
   tokenizers/strip_codec.cpp
   tokenizers/naive.cpp
@@ -26,4 +30,5 @@ add_library(meshlm_data
   tokenizers/polygen_amt.cpp
 )
 target_include_directories(meshlm_data PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen yaml-cpp PRIVATE meshlm_openvdb OpenMeshCore nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen yaml-cpp PRIVATE meshlm_openvdb ${HDF5_LIBRARIES} OpenMeshCore nlohmann_json::nlohmann_json)
+target_include_directories(meshlm_data PRIVATE ${HDF5_INCLUDE_DIRS})

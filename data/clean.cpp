@@ -5,9 +5,12 @@
 #include <cstdint>
 #include <unordered_map>
 #include <unordered_set>
+#include <map>
+#include <set>
 #include <vector>
 
 #include "data/error.hpp"
+#include "data/merge_vertices.hpp"
 #include "data/pack.hpp"
 
 namespace meshlm {
@@ -75,6 +78,37 @@ QuantizedMesh clean(const QuantizedMesh& mesh) {
   for (std::size_t f = 0; f < faces.size(); ++f)
     for (int c = 0; c < 3; ++c) out.faces(f, c) = used[faces[f][c]];
   return out;
+}
+
+Mesh clean(const Mesh& mesh) {
+  std::map<std::array<double, 3>, int> index_of;
+  std::vector<int> remap(mesh.vertices.rows());
+  std::vector<Eigen::Index> first;
+  for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
+    const std::array<double, 3> key{mesh.vertices(i, 0), mesh.vertices(i, 1), mesh.vertices(i, 2)};
+    auto [it, inserted] = index_of.emplace(key, static_cast<int>(first.size()));
+    if (inserted) first.push_back(i);
+    remap[i] = it->second;
+  }
+  std::set<std::array<int, 3>> seen;
+  std::vector<std::array<int, 3>> faces;
+  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
+    const int a = remap[mesh.faces(f, 0)], b = remap[mesh.faces(f, 1)], c = remap[mesh.faces(f, 2)];
+    if (a == b || b == c || a == c) continue;
+    const Eigen::Vector3d pa = mesh.vertices.row(first[a]), pb = mesh.vertices.row(first[b]), pc = mesh.vertices.row(first[c]);
+    const Eigen::Vector3d e1 = pb - pa, e2 = pc - pa;
+    if (e1.y() * e2.z() - e1.z() * e2.y() == 0 && e1.z() * e2.x() - e1.x() * e2.z() == 0 && e1.x() * e2.y() - e1.y() * e2.x() == 0)
+      continue;
+    std::array<int, 3> key{a, b, c};
+    std::sort(key.begin(), key.end());
+    if (seen.insert(key).second) faces.push_back({a, b, c});
+  }
+  Mesh merged;
+  merged.vertices.resize(static_cast<Eigen::Index>(first.size()), 3);
+  for (std::size_t i = 0; i < first.size(); ++i) merged.vertices.row(i) = mesh.vertices.row(first[i]);
+  merged.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) merged.faces.row(f) << faces[f][0], faces[f][1], faces[f][2];
+  return drop_unreferenced_vertices(merged);
 }
 
 }  // namespace meshlm

@@ -12,4 +12,9 @@ namespace meshlm {
 // result is still in file order (what the `unsort` tokenizer needs).
 QuantizedMesh clean(const QuantizedMesh& mesh);
 
+// The same steps on float coordinates, before normalization (data
+// preparation): only exactly coincident vertices merge, and a face is
+// degenerate when its double-precision cross product is exactly zero.
+Mesh clean(const Mesh& mesh);
+
 }  // namespace meshlm

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 namespace meshlm {
 namespace {
@@ -38,10 +39,33 @@ YAML::Node parse_mapping(const std::function<YAML::Node()>& load, const std::str
 
 }  // namespace
 
-ConfigReader ConfigReader::from_file(const std::string& path) {
+ConfigReader ConfigReader::from_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream probe(path);
   MESHLM_CHECK(probe.good(), path << ": cannot open config file");
-  return ConfigReader(parse_mapping([&] { return YAML::LoadFile(path); }, path), std::make_shared<Shared>(Shared{path, {}}), "");
+  YAML::Node root = parse_mapping([&] { return YAML::LoadFile(path); }, path);
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    MESHLM_CHECK(eq != std::string::npos && eq > 0, "override '" << o << "' must look like section.key=value");
+    std::vector<std::string> keys;
+    std::stringstream path_stream(o.substr(0, eq));
+    for (std::string k; std::getline(path_stream, k, '.');) keys.push_back(k);
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      MESHLM_FAIL("override '" << o << "': invalid value: " << e.msg);
+    }
+    // Walk by assignment: yaml-cpp nodes are handles, so this edits root.
+    std::vector<YAML::Node> chain{root};
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+      YAML::Node next = chain.back()[keys[i]];
+      MESHLM_CHECK(!next || next.IsMap(), "override '" << o << "': '" << keys[i] << "' is not a mapping");
+      if (!next) chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Map);
+      chain.push_back(chain.back()[keys[i]]);
+    }
+    chain.back()[keys.back()] = value;
+  }
+  return ConfigReader(root, std::make_shared<Shared>(Shared{path, {}}), "");
 }
 
 ConfigReader ConfigReader::from_string(const std::string& text, const std::string& name) {

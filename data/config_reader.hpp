@@ -17,7 +17,8 @@ namespace meshlm {
 
 class ConfigReader {
  public:
-  static ConfigReader from_file(const std::string& path);
+  // `overrides` are "a.b.c=value" (value parsed as YAML), applied on top.
+  static ConfigReader from_file(const std::string& path, const std::vector<std::string>& overrides = {});
   static ConfigReader from_string(const std::string& text, const std::string& name);
 
   // The value at `key`, or `fallback` when absent. Throws Error for a value

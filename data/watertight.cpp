@@ -23,12 +23,12 @@ Mesh watertight_surface(const Mesh& mesh, int resolution) {
   const double scale = 2.0 * 0.95 / extent;  // into [-0.95, 0.95]
   const double voxel = 2.0 / resolution;      // the grid spans [-1, 1]
 
-  // Index space: grid point i sits at -1 + i * voxel, as mesh2sdf's grid.
+  // World space shifted by +1, so that grid point i sits at -1 + i * voxel
+  // in the scaled frame, as mesh2sdf's grid.
   std::vector<openvdb::Vec3s> points(mesh.vertices.rows());
   for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
     const Eigen::RowVector3d p = (mesh.vertices.row(i) - centre) * scale;
-    points[i] = openvdb::Vec3s(static_cast<float>((p(0) + 1) / voxel), static_cast<float>((p(1) + 1) / voxel),
-                               static_cast<float>((p(2) + 1) / voxel));
+    points[i] = openvdb::Vec3s(static_cast<float>(p(0) + 1), static_cast<float>(p(1) + 1), static_cast<float>(p(2) + 1));
   }
   std::vector<openvdb::Vec3I> triangles(mesh.faces.rows());
   for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
@@ -47,7 +47,7 @@ Mesh watertight_surface(const Mesh& mesh, int resolution) {
   Mesh out;
   out.vertices.resize(static_cast<Eigen::Index>(out_points.size()), 3);
   for (std::size_t i = 0; i < out_points.size(); ++i) {
-    // volumeToMesh returns world coordinates (index * voxel); back to the input frame.
+    // volumeToMesh returns world coordinates; back to the input frame.
     for (int c = 0; c < 3; ++c) out.vertices(i, c) = (out_points[i][c] - 1.0) / scale + centre(c);
   }
   out.faces.resize(static_cast<Eigen::Index>(out_tris.size() + 2 * out_quads.size()), 3);

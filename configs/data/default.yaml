@@ -1,0 +1,16 @@
+# The paper's data section: meshes of 40..1600 faces, vertices/faces in
+# [0.40, 0.70], watertight check at 128^3, 8192 points from the watertight
+# surface. Inputs and output usually come from the command line.
+data:
+  inputs: []
+  output: prepared
+  min_faces: 40
+  max_faces: 1600
+  min_vertex_ratio: 0.40
+  max_vertex_ratio: 0.70
+  sdf: {enabled: true, resolution: 128, samples: 4096, threshold: 0.05}
+  points: {count: 8192, source: watertight}
+  dedup: {tolerance: 0.001}
+  eval_size: 4000
+  seed: 0
+  workers: 0

@@ -1,0 +1,67 @@
+// The HDF5 dataset that `meshlm prepare` writes and the loader reads.
+//
+// Schema version 1, columnar so that 230K meshes are one file, not 230K
+// datasets (N meshes, P points each):
+//   attrs   meshlm_schema = 1, points_per_mesh = P
+//   uid, source                 (N,) strings
+//   vertex_offset, face_offset  (N+1,) int64: mesh i owns rows [off[i], off[i+1])
+//   vertices                    (sum V, 3) float32, normalized to [-0.5, 0.5]
+//   faces                       (sum F, 3) int32, indices local to each mesh
+//   points                      (N, P, 6) float16: xyz + normal
+//   num_vertices, num_faces     (N,) int32
+//   sdf_chamfer                 (N,) float32 (-1 when the SDF check was off)
+//   duplicates                  (N,) int32: copies of this mesh that were dropped
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "data/mesh.hpp"
+#include "data/point_cloud.hpp"
+
+namespace meshlm {
+
+inline constexpr int kDatasetSchema = 1;
+
+struct DatasetRecord {
+  std::string uid;
+  std::string source;
+  Mesh mesh;
+  PointCloud points;
+  float sdf_chamfer = -1;
+  int duplicates = 0;
+};
+
+// Appends records; the file appears under its name only when close()
+// succeeds (written as `path`.tmp, then renamed), so an interrupted run
+// never leaves a file that looks complete.
+class DatasetWriter {
+ public:
+  DatasetWriter(const std::string& path, int points_per_mesh);
+  ~DatasetWriter();
+  void append(const DatasetRecord& record);
+  void close();
+  long size() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class DatasetReader {
+ public:
+  // Throws Error naming the file for a missing file, another schema
+  // version, or missing columns.
+  explicit DatasetReader(const std::string& path);
+  ~DatasetReader();
+  long size() const;
+  int points_per_mesh() const;
+  DatasetRecord read(long index) const;
+  const std::string& path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace meshlm

@@ -1,0 +1,57 @@
+// `meshlm prepare`: asset folders -> HDF5 datasets, as the paper's data
+// section: clean, filter by counts, normalize, dedup, SDF check, sample points.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "data/config_reader.hpp"
+
+namespace meshlm {
+
+struct PrepareConfig {
+  std::vector<std::string> inputs;
+  std::string output = "prepared";
+  std::string uid_list;  // optional file, one uid per line
+  int min_faces = 40, max_faces = 1600;
+  double min_vertex_ratio = 0.40, max_vertex_ratio = 0.70;
+  bool sdf_enabled = true;
+  int sdf_resolution = 128;  // the reference's octree_depth 7
+  int sdf_samples = 4096;    // points per surface for the Chamfer check
+  double sdf_threshold = 0.05;  // dev corpus: Chamfer 0.016 .. 0.045 (median 0.026) at 128^3
+  int points = 8192;
+  std::string points_source = "watertight";  // or "mesh"
+  double dedup_tolerance = 1e-3;
+  int eval_size = 4000;  // capped at a fifth of the kept meshes
+  std::uint64_t seed = 0;
+  int workers = 0;  // 0: all cores
+  int shard_index = 0, shard_count = 1;
+  bool progress = true;
+
+  // Reads the `data:` mapping (unknown keys are the caller's finish()).
+  static PrepareConfig read(ConfigReader section);
+  void validate() const;
+};
+
+struct PrepareReport {
+  long seen = 0, kept = 0;
+  std::map<std::string, long> rejected;  // reason -> count
+  std::vector<std::pair<std::string, std::string>> duplicates;
+  std::vector<double> sdf_chamfer;       // of every asset that reached the check
+  std::vector<std::string> outputs;      // dataset files written
+  double seconds = 0;
+  long train = 0, eval = 0;
+};
+
+// Runs the whole pipeline; with shard_count > 1 only this shard's assets and
+// one shard file (merge them with merge_datasets). A rerun skips assets whose
+// result is already in `output`/work. Writes `output`/report.json.
+PrepareReport run_prepare(const PrepareConfig& config);
+
+// Joins shard files: dedup across them, seeded split, train.h5 / eval.h5.
+PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::string& output, int eval_size,
+                             std::uint64_t seed, double dedup_tolerance);
+
+}  // namespace meshlm
