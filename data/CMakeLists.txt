@@ -21,6 +21,7 @@ add_library(meshlm_data
   dataset.cpp
   asset_result.cpp
   prepare.cpp
+  loader.cpp
   tokenizers/adjacent_strips.cpp
   tokenizers/strip_codec.cpp
   tokenizers/naive.cpp

@@ -12,6 +12,7 @@ add_executable(meshlm_tests
   test_reference_conformance.cpp
   test_cli.cpp
   test_config.cpp
+  test_prepare.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_data Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_tests PRIVATE

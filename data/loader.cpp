@@ -1,0 +1,178 @@
+#include "data/loader.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "data/clean.hpp"
+#include "data/error.hpp"
+#include "data/quantize.hpp"
+
+namespace meshlm {
+
+LoaderConfig LoaderConfig::read(ConfigReader r) {
+  LoaderConfig c;
+  c.batch_size = r.get("batch_size", c.batch_size);
+  c.shuffle = r.get("shuffle", c.shuffle);
+  ConfigReader a = r.child("augment");
+  c.augment = a.get("enabled", c.augment);
+  c.scale_min = a.get("scale_min", c.scale_min);
+  c.scale_max = a.get("scale_max", c.scale_max);
+  c.rotate = a.get("rotate", c.rotate);
+  c.shift_scale = a.get("shift_scale", c.shift_scale);
+  c.max_seq_ratio = r.get("max_seq_ratio", c.max_seq_ratio);
+  c.prefetch = r.get("prefetch", c.prefetch);
+  c.seed = r.get("seed", c.seed);
+  c.validate();
+  return c;
+}
+
+void LoaderConfig::validate() const {
+  MESHLM_CHECK(batch_size >= 1, "loader.batch_size must be at least 1");
+  MESHLM_CHECK(scale_min > 0 && scale_max >= scale_min, "loader.augment.scale_min/scale_max out of order");
+  MESHLM_CHECK(shift_scale >= 0 && max_seq_ratio > 0 && prefetch >= 1, "loader settings out of range");
+  MESHLM_CHECK(world_size >= 1 && rank >= 0 && rank < world_size, "bad rank " << rank << " of " << world_size);
+}
+
+Loader::Loader(const std::string& dataset, const LoaderConfig& config)
+    : config_(config), reader_(std::make_unique<DatasetReader>(dataset)) {
+  config_.validate();
+  TokenizerOptions topt;
+  topt.bins = config.bins;
+  tokenizer_ = make_tokenizer(config.tokenizer, topt);
+}
+
+Loader::~Loader() { stop(); }
+
+long Loader::batches_per_epoch() const {
+  const long mine = (reader_->size() + config_.world_size - 1 - config_.rank) / config_.world_size;
+  return (mine + config_.batch_size - 1) / config_.batch_size;
+}
+
+LoaderStats Loader::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+bool Loader::make_sample(long index, int epoch, Sample* out) const {
+  DatasetRecord r = reader_->read(index);
+  std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(epoch),
+                    static_cast<std::uint64_t>(index)};
+  std::mt19937_64 rng(seq);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // The same affine map for mesh and points: scale, rotate about y, then
+  // shift within the room left in the box, then back into [-0.5, 0.5].
+  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  if (config_.augment) {
+    Eigen::Vector3d s;
+    for (int k = 0; k < 3; ++k) s(k) = config_.scale_min + (config_.scale_max - config_.scale_min) * u(rng);
+    Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+    if (config_.rotate) rot = Eigen::AngleAxisd(2 * M_PI * u(rng), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    linear = rot * s.asDiagonal();
+    for (int k = 0; k < 3; ++k) shift(k) = config_.shift_scale * (2 * u(rng) - 1);
+  }
+  Mesh m = r.mesh;
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i) m.vertices.row(i) = (linear * m.vertices.row(i).transpose() + shift).transpose();
+  // Re-normalize as the reference does: box centre to 0, longest side to 1.
+  const Eigen::RowVector3d lo = m.vertices.colwise().minCoeff(), hi = m.vertices.colwise().maxCoeff();
+  const Eigen::RowVector3d centre = (lo + hi) / 2;
+  const double extent = (hi - lo).maxCoeff();
+  if (!(extent > 0)) return false;
+  m = normalize_to_unit_box(m);
+  const QuantizedMesh q = clean(quantize(m, config_.bins));
+  if (q.faces.rows() == 0) return false;
+  Encoded e = tokenizer_->encode(q);
+  const double ratio = static_cast<double>(e.tokens.size()) / (9.0 * static_cast<double>(q.faces.rows()));
+  if (ratio >= config_.max_seq_ratio) return false;
+  PointCloud p = r.points;
+  const Eigen::Matrix3d normal_map = linear.inverse().transpose();
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    const Eigen::Vector3d x = (linear * p.row(i).leftCols<3>().transpose().cast<double>() + shift - centre.transpose()) / extent;
+    Eigen::Vector3d n = normal_map * p.row(i).rightCols<3>().transpose().cast<double>();
+    if (n.norm() > 0) n.normalize();
+    p.row(i) << static_cast<float>(x(0)), static_cast<float>(x(1)), static_cast<float>(x(2)), static_cast<float>(n(0)),
+        static_cast<float>(n(1)), static_cast<float>(n(2));
+  }
+  out->uid = r.uid;
+  out->encoded = std::move(e);
+  out->points = normalize_for_encoder(p);
+  out->faces = static_cast<int>(q.faces.rows());
+  return true;
+}
+
+void Loader::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  std::lock_guard<std::mutex> lock(mutex_);
+  stopping_ = false;
+  queue_.clear();
+}
+
+void Loader::start_epoch(int epoch, long skip_batches) {
+  stop();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finished_ = false;
+    error_.clear();
+  }
+  thread_ = std::thread([this, epoch, skip_batches] { produce(epoch, skip_batches); });
+}
+
+void Loader::produce(int epoch, long skip) {
+  try {
+    std::vector<long> order(reader_->size());
+    std::iota(order.begin(), order.end(), 0);
+    if (config_.shuffle) {
+      std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(epoch), std::uint64_t{7}};
+      std::mt19937_64 rng(seq);
+      std::shuffle(order.begin(), order.end(), rng);
+    }
+    std::vector<long> mine;
+    for (std::size_t i = config_.rank; i < order.size(); i += config_.world_size) mine.push_back(order[i]);
+    for (std::size_t b = static_cast<std::size_t>(skip) * config_.batch_size; b < mine.size(); b += config_.batch_size) {
+      std::vector<Sample> batch;
+      for (std::size_t k = b; k < std::min(mine.size(), b + config_.batch_size); ++k) {
+        Sample s;
+        const bool ok = make_sample(mine[k], epoch, &s);
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (ok) {
+          ++stats_.samples;
+          batch.push_back(std::move(s));
+        } else {
+          ++stats_.dropped;
+        }
+      }
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [&] { return stopping_ || static_cast<int>(queue_.size()) < config_.prefetch; });
+      if (stopping_) return;
+      if (!batch.empty()) queue_.push_back(std::move(batch));
+      cv_.notify_all();
+    }
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error_ = e.what();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  finished_ = true;
+  cv_.notify_all();
+}
+
+bool Loader::next(std::vector<Sample>* batch) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [&] { return !queue_.empty() || finished_; });
+  MESHLM_CHECK(error_.empty(), reader_->path() << ": loader failed: " << error_);
+  if (queue_.empty()) return false;
+  *batch = std::move(queue_.front());
+  queue_.pop_front();
+  cv_.notify_all();
+  return true;
+}
+
+}  // namespace meshlm

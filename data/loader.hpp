@@ -1,0 +1,82 @@
+// Training samples from prepared datasets: the reference augmentation, then
+// quantize, clean, sort and tokenize; batches assembled by a background
+// thread. Deterministic for (seed, epoch, rank): every sample's randomness
+// comes from its own generator seeded by those and its index.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "data/config_reader.hpp"
+#include "data/dataset.hpp"
+#include "data/tokenizer.hpp"
+
+namespace meshlm {
+
+struct LoaderConfig {
+  std::string tokenizer = "amt";
+  int bins = 128;
+  int batch_size = 1;
+  bool shuffle = true;
+  bool augment = true;
+  double scale_min = 0.75, scale_max = 1.25;  // per axis
+  bool rotate = true;                           // about the vertical (y) axis
+  double shift_scale = 0.1;
+  double max_seq_ratio = 0.70;                  // drop samples whose tokens / 9F reach it
+  int prefetch = 4;                             // batches made ahead
+  std::uint64_t seed = 0;
+  int rank = 0, world_size = 1;
+
+  static LoaderConfig read(ConfigReader section);
+  void validate() const;
+};
+
+struct Sample {
+  std::string uid;
+  Encoded encoded;   // raw tokenizer tokens and roles
+  PointCloud points; // augmented with the mesh, normalized for the encoder
+  int faces = 0;     // after quantization and cleaning
+};
+
+struct LoaderStats {
+  long samples = 0, dropped = 0;  // dropped: token ratio reached max_seq_ratio, or nothing left
+};
+
+class Loader {
+ public:
+  Loader(const std::string& dataset, const LoaderConfig& config);
+  ~Loader();
+
+  // Starts producing `epoch`'s batches (this rank's share, in a seeded order).
+  void start_epoch(int epoch, long skip_batches = 0);
+  // The next batch, or false at the end of the epoch.
+  bool next(std::vector<Sample>* batch);
+  long batches_per_epoch() const;
+  LoaderStats stats() const;
+
+  // One sample, as the background thread makes it (for tests and tools).
+  bool make_sample(long index, int epoch, Sample* out) const;
+
+ private:
+  void stop();
+  void produce(int epoch, long skip);
+
+  LoaderConfig config_;
+  std::unique_ptr<DatasetReader> reader_;
+  std::unique_ptr<Tokenizer> tokenizer_;
+  std::thread thread_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::vector<Sample>> queue_;
+  bool finished_ = true, stopping_ = false;
+  std::string error_;
+  LoaderStats stats_;
+};
+
+}  // namespace meshlm

@@ -1,0 +1,314 @@
+// meshlm prepare on generated assets with known answers, the dataset schema,
+// resume, shards, and the loader.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "data/dataset.hpp"
+#include "data/error.hpp"
+#include "data/loader.hpp"
+#include "data/mesh_io.hpp"
+#include "data/prepare.hpp"
+#include "data/watertight.hpp"
+#include "tests/temp_dir.hpp"
+
+using namespace meshlm;
+using test::TempDir;
+
+namespace {
+
+// Icosphere subdivided once: 42 vertices, 80 faces, closed.
+Mesh icosphere() {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::map<std::pair<int, int>, int> mid;
+  auto midpoint = [&](int a, int b) {
+    auto key = std::minmax(a, b);
+    auto it = mid.find(key);
+    if (it != mid.end()) return it->second;
+    v.push_back((v[a] + v[b]) / 2);
+    return mid[key] = static_cast<int>(v.size()) - 1;
+  };
+  std::vector<std::array<int, 3>> g;
+  for (auto [a, b, c] : f) {
+    const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+    g.push_back({a, ab, ca});
+    g.push_back({b, bc, ab});
+    g.push_back({c, ca, bc});
+    g.push_back({ab, bc, ca});
+  }
+  Mesh m;
+  m.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) m.vertices.row(i) = v[i].normalized().transpose();
+  m.faces.resize(static_cast<Eigen::Index>(g.size()), 3);
+  for (std::size_t i = 0; i < g.size(); ++i) m.faces.row(i) << g[i][0], g[i][1], g[i][2];
+  return m;
+}
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const unsigned n = (static_cast<unsigned char>(in[i]) << 16) | (i + 1 < in.size() ? static_cast<unsigned char>(in[i + 1]) << 8 : 0) |
+                       (i + 2 < in.size() ? static_cast<unsigned char>(in[i + 2]) : 0);
+    out += t[(n >> 18) & 63];
+    out += t[(n >> 12) & 63];
+    out += i + 1 < in.size() ? t[(n >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? t[n & 63] : '=';
+  }
+  return out;
+}
+
+// The mesh as a glTF scene: a parent node translated and scaled, a child
+// holding the mesh, geometry in an embedded buffer.
+std::string gltf_of(const Mesh& m) {
+  std::string buffer;
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float x = static_cast<float>(m.vertices(i, c));
+      buffer.append(reinterpret_cast<const char*>(&x), 4);
+    }
+  const std::size_t index_offset = buffer.size();
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t k = static_cast<std::uint32_t>(m.faces(f, c));
+      buffer.append(reinterpret_cast<const char*>(&k), 4);
+    }
+  nlohmann::json j = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"children", {1}}, {"translation", {5.0, -2.0, 1.0}}, {"scale", {3.0, 3.0, 3.0}}}, {{"mesh", 0}}}},
+      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
+      {"buffers", {{{"byteLength", buffer.size()}, {"uri", "data:application/octet-stream;base64," + base64(buffer)}}}},
+      {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", index_offset}},
+                       {{"buffer", 0}, {"byteOffset", index_offset}, {"byteLength", buffer.size() - index_offset}}}},
+      {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", m.vertices.rows()}, {"type", "VEC3"},
+                      {"min", {-1, -1, -1}}, {"max", {1, 1, 1}}},
+                     {{"bufferView", 1}, {"componentType", 5125}, {"count", 3 * m.faces.rows()}, {"type", "SCALAR"}}}},
+  };
+  return j.dump();
+}
+
+PrepareConfig small_config(const std::string& input, const std::string& output) {
+  PrepareConfig c;
+  c.inputs = {input};
+  c.output = output;
+  c.sdf_resolution = 32;
+  c.sdf_samples = 1024;
+  c.sdf_threshold = 0.2;
+  c.points = 256;
+  c.eval_size = 1;
+  c.progress = false;
+  return c;
+}
+
+// A folder of assets with known fates.
+void write_assets(const TempDir& dir) {
+  dir.file("assets/sub/.keep", "");
+  const Mesh sphere = icosphere();
+  write_obj(dir.path("assets/sphere.obj"), sphere);
+  Mesh moved = sphere;
+  moved.vertices = (moved.vertices * 2.5).rowwise() + Eigen::RowVector3d(1, 2, 3);
+  write_obj(dir.path("assets/sub/sphere_copy.obj"), moved);  // same geometry after normalization
+  dir.file("assets/sphere_scene.gltf", gltf_of(sphere));      // same again, through node transforms
+  Mesh squashed = sphere;
+  squashed.vertices.col(1) *= 0.3;
+  write_obj(dir.path("assets/squashed.obj"), squashed);       // a different shape: kept
+  dir.file("assets/tetra.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  std::string soup;
+  for (int i = 0; i < 50; ++i)
+    soup += "v " + std::to_string(i) + " 0 0\nv " + std::to_string(i) + " 1 0\nv " + std::to_string(i) + ".5 0 1\n";
+  for (int i = 0; i < 50; ++i)
+    soup += "f " + std::to_string(3 * i + 1) + " " + std::to_string(3 * i + 2) + " " + std::to_string(3 * i + 3) + "\n";
+  dir.file("assets/soup.obj", soup);                          // 150 vertices for 50 faces
+  dir.file("assets/broken.obj", "v 0 0 0\nf 1 2 3\n");
+  dir.file("assets/notamesh.ply", "hello");
+}
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
+
+}  // namespace
+
+TEST_CASE("glTF scenes load with node transforms applied", "[io][gltf]") {
+  TempDir dir;
+  const Mesh m = load_mesh(dir.file("s.gltf", gltf_of(icosphere())));
+  CHECK(m.faces.rows() == 80);
+  CHECK(m.vertices.colwise().maxCoeff()(0) == Approx(5 + 3.0).epsilon(1e-6));
+  CHECK_THROWS_WITH(load_mesh(dir.file("bad.glb", "glTF\x02garbage")), Catch::Contains("bad.glb"));
+}
+
+TEST_CASE("the watertight surface of a closed mesh is close to it", "[sdf]") {
+  const Mesh w = watertight_surface(icosphere(), 64);
+  CHECK(w.faces.rows() > 100);
+  // A shell at distance 2/64 in the [-0.95, 0.95] frame around a unit sphere.
+  const double r = w.vertices.rowwise().norm().maxCoeff();
+  CHECK(r == Approx(1 + (2.0 / 64) / 0.95).epsilon(0.05));
+}
+
+TEST_CASE("prepare: known fates, duplicates, report and dataset schema", "[prepare]") {
+  TempDir dir;
+  write_assets(dir);
+  const PrepareReport r = run_prepare(small_config(dir.path("assets"), dir.path("out")));
+  CHECK(r.seen == 8);
+  CHECK(r.rejected.at("unreadable") == 2);
+  CHECK(r.rejected.at("too_few_faces") == 1);
+  CHECK(r.rejected.at("vertex_ratio") == 1);
+  CHECK(r.rejected.at("duplicate") == 2);
+  CHECK(r.kept == 2);
+  REQUIRE(r.duplicates.size() == 2);
+  // The smallest uid of the group is kept.
+  CHECK(r.duplicates[0] == std::make_pair(std::string("sphere"), std::string("sphere_copy")));
+  CHECK(r.duplicates[1] == std::make_pair(std::string("sphere"), std::string("sphere_scene")));
+  const nlohmann::json report = read_json(dir.path("out/report.json"));
+  CHECK(report["kept"] == 2);
+  CHECK(report["sdf_chamfer"]["count"] == 4);
+  CHECK(report["sdf_chamfer"]["max"].get<double>() < 0.2);
+
+  long total = 0;
+  for (const char* split : {"out/train.h5", "out/eval.h5"}) {
+    DatasetReader reader(dir.path(split));
+    CHECK(reader.points_per_mesh() == 256);
+    for (long i = 0; i < reader.size(); ++i) {
+      const DatasetRecord rec = reader.read(i);
+      CHECK((rec.uid == "sphere" || rec.uid == "squashed"));
+      CHECK(rec.mesh.faces.rows() == 80);
+      CHECK(rec.mesh.vertices.cwiseAbs().maxCoeff() <= 0.5 + 1e-6);
+      CHECK(rec.points.rows() == 256);
+      CHECK(rec.sdf_chamfer > 0);
+      if (rec.uid == "sphere") CHECK(rec.duplicates == 2);
+    }
+    total += reader.size();
+  }
+  CHECK(total == 2);
+}
+
+TEST_CASE("prepare: an SDF failure is rejected with its distance", "[prepare][sdf]") {
+  TempDir dir;
+  dir.file("a/.keep", "");
+  write_obj(dir.path("a/sphere.obj"), icosphere());
+  PrepareConfig c = small_config(dir.path("a"), dir.path("out"));
+  c.sdf_threshold = 1e-4;
+  const PrepareReport r = run_prepare(c);
+  CHECK(r.rejected.at("sdf_failure") == 1);
+  const nlohmann::json report = read_json(dir.path("out/report.json"));
+  CHECK_THAT(report["rejected_assets"][0]["detail"].get<std::string>(), Catch::Contains("chamfer"));
+}
+
+TEST_CASE("prepare: a rerun reuses finished assets; shards merge to the same result", "[prepare][resume]") {
+  TempDir dir;
+  write_assets(dir);
+  const PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
+  const PrepareReport first = run_prepare(c);
+  // Break a kept asset's file: the rerun must not read it again.
+  dir.file("assets/squashed.obj", "garbage");
+  const PrepareReport again = run_prepare(c);
+  CHECK(again.kept == first.kept);
+  CHECK(again.rejected == first.rejected);
+
+  for (int shard = 0; shard < 2; ++shard) {
+    PrepareConfig s = small_config(dir.path("assets"), dir.path("sharded"));
+    s.inputs = {dir.path("assets")};
+    write_assets(dir);
+    s.shard_index = shard;
+    s.shard_count = 2;
+    run_prepare(s);
+  }
+  const PrepareReport merged = merge_datasets({dir.path("sharded/shard-0-of-2.h5"), dir.path("sharded/shard-1-of-2.h5")},
+                                              dir.path("merged"), 1, 0, 1e-3);
+  CHECK(merged.kept == 2);
+  CHECK(merged.duplicates.size() == 2);
+}
+
+TEST_CASE("prepare and datasets: bad input gets clear errors", "[prepare][bad-input]") {
+  TempDir dir;
+  write_assets(dir);
+  dir.file("file.txt", "x");
+  CHECK_THROWS_WITH(run_prepare(small_config(dir.path("assets"), dir.path("file.txt/out"))), Catch::Contains("file.txt"));
+  CHECK_THROWS_WITH(run_prepare(small_config(dir.path("missing"), dir.path("out"))), Catch::Contains("no such file"));
+  CHECK_THROWS_WITH(DatasetReader(dir.path("nothing.h5")), Catch::Contains("no such dataset"));
+  CHECK_THROWS_WITH(DatasetReader(dir.file("fake.h5", "not hdf5")), Catch::Contains("fake.h5"));
+  PrepareConfig bad = small_config(dir.path("assets"), dir.path("out"));
+  bad.points_source = "surface";
+  CHECK_THROWS_WITH(run_prepare(bad), Catch::Contains("data.points.source"));
+}
+
+TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint", "[loader]") {
+  TempDir dir;
+  write_assets(dir);
+  PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
+  c.eval_size = 0;
+  run_prepare(c);
+  LoaderConfig lc;
+  lc.batch_size = 1;
+  lc.max_seq_ratio = 1.0;
+  Loader a(dir.path("out/train.h5"), lc), b(dir.path("out/train.h5"), lc);
+  a.start_epoch(0);
+  b.start_epoch(0);
+  std::vector<Sample> x, y;
+  std::set<std::string> seen;
+  while (a.next(&x)) {
+    REQUIRE(b.next(&y));
+    CHECK(x[0].uid == y[0].uid);
+    CHECK(x[0].encoded.tokens == y[0].encoded.tokens);
+    for (int t : x[0].encoded.tokens) CHECK((t >= 0 && t <= 128));
+    CHECK(x[0].points.leftCols<3>().cwiseAbs().maxCoeff() <= 1.0f);
+    CHECK(make_tokenizer("amt")->decode(x[0].encoded.tokens).faces.rows() == x[0].faces);
+    seen.insert(x[0].uid);
+  }
+  CHECK(seen.size() == 2);
+  // Another epoch augments differently.
+  Sample s0, s1;
+  REQUIRE(a.make_sample(0, 0, &s0));
+  REQUIRE(a.make_sample(0, 1, &s1));
+  CHECK(s0.encoded.tokens != s1.encoded.tokens);
+  // Two ranks split the data.
+  lc.world_size = 2;
+  std::set<std::string> by_rank[2];
+  for (int rank = 0; rank < 2; ++rank) {
+    lc.rank = rank;
+    Loader l(dir.path("out/train.h5"), lc);
+    l.start_epoch(0);
+    while (l.next(&x)) by_rank[rank].insert(x[0].uid);
+  }
+  CHECK(by_rank[0].size() == 1);
+  CHECK(by_rank[1].size() == 1);
+  CHECK(*by_rank[0].begin() != *by_rank[1].begin());
+  // Token ratio filter: with a tiny limit every sample is dropped and counted.
+  lc.world_size = 1;
+  lc.rank = 0;
+  lc.max_seq_ratio = 0.01;
+  Loader strict(dir.path("out/train.h5"), lc);
+  strict.start_epoch(0);
+  CHECK_FALSE(strict.next(&x));
+  CHECK(strict.stats().dropped == 2);
+}
+
+TEST_CASE("prepare on the dev corpus (small grid)", "[prepare][conformance]") {
+  const std::filesystem::path corpus = std::filesystem::path(MESHLM_SOURCE_DIR) / ".." / "shared" / "corpus" / "dev";
+  if (!std::filesystem::exists(corpus)) {
+    WARN("skipped: " << corpus << " not found");
+    return;
+  }
+  TempDir dir;
+  PrepareConfig c = small_config(corpus.string(), dir.path("out"));
+  c.sdf_threshold = 0.2;
+  c.eval_size = 20;
+  const PrepareReport r = run_prepare(c);
+  CHECK(r.seen == 400);
+  CHECK(r.kept + r.rejected.at("vertex_ratio") + (r.rejected.count("duplicate") ? r.rejected.at("duplicate") : 0) +
+            (r.rejected.count("sdf_failure") ? r.rejected.at("sdf_failure") : 0) +
+            (r.rejected.count("too_few_faces") ? r.rejected.at("too_few_faces") : 0) +
+            (r.rejected.count("too_many_faces") ? r.rejected.at("too_many_faces") : 0) ==
+        400);
+  CHECK(r.kept > 200);
+  CHECK(r.eval == 20);
+}
