@@ -6,3 +6,7 @@ target_include_directories(bench_tokenizers PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(bench_model bench_model.cpp)
 target_link_libraries(bench_model PRIVATE meshlm_model)
 target_compile_definitions(bench_model PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_data bench_data.cpp)
+target_link_libraries(bench_data PRIVATE meshlm_data)
+target_compile_definitions(bench_data PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,7 +2,8 @@
 # The main job on the bundled default data. For now: fetch real artist meshes
 # from two Debian data packages (minetest-data, minetest-mod-pipeworks; see
 # README for licences), tokenize them with all five methods and print the
-# S_Ratio comparison. Later stages (prepare, train, eval) extend this script.
+# S_Ratio comparison, then prepare them into HDF5 datasets. Later stages
+# (train, eval) extend this script.
 set -euo pipefail
 BUILD_DIR=${1:-build}
 OUT=${2:-demo-out}
@@ -23,5 +24,8 @@ echo "demo: $(find "$OUT/assets" -name '*.obj' | wc -l) meshes in $OUT/assets"
 
 "$BUILD_DIR/meshlm" tokenize --method all --output "$OUT/tokens.jsonl" "$OUT/assets" | tee "$OUT/report.txt"
 "$BUILD_DIR/meshlm" detokenize --method amt --out "$OUT/decoded" "$OUT/tokens.jsonl"
+"$BUILD_DIR/meshlm" prepare --quiet --config configs/data/default.yaml --input "$OUT/assets" --output "$OUT/prepared" \
+  data.eval_size=4
 echo
-echo "demo: report in $OUT/report.txt, tokens in $OUT/tokens.jsonl, decoded AMT meshes in $OUT/decoded/"
+echo "demo: tokenizer comparison in $OUT/report.txt, tokens in $OUT/tokens.jsonl, decoded AMT meshes in $OUT/decoded/"
+echo "demo: datasets in $OUT/prepared/ (train.h5, eval.h5), preparation report $OUT/prepared/report.json"
