@@ -10,6 +10,25 @@ using namespace meshlm;
 
 namespace {
 ModelConfig tiny(const std::string& tokenizer) { return test::tiny_model_config(tokenizer, 16, 60); }
+
+// A random-weight amt model, its tokenizer and the prefix of `batch` random clouds.
+struct Setup {
+  MeshLM model{nullptr};
+  std::unique_ptr<Tokenizer> tokenizer;
+  torch::Tensor prefix;
+};
+Setup random_amt_setup(uint64_t seed, int64_t batch) {
+  torch::manual_seed(seed);
+  Setup s;
+  s.model = MeshLM(tiny("amt"));
+  s.model->eval();
+  TokenizerOptions topt;
+  topt.bins = 16;
+  s.tokenizer = make_tokenizer("amt", topt);
+  torch::NoGradGuard no_grad;
+  s.prefix = s.model->encode_prefix(torch::rand({batch, 16, 6}));
+  return s;
+}
 }  // namespace
 
 TEST_CASE("with masking, every sampled sequence decodes (random weights, all tokenizers)", "[generation][property]") {
@@ -43,14 +62,10 @@ TEST_CASE("with masking, every sampled sequence decodes (random weights, all tok
 }
 
 TEST_CASE("greedy generation is the same with and without the KV cache", "[generation]") {
-  torch::manual_seed(5);
-  MeshLM model(tiny("amt"));
-  model->eval();
-  TokenizerOptions topt;
-  topt.bins = 16;
-  const auto tok = make_tokenizer("amt", topt);
-  torch::NoGradGuard no_grad;
-  const torch::Tensor prefix = model->encode_prefix(torch::rand({2, 16, 6}));
+  Setup s = random_amt_setup(5, 2);
+  auto& model = s.model;
+  const auto& tok = s.tokenizer;
+  const torch::Tensor& prefix = s.prefix;
   SamplingOptions opt;
   opt.greedy = true;
   opt.max_tokens = 60;
@@ -61,14 +76,10 @@ TEST_CASE("greedy generation is the same with and without the KV cache", "[gener
 }
 
 TEST_CASE("a seed fixes the samples; without masking invalid tokens are reported", "[generation]") {
-  torch::manual_seed(6);
-  MeshLM model(tiny("amt"));
-  model->eval();
-  TokenizerOptions topt;
-  topt.bins = 16;
-  const auto tok = make_tokenizer("amt", topt);
-  torch::NoGradGuard no_grad;
-  const torch::Tensor prefix = model->encode_prefix(torch::rand({4, 16, 6}));
+  Setup s = random_amt_setup(6, 4);
+  auto& model = s.model;
+  const auto& tok = s.tokenizer;
+  const torch::Tensor& prefix = s.prefix;
   SamplingOptions opt;
   opt.seed = 42;
   opt.max_tokens = 80;
