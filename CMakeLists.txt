@@ -40,6 +40,7 @@ enable_testing()
 
 add_subdirectory(data)
 add_subdirectory(model)
+add_subdirectory(trainer)
 add_subdirectory(apps)
 add_subdirectory(tests)
 add_subdirectory(bench)

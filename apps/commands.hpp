@@ -14,5 +14,6 @@ std::function<int()> add_generate_command(CLI::App& app);
 std::function<int()> add_init_model_command(CLI::App& app);
 std::function<int()> add_prepare_command(CLI::App& app);
 std::function<int()> add_merge_datasets_command(CLI::App& app);
+std::function<int()> add_train_command(CLI::App& app);
 
 }  // namespace meshlm::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add(meshlm::cli::add_init_model_command);
   add(meshlm::cli::add_prepare_command);
   add(meshlm::cli::add_merge_datasets_command);
+  add(meshlm::cli::add_train_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

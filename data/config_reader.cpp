@@ -1,6 +1,7 @@
 #include "data/config_reader.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -37,12 +38,43 @@ YAML::Node parse_mapping(const std::function<YAML::Node()>& load, const std::str
   }
 }
 
+// Later mappings win key by key; nested mappings merge.
+void merge_into(YAML::Node base, const YAML::Node& top) {
+  for (const auto& kv : top) {
+    const std::string key = kv.first.as<std::string>();
+    YAML::Node existing = base[key];
+    if (existing && existing.IsMap() && kv.second.IsMap()) {
+      merge_into(existing, kv.second);
+    } else {
+      base[key] = YAML::Clone(kv.second);
+    }
+  }
+}
+
+// `defaults: [a.yaml, b.yaml]` (paths relative to the file) are read first
+// and this file's own keys laid over them.
+YAML::Node load_with_defaults(const std::string& path, int depth) {
+  MESHLM_CHECK(depth < 16, path << ": defaults nest too deep (a cycle?)");
+  std::ifstream probe(path);
+  MESHLM_CHECK(probe.good(), path << ": cannot open config file");
+  YAML::Node own = parse_mapping([&] { return YAML::LoadFile(path); }, path);
+  if (!own["defaults"]) return own;
+  MESHLM_CHECK(own["defaults"].IsSequence(), path << ":" << own["defaults"].Mark().line + 1 << ": defaults must be a list of files");
+  YAML::Node merged(YAML::NodeType::Map);
+  for (const auto& d : own["defaults"]) {
+    const std::string rel = d.as<std::string>();
+    const std::string included = (std::filesystem::path(path).parent_path() / rel).string();
+    merge_into(merged, load_with_defaults(included, depth + 1));
+  }
+  own.remove("defaults");
+  merge_into(merged, own);
+  return merged;
+}
+
 }  // namespace
 
 ConfigReader ConfigReader::from_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream probe(path);
-  MESHLM_CHECK(probe.good(), path << ": cannot open config file");
-  YAML::Node root = parse_mapping([&] { return YAML::LoadFile(path); }, path);
+  YAML::Node root = load_with_defaults(path, 0);
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
     MESHLM_CHECK(eq != std::string::npos && eq > 0, "override '" << o << "' must look like section.key=value");

@@ -14,7 +14,6 @@ namespace meshlm {
 
 LoaderConfig LoaderConfig::read(ConfigReader r) {
   LoaderConfig c;
-  c.batch_size = r.get("batch_size", c.batch_size);
   c.shuffle = r.get("shuffle", c.shuffle);
   ConfigReader a = r.child("augment");
   c.augment = a.get("enabled", c.augment);
@@ -24,7 +23,6 @@ LoaderConfig LoaderConfig::read(ConfigReader r) {
   c.shift_scale = a.get("shift_scale", c.shift_scale);
   c.max_seq_ratio = r.get("max_seq_ratio", c.max_seq_ratio);
   c.prefetch = r.get("prefetch", c.prefetch);
-  c.seed = r.get("seed", c.seed);
   c.validate();
   return c;
 }
@@ -87,6 +85,7 @@ bool Loader::make_sample(long index, int epoch, Sample* out) const {
   Encoded e = tokenizer_->encode(q);
   const double ratio = static_cast<double>(e.tokens.size()) / (9.0 * static_cast<double>(q.faces.rows()));
   if (ratio >= config_.max_seq_ratio) return false;
+  if (config_.max_tokens > 0 && static_cast<long>(e.tokens.size()) > config_.max_tokens) return false;
   PointCloud p = r.points;
   const Eigen::Matrix3d normal_map = linear.inverse().transpose();
   for (Eigen::Index i = 0; i < p.rows(); ++i) {

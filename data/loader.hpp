@@ -29,6 +29,7 @@ struct LoaderConfig {
   bool rotate = true;                           // about the vertical (y) axis
   double shift_scale = 0.1;
   double max_seq_ratio = 0.70;                  // drop samples whose tokens / 9F reach it
+  long max_tokens = 0;                          // drop longer samples (0: no limit); the model's positions
   int prefetch = 4;                             // batches made ahead
   std::uint64_t seed = 0;
   int rank = 0, world_size = 1;

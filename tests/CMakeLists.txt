@@ -30,8 +30,9 @@ add_executable(meshlm_model_tests
   test_safetensors.cpp
   test_model_parity.cpp
   test_generation.cpp
+  test_trainer.cpp
 )
-target_link_libraries(meshlm_model_tests PRIVATE meshlm_model Catch2::Catch2)
+target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer Catch2::Catch2)
 target_compile_definitions(meshlm_model_tests PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(meshlm_model_tests PRIVATE <torch/torch.h>)
 catch_discover_tests(meshlm_model_tests)

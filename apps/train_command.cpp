@@ -1,0 +1,27 @@
+// meshlm train: one config-driven training run.
+#include <cstdio>
+
+#include "apps/commands.hpp"
+#include "trainer/trainer.hpp"
+
+namespace meshlm::cli {
+
+std::function<int()> add_train_command(CLI::App& app) {
+  auto o = std::make_shared<TrainRunOptions>();
+  CLI::App* sub = app.add_subcommand("train", "Train a MeshLM from a run config");
+  sub->add_option("--config", o->config, "run config (configs/train/*.yaml)")->required();
+  sub->add_option("--run-dir", o->run_dir, "run folder (config, metrics.jsonl, loss.svg, checkpoints/)")->required();
+  sub->add_flag("--resume", o->resume, "continue the run in --run-dir from its newest checkpoint");
+  sub->add_flag("--quiet", o->quiet, "no console log lines");
+  sub->add_option("--stop-after", o->stop_after, "stop with a checkpoint after N steps of this invocation (resume later)");
+  sub->add_option("overrides", o->overrides, "section.key=value settings, e.g. train.steps=50");
+  return [o] {
+    const TrainSummary s = run_training(*o);
+    std::printf("%s after %ld steps: last loss %.4f%s\n", s.interrupted ? "interrupted" : "finished", s.steps, s.last_loss,
+                s.best_val_loss >= 0 ? (", best val loss " + std::to_string(s.best_val_loss)).c_str() : "");
+    std::printf("run folder %s (metrics.jsonl, loss.svg), last checkpoint %s\n", s.run_dir.c_str(), s.last_checkpoint.c_str());
+    return 0;
+  };
+}
+
+}  // namespace meshlm::cli

@@ -1,0 +1,109 @@
+// Training runs on a tiny model: the loss falls, a stopped-and-resumed run
+// repeats the uninterrupted one bit for bit, bad input fails before step 1.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "data/error.hpp"
+#include "data/mesh_io.hpp"
+#include "data/prepare.hpp"
+#include "tests/temp_dir.hpp"
+#include "tests/test_assets.hpp"
+#include "trainer/metrics_log.hpp"
+#include "trainer/trainer.hpp"
+
+using namespace meshlm;
+using test::TempDir;
+
+namespace {
+
+// Eight distinct squashed spheres, prepared into train/eval.
+void prepare_data(const TempDir& dir) {
+  dir.file("assets/.keep", "");
+  for (int i = 0; i < 8; ++i) {
+    Mesh m = test::icosphere();
+    m.vertices.col(i % 3) *= 0.4 + 0.07 * i;
+    write_obj(dir.path("assets/s" + std::to_string(i) + ".obj"), m);
+  }
+  PrepareConfig c;
+  c.inputs = {dir.path("assets")};
+  c.output = dir.path("data");
+  c.sdf_enabled = false;
+  c.points_source = "mesh";
+  c.points = 128;
+  c.eval_size = 2;
+  c.progress = false;
+  run_prepare(c);
+}
+
+std::string write_config(const TempDir& dir) {
+  return dir.file("run.yaml",
+                  "model:\n  tokenizer: amt\n  max_faces: 100\n"
+                  "  decoder: {layers: 2, hidden: 32, heads: 2, ffn: 64, pre_layer_norm: true, dropout: 0.1}\n"
+                  "  encoder: {width: 32, heads: 2, num_latents: 8, encoder_layers: 1, decoder_layers: 1, embed_dim: 8, trainable: true}\n"
+                  "train:\n  train_data: " + dir.path("data/train.h5") + "\n  eval_data: " + dir.path("data/eval.h5") +
+                      "\n  steps: 20\n  batch_size: 2\n  points: 128\n  lr: 3.0e-3\n  warmup_steps: 3\n  min_lr: 1.0e-4\n"
+                      "  eval_every: 10\n  eval_batches: 1\n  log_every: 5\n  checkpoint_every: 5\n  keep_last: 2\n  threads: 1\n");
+}
+
+std::vector<double> losses(const std::string& run) {
+  std::vector<double> out;
+  for (const auto& m : read_metrics(run + "/metrics.jsonl")) out.push_back(m.loss);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("training resumes bit for bit and the loss falls", "[trainer][resume]") {
+  TempDir dir;
+  prepare_data(dir);
+  const std::string config = write_config(dir);
+  TrainRunOptions a{config, dir.path("a"), false, {}, true, 0};
+  run_training(a);
+  TrainRunOptions b{config, dir.path("b"), false, {}, true, 10};
+  const TrainSummary first = run_training(b);
+  CHECK(first.interrupted);
+  b.resume = true;
+  b.stop_after = 0;
+  run_training(b);
+  const auto la = losses(dir.path("a")), lb = losses(dir.path("b"));
+  REQUIRE(la.size() == 20);
+  REQUIRE(lb.size() == 20);
+  for (int i = 0; i < 20; ++i) {
+    INFO("step " << i + 1);
+    CHECK(la[i] == lb[i]);  // exactly equal, not approximately
+  }
+  CHECK(la.back() < la.front());
+  CHECK(std::filesystem::exists(dir.path("a/loss.svg")));
+  CHECK(std::filesystem::exists(dir.path("a/config.yaml")));
+  // keep_last 2 (+ the best): no more than three checkpoints remain.
+  int kept = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path("a/checkpoints"))) kept += e.is_directory();
+  CHECK(kept <= 3);
+}
+
+TEST_CASE("training: bad input fails before the first step, nothing overwritten", "[trainer][bad-input]") {
+  TempDir dir;
+  prepare_data(dir);
+  const std::string config = write_config(dir);
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.stpes=3"}, true, 0}),
+                    Catch::Contains("unknown key 'train.stpes'") && Catch::Contains("did you mean 'train.steps'"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.train_data=/no/such.h5"}, true, 0}),
+                    Catch::Contains("/no/such.h5"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.batch_size=zero"}, true, 0}),
+                    Catch::Contains("train.batch_size") && Catch::Contains("an integer"));
+  run_training({config, dir.path("r"), false, {"train.steps=5"}, true, 0});
+  const auto before = losses(dir.path("r"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.steps=5"}, true, 0}), Catch::Contains("--resume"));
+  CHECK(losses(dir.path("r")) == before);
+  // A corrupt checkpoint is refused.
+  {
+    std::fstream f(dir.path("r/checkpoints/step_5/optimizer.pt"), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(10);
+    f.put('\x7f');
+  }
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), true, {"train.steps=8"}, true, 0}), Catch::Contains("checksum"));
+  dir.file("file", "x");
+  CHECK_THROWS_WITH(run_training({config, dir.path("file/run"), false, {}, true, 0}), Catch::Contains("file/run"));
+}

@@ -1,0 +1,36 @@
+// Checkpoints: RUN/checkpoints/step_<N>/ with model.safetensors (config in
+// its metadata), optimizer.pt, rng.pt, state.json and manifest.json (size
+// and FNV-1a hash of every file, written last). Written under a temporary
+// name and renamed, so a crash leaves the previous checkpoint intact; a
+// checkpoint whose files do not match its manifest is refused.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+
+#include "model/mesh_lm.hpp"
+
+namespace meshlm {
+
+struct TrainState {
+  long step = 0;
+  int epoch = 0;
+  long batch_in_epoch = 0;
+  double best_val_loss = -1;
+  long best_step = -1;
+};
+
+std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer,
+                            const TrainState& state);
+
+// The newest complete checkpoint of a run, or "" when there is none.
+std::string latest_checkpoint(const std::string& run_dir);
+
+// Verifies the manifest, then restores weights, optimizer, RNG and state.
+TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer);
+
+// Keeps the newest `keep_last` checkpoints and the one of `best_step`.
+void prune_checkpoints(const std::string& run_dir, int keep_last, long best_step);
+
+}  // namespace meshlm

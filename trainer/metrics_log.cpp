@@ -1,0 +1,103 @@
+#include "trainer/metrics_log.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "data/error.hpp"
+
+namespace meshlm {
+
+std::vector<MetricsLine> read_metrics(const std::string& path) {
+  std::vector<MetricsLine> out;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) continue;  // a line cut by a crash
+    MetricsLine m;
+    m.step = j.value("step", 0L);
+    m.loss = j.value("loss", 0.0);
+    m.lr = j.value("lr", 0.0);
+    m.tokens_per_s = j.value("tokens_per_s", 0.0);
+    m.seconds_per_step = j.value("s_per_step", 0.0);
+    if (j.contains("val_loss")) {
+      m.has_val = true;
+      m.val_loss = j["val_loss"];
+      m.val_perplexity = j.value("val_perplexity", 0.0);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+MetricsLog::MetricsLog(const std::string& run_dir, long resume_step)
+    : path_((std::filesystem::path(run_dir) / "metrics.jsonl").string()),
+      svg_((std::filesystem::path(run_dir) / "loss.svg").string()) {
+  if (resume_step > 0) {
+    for (const auto& m : read_metrics(path_))
+      if (m.step <= resume_step) lines_.push_back(m);
+  }
+  std::ofstream out(path_, std::ios::trunc);
+  MESHLM_CHECK(out.good(), path_ << ": cannot write");
+  for (const auto& m : lines_) {
+    nlohmann::ordered_json j = {{"step", m.step}, {"loss", m.loss}, {"lr", m.lr}, {"tokens_per_s", m.tokens_per_s}, {"s_per_step", m.seconds_per_step}};
+    if (m.has_val) {
+      j["val_loss"] = m.val_loss;
+      j["val_perplexity"] = m.val_perplexity;
+    }
+    out << j.dump() << "\n";
+  }
+}
+
+void MetricsLog::append(const MetricsLine& m) {
+  lines_.push_back(m);
+  nlohmann::ordered_json j = {{"step", m.step}, {"loss", m.loss}, {"lr", m.lr}, {"tokens_per_s", m.tokens_per_s}, {"s_per_step", m.seconds_per_step}};
+  if (m.has_val) {
+    j["val_loss"] = m.val_loss;
+    j["val_perplexity"] = m.val_perplexity;
+  }
+  std::ofstream out(path_, std::ios::app);
+  out << j.dump() << "\n";
+}
+
+void MetricsLog::write_curve() const {
+  if (lines_.empty()) return;
+  const double w = 640, h = 360, pad = 48;
+  double max_step = 1, lo = 1e300, hi = -1e300;
+  for (const auto& m : lines_) {
+    max_step = std::max(max_step, static_cast<double>(m.step));
+    lo = std::min(lo, m.loss);
+    hi = std::max(hi, m.loss);
+    if (m.has_val) {
+      lo = std::min(lo, m.val_loss);
+      hi = std::max(hi, m.val_loss);
+    }
+  }
+  if (hi <= lo) hi = lo + 1;
+  auto x = [&](double s) { return pad + (w - 2 * pad) * s / max_step; };
+  auto y = [&](double v) { return h - pad - (h - 2 * pad) * (v - lo) / (hi - lo); };
+  std::ostringstream train, val;
+  for (const auto& m : lines_) {
+    train << x(m.step) << ',' << y(m.loss) << ' ';
+    if (m.has_val) val << x(m.step) << ',' << y(m.val_loss) << ' ';
+  }
+  std::ofstream out(svg_ + ".tmp");
+  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif' font-size='12'>\n"
+      << "<rect width='100%' height='100%' fill='white'/>\n"
+      << "<line x1='" << pad << "' y1='" << h - pad << "' x2='" << w - pad << "' y2='" << h - pad << "' stroke='black'/>\n"
+      << "<line x1='" << pad << "' y1='" << pad << "' x2='" << pad << "' y2='" << h - pad << "' stroke='black'/>\n"
+      << "<text x='" << pad << "' y='" << pad - 10 << "'>loss (" << hi << " top, " << lo << " bottom)</text>\n"
+      << "<text x='" << w - pad - 80 << "' y='" << h - pad + 30 << "'>step " << max_step << "</text>\n"
+      << "<polyline fill='none' stroke='steelblue' stroke-width='1.5' points='" << train.str() << "'/>\n"
+      << "<polyline fill='none' stroke='darkorange' stroke-width='2' points='" << val.str() << "'/>\n"
+      << "<text x='" << w - 200 << "' y='" << pad << "' fill='steelblue'>train</text>\n"
+      << "<text x='" << w - 140 << "' y='" << pad << "' fill='darkorange'>validation</text>\n</svg>\n";
+  out.close();
+  std::filesystem::rename(svg_ + ".tmp", svg_);
+}
+
+}  // namespace meshlm

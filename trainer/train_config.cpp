@@ -1,0 +1,79 @@
+#include "trainer/train_config.hpp"
+
+#include <sstream>
+
+#include "data/error.hpp"
+
+namespace meshlm {
+
+TrainConfig TrainConfig::read(ConfigReader r) {
+  TrainConfig c;
+  c.train_data = r.get("train_data", c.train_data);
+  c.eval_data = r.get("eval_data", c.eval_data);
+  c.steps = r.get("steps", c.steps);
+  c.batch_size = r.get("batch_size", c.batch_size);
+  c.grad_accum = r.get("grad_accum", c.grad_accum);
+  c.points = r.get("points", c.points);
+  c.lr = r.get("lr", c.lr);
+  c.warmup_start_lr = r.get("warmup_start_lr", c.warmup_start_lr);
+  c.min_lr = r.get("min_lr", c.min_lr);
+  c.warmup_steps = r.get("warmup_steps", c.warmup_steps);
+  c.weight_decay = r.get("weight_decay", c.weight_decay);
+  const std::vector<double> betas = r.get("betas", std::vector<double>{c.betas[0], c.betas[1]});
+  MESHLM_CHECK(betas.size() == 2, r.where("betas") << ": needs two numbers");
+  c.betas = {betas[0], betas[1]};
+  c.grad_clip = r.get("grad_clip", c.grad_clip);
+  c.eval_every = r.get("eval_every", c.eval_every);
+  c.eval_batches = r.get("eval_batches", c.eval_batches);
+  c.log_every = r.get("log_every", c.log_every);
+  c.checkpoint_every = r.get("checkpoint_every", c.checkpoint_every);
+  c.keep_last = r.get("keep_last", c.keep_last);
+  c.seed = r.get("seed", c.seed);
+  c.threads = r.get("threads", c.threads);
+  c.validate();
+  return c;
+}
+
+void TrainConfig::validate() const {
+  MESHLM_CHECK(!train_data.empty(), "train.train_data: no training dataset given");
+  MESHLM_CHECK(steps > 0 && batch_size > 0 && grad_accum > 0 && points > 0, "train.steps, batch_size, grad_accum and points must be positive");
+  MESHLM_CHECK(lr > 0 && min_lr >= 0 && min_lr <= lr && warmup_start_lr >= 0, "train.lr / min_lr / warmup_start_lr out of range");
+  MESHLM_CHECK(warmup_steps >= 0 && weight_decay >= 0 && grad_clip >= 0, "train.warmup_steps, weight_decay, grad_clip must not be negative");
+  MESHLM_CHECK(betas[0] >= 0 && betas[0] < 1 && betas[1] >= 0 && betas[1] < 1, "train.betas must be in [0, 1)");
+  MESHLM_CHECK(eval_every > 0 && log_every > 0 && checkpoint_every > 0 && keep_last >= 1 && eval_batches > 0,
+               "train.eval_every, log_every, checkpoint_every, eval_batches, keep_last must be positive");
+  MESHLM_CHECK(threads >= 0, "train.threads must not be negative");
+}
+
+RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::string>& overrides) {
+  ConfigReader r = ConfigReader::from_file(path, overrides);
+  RunConfig c;
+  c.source = path;
+  c.model = ModelConfig::read(r.child("model"));
+  c.train = TrainConfig::read(r.child("train"));
+  c.loader = LoaderConfig::read(r.child("loader"));
+  r.finish();
+  c.loader.tokenizer = c.model.tokenizer;
+  c.loader.bins = c.model.bins;
+  c.loader.batch_size = c.train.batch_size;
+  c.loader.seed = c.train.seed;
+  c.loader.max_tokens = c.model.max_mesh_tokens() - 2;  // bos and eos take two positions
+  std::ostringstream y;
+  y << std::boolalpha;
+  y << "# resolved from " << path << "\n" << c.model.to_yaml() << "\n";
+  y << "train:\n  train_data: " << c.train.train_data << "\n  eval_data: " << c.train.eval_data << "\n  steps: " << c.train.steps
+    << "\n  batch_size: " << c.train.batch_size << "\n  grad_accum: " << c.train.grad_accum << "\n  points: " << c.train.points
+    << "\n  lr: " << c.train.lr << "\n  warmup_start_lr: " << c.train.warmup_start_lr << "\n  min_lr: " << c.train.min_lr
+    << "\n  warmup_steps: " << c.train.warmup_steps << "\n  weight_decay: " << c.train.weight_decay << "\n  betas: ["
+    << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  eval_every: "
+    << c.train.eval_every << "\n  eval_batches: " << c.train.eval_batches << "\n  log_every: " << c.train.log_every
+    << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
+    << c.train.seed << "\n  threads: " << c.train.threads << "\n";
+  y << "loader:\n  shuffle: " << c.loader.shuffle << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
+    << c.loader.prefetch << "\n  augment: {enabled: " << c.loader.augment << ", scale_min: " << c.loader.scale_min
+    << ", scale_max: " << c.loader.scale_max << ", rotate: " << c.loader.rotate << ", shift_scale: " << c.loader.shift_scale << "}\n";
+  c.resolved_yaml = y.str();
+  return c;
+}
+
+}  // namespace meshlm

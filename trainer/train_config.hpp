@@ -1,0 +1,48 @@
+// The settings of a training run: `train:` and `loader:` sections of a run
+// config, next to its `model:` section (usually through `defaults:`).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "data/config_reader.hpp"
+#include "data/loader.hpp"
+#include "model/model_config.hpp"
+
+namespace meshlm {
+
+struct TrainConfig {
+  std::string train_data, eval_data;  // prepared .h5 files
+  long steps = 1000;
+  int batch_size = 1;   // per process, per micro-step
+  int grad_accum = 1;
+  int points = 4096;    // of each sample's cloud fed to the encoder
+  double lr = 1e-4, warmup_start_lr = 1e-6, min_lr = 6e-5;
+  long warmup_steps = 100;
+  double weight_decay = 0.1;
+  std::array<double, 2> betas{0.9, 0.999};
+  double grad_clip = 1.0;
+  long eval_every = 100, eval_batches = 8;
+  long log_every = 10;
+  long checkpoint_every = 100;
+  int keep_last = 3;
+  std::uint64_t seed = 0;
+  int threads = 0;      // 0: all cores
+
+  static TrainConfig read(ConfigReader section);
+  void validate() const;
+};
+
+// Everything one run reads, from one file plus key=value overrides.
+struct RunConfig {
+  ModelConfig model;
+  TrainConfig train;
+  LoaderConfig loader;
+  std::string source;  // the file it came from
+  std::string resolved_yaml;
+
+  static RunConfig from_file(const std::string& path, const std::vector<std::string>& overrides);
+};
+
+}  // namespace meshlm

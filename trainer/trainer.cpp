@@ -1,0 +1,200 @@
+#include "trainer/trainer.hpp"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "data/error.hpp"
+#include "data/loader.hpp"
+#include "model/mesh_lm.hpp"
+#include "trainer/checkpoint.hpp"
+#include "trainer/metrics_log.hpp"
+#include "trainer/schedule.hpp"
+#include "trainer/train_config.hpp"
+
+namespace meshlm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct DeviceBatch {
+  torch::Tensor points;
+  TokenBatch tokens;
+  std::vector<int> faces;
+};
+
+DeviceBatch to_tensors(const std::vector<Sample>& samples, int points) {
+  DeviceBatch b;
+  std::vector<Encoded> enc;
+  std::vector<torch::Tensor> clouds;
+  for (const auto& s : samples) {
+    enc.push_back(s.encoded);
+    const int n = std::min<int>(points, static_cast<int>(s.points.rows()));
+    clouds.push_back(torch::from_blob(const_cast<float*>(s.points.data()), {n, 6}, torch::kFloat32).clone());
+    b.faces.push_back(s.faces);
+  }
+  b.points = torch::stack(clouds);
+  b.tokens = make_token_batch(enc);
+  return b;
+}
+
+// Mean loss over up to `batches` batches of the eval split, no augmentation.
+double evaluate(MeshLM& model, const std::string& data, const RunConfig& c, long batches) {
+  LoaderConfig lc = c.loader;
+  lc.augment = false;
+  lc.shuffle = false;
+  Loader loader(data, lc);
+  loader.start_epoch(0);
+  torch::NoGradGuard no_grad;
+  model->eval();
+  double loss_sum = 0;
+  long tokens = 0;
+  std::vector<Sample> samples;
+  for (long i = 0; i < batches && loader.next(&samples); ++i) {
+    const DeviceBatch b = to_tensors(samples, c.train.points);
+    torch::Tensor face_ids;
+    if (c.model.face_count_condition) face_ids = model->face_count_ids(b.faces, false);
+    const LossOutput out = model->forward(b.points, b.tokens, face_ids);
+    loss_sum += out.loss.item<double>() * static_cast<double>(out.tokens);
+    tokens += out.tokens;
+  }
+  model->train();
+  return tokens > 0 ? loss_sum / static_cast<double>(tokens) : std::nan("");
+}
+
+}  // namespace
+
+TrainSummary run_training(const TrainRunOptions& o) {
+  MESHLM_CHECK(!o.run_dir.empty(), "train: no run folder (--run-dir)");
+  // Everything that can be wrong is checked before the first step.
+  const RunConfig c = RunConfig::from_file(o.config, o.overrides);
+  MESHLM_CHECK(fs::exists(c.train.train_data), "train.train_data: " << c.train.train_data << ": no such dataset");
+  MESHLM_CHECK(c.train.eval_data.empty() || fs::exists(c.train.eval_data), "train.eval_data: " << c.train.eval_data << ": no such dataset");
+  const std::string resume_from = o.resume ? latest_checkpoint(o.run_dir) : "";
+  MESHLM_CHECK(!o.resume || !resume_from.empty(), o.run_dir << ": no checkpoint to resume from");
+  MESHLM_CHECK(o.resume || !fs::exists(fs::path(o.run_dir) / "metrics.jsonl"),
+               o.run_dir << ": already holds a run; pass --resume to continue it or choose another --run-dir");
+  std::error_code ec;
+  fs::create_directories(o.run_dir, ec);
+  MESHLM_CHECK(!ec, o.run_dir << ": cannot create run folder: " << ec.message());
+  {
+    std::ofstream probe(fs::path(o.run_dir) / "config.yaml");
+    MESHLM_CHECK(probe.good(), o.run_dir << ": run folder is not writable");
+    probe << c.resolved_yaml;
+  }
+
+  torch::set_num_threads(c.train.threads > 0 ? c.train.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  torch::manual_seed(c.train.seed);
+  MeshLM model(c.model);
+  model->train();
+  std::vector<torch::Tensor> params;
+  for (auto& p : model->parameters())
+    if (p.requires_grad()) params.push_back(p);
+  torch::optim::AdamW optimizer(params, torch::optim::AdamWOptions(c.train.lr)
+                                            .betas({c.train.betas[0], c.train.betas[1]})
+                                            .weight_decay(c.train.weight_decay));
+  TrainState state;
+  if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer);
+
+  Loader loader(c.train.train_data, c.loader);
+  MESHLM_CHECK(loader.batches_per_epoch() > 0, c.train.train_data << ": no samples");
+  loader.start_epoch(state.epoch, state.batch_in_epoch);
+  MetricsLog metrics(o.run_dir, state.step);
+  g_stop = 0;
+  auto old_int = std::signal(SIGINT, on_signal);
+  auto old_term = std::signal(SIGTERM, on_signal);
+
+  TrainSummary summary;
+  summary.run_dir = o.run_dir;
+  auto t_log = std::chrono::steady_clock::now();
+  long tokens_since_log = 0, steps_since_log = 0;
+  const long start_step = state.step;
+  auto stop_requested = [&] { return g_stop || (o.stop_after > 0 && state.step - start_step >= o.stop_after); };
+  while (state.step < c.train.steps && !stop_requested()) {
+    const double lr = learning_rate(c.train, state.step);
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+    optimizer.zero_grad();
+    double loss_sum = 0;
+    long tokens = 0;
+    for (int micro = 0; micro < c.train.grad_accum; ++micro) {
+      std::vector<Sample> samples;
+      while (!loader.next(&samples)) {
+        ++state.epoch;
+        state.batch_in_epoch = 0;
+        loader.start_epoch(state.epoch);
+      }
+      ++state.batch_in_epoch;
+      const DeviceBatch b = to_tensors(samples, c.train.points);
+      torch::Tensor face_ids;
+      if (c.model.face_count_condition) face_ids = model->face_count_ids(b.faces, true);
+      const LossOutput out = model->forward(b.points, b.tokens, face_ids);
+      (out.loss / c.train.grad_accum).backward();
+      loss_sum += out.loss.item<double>();
+      tokens += out.tokens;
+    }
+    const double loss = loss_sum / c.train.grad_accum;
+    MESHLM_CHECK(std::isfinite(loss), "step " << state.step + 1 << ": loss is " << loss << "; stopping (the last good checkpoint is "
+                                              << (latest_checkpoint(o.run_dir).empty() ? "none" : latest_checkpoint(o.run_dir)) << ")");
+    if (c.train.grad_clip > 0) torch::nn::utils::clip_grad_norm_(params, c.train.grad_clip);
+    optimizer.step();
+    ++state.step;
+    tokens_since_log += tokens;
+    ++steps_since_log;
+    summary.last_loss = loss;
+
+    MetricsLine line;
+    line.step = state.step;
+    line.loss = loss;
+    line.lr = lr;
+    const bool log_now = state.step % c.train.log_every == 0 || state.step == c.train.steps;
+    const bool eval_now = !c.train.eval_data.empty() && (state.step % c.train.eval_every == 0 || state.step == c.train.steps);
+    if (log_now || eval_now) {
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_log).count();
+      line.tokens_per_s = tokens_since_log / dt;
+      line.seconds_per_step = dt / steps_since_log;
+    }
+    if (eval_now) {
+      line.has_val = true;
+      line.val_loss = evaluate(model, c.train.eval_data, c, c.train.eval_batches);
+      line.val_perplexity = std::exp(line.val_loss);
+      if (state.best_val_loss < 0 || line.val_loss < state.best_val_loss) {
+        state.best_val_loss = line.val_loss;
+        state.best_step = state.step;
+      }
+    }
+    metrics.append(line);
+    if (log_now || eval_now) {
+      const double eta = line.seconds_per_step * static_cast<double>(c.train.steps - state.step);
+      if (!o.quiet)
+        std::printf("step %6ld  loss %.4f  lr %.2e  %.0f tok/s  %.2f s/step  ETA %.0f s%s\n", state.step, loss, lr,
+                    line.tokens_per_s, line.seconds_per_step, eta,
+                    line.has_val ? ("  val_loss " + std::to_string(line.val_loss)).c_str() : "");
+      std::fflush(stdout);
+      metrics.write_curve();
+      t_log = std::chrono::steady_clock::now();
+      tokens_since_log = steps_since_log = 0;
+    }
+    if (state.step % c.train.checkpoint_every == 0 || state.step == c.train.steps || stop_requested()) {
+      summary.last_checkpoint = save_checkpoint(o.run_dir, *model, optimizer, state);
+      prune_checkpoints(o.run_dir, c.train.keep_last, state.best_step);
+    }
+  }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  summary.interrupted = state.step < c.train.steps;
+  summary.steps = state.step - start_step;
+  summary.best_val_loss = state.best_val_loss;
+  metrics.write_curve();
+  return summary;
+}
+
+}  // namespace meshlm

@@ -1,0 +1,32 @@
+// `meshlm train`: one training run, torch-free interface for the CLI.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace meshlm {
+
+struct TrainRunOptions {
+  std::string config;    // run config (configs/train/*.yaml)
+  std::string run_dir;   // where the run lives; created
+  bool resume = false;   // continue the run in run_dir from its newest checkpoint
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  long stop_after = 0;   // stop (with a checkpoint) after this many steps of this invocation; 0: run to the end
+};
+
+struct TrainSummary {
+  long steps = 0;
+  double last_loss = 0;
+  double best_val_loss = -1;
+  std::string run_dir, last_checkpoint;
+  bool interrupted = false;
+};
+
+// Throws Error (before any step) for a bad config, a missing dataset, an
+// unwritable run folder, an existing run without --resume, or a corrupt
+// checkpoint; stops with an Error at a non-finite loss, keeping the last
+// good checkpoint. SIGINT / SIGTERM: finishes the step, checkpoints, returns.
+TrainSummary run_training(const TrainRunOptions& options);
+
+}  // namespace meshlm
