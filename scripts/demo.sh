@@ -2,8 +2,8 @@
 # The main job on the bundled default data. For now: fetch real artist meshes
 # from two Debian data packages (minetest-data, minetest-mod-pipeworks; see
 # README for licences), tokenize them with all five methods and print the
-# S_Ratio comparison, then prepare them into HDF5 datasets. Later stages
-# (train, eval) extend this script.
+# S_Ratio comparison, prepare them into HDF5 datasets and train the tiny
+# model on them. Evaluation (a later issue) extends this script.
 set -euo pipefail
 BUILD_DIR=${1:-build}
 OUT=${2:-demo-out}
@@ -24,8 +24,14 @@ echo "demo: $(find "$OUT/assets" -name '*.obj' | wc -l) meshes in $OUT/assets"
 
 "$BUILD_DIR/meshlm" tokenize --method all --output "$OUT/tokens.jsonl" "$OUT/assets" | tee "$OUT/report.txt"
 "$BUILD_DIR/meshlm" detokenize --method amt --out "$OUT/decoded" "$OUT/tokens.jsonl"
+# Meshes up to 400 faces, the size the tiny model is configured for.
 "$BUILD_DIR/meshlm" prepare --quiet --config configs/data/default.yaml --input "$OUT/assets" --output "$OUT/prepared" \
-  data.eval_size=4
+  data.eval_size=3 data.max_faces=400
+# A fresh run each time: the demo owns demo-out/run.
+rm -rf "$OUT/run"
+"$BUILD_DIR/meshlm" train --config configs/train/tiny.yaml --run-dir "$OUT/run" \
+  train.train_data="$OUT/prepared/train.h5" train.eval_data="$OUT/prepared/eval.h5"
 echo
 echo "demo: tokenizer comparison in $OUT/report.txt, tokens in $OUT/tokens.jsonl, decoded AMT meshes in $OUT/decoded/"
 echo "demo: datasets in $OUT/prepared/ (train.h5, eval.h5), preparation report $OUT/prepared/report.json"
+echo "demo: training run in $OUT/run/ (metrics.jsonl, loss curve $OUT/run/loss.svg, checkpoints/)"

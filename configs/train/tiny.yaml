@@ -1,16 +1,16 @@
-# The tiny model on the demo's prepared data: a few minutes on 2 cores.
+# The tiny model on the demo's prepared data: about five minutes on 2 cores.
 defaults: [../model/tiny.yaml]
 train:
   train_data: demo-out/prepared/train.h5
   eval_data: demo-out/prepared/eval.h5
-  steps: 300
+  steps: 150
   batch_size: 2
   grad_accum: 1
   points: 1024
   lr: 1.0e-3
   warmup_start_lr: 1.0e-6
   min_lr: 1.0e-4
-  warmup_steps: 30
+  warmup_steps: 15
   weight_decay: 0.1
   betas: [0.9, 0.99]
   grad_clip: 1.0
