@@ -3,6 +3,9 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= demo-out
+# Let ccache reuse objects across clones in different folders (CI clones anew).
+export CCACHE_BASEDIR := $(CURDIR)
+export CCACHE_NOHASHDIR := true
 FUZZ_SECONDS ?= 60
 
 .PHONY: all deps configure build test demo bench fuzz clean
