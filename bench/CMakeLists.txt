@@ -5,6 +5,7 @@ target_include_directories(bench_tokenizers PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_executable(bench_model bench_model.cpp)
 target_link_libraries(bench_model PRIVATE meshlm_model)
+target_precompile_headers(bench_model REUSE_FROM meshlm_model)
 target_compile_definitions(bench_model PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_data bench_data.cpp)

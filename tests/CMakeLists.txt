@@ -34,5 +34,5 @@ add_executable(meshlm_model_tests
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer Catch2::Catch2)
 target_compile_definitions(meshlm_model_tests PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_precompile_headers(meshlm_model_tests PRIVATE <torch/torch.h>)
+target_precompile_headers(meshlm_model_tests REUSE_FROM meshlm_model)
 catch_discover_tests(meshlm_model_tests)

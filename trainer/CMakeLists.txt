@@ -7,4 +7,4 @@ add_library(meshlm_trainer
   trainer.cpp
 )
 target_link_libraries(meshlm_trainer PUBLIC meshlm_model PRIVATE nlohmann_json::nlohmann_json)
-target_precompile_headers(meshlm_trainer PRIVATE <torch/torch.h>)
+target_precompile_headers(meshlm_trainer REUSE_FROM meshlm_model)
