@@ -10,6 +10,19 @@
 
 namespace meshlm {
 
+namespace {
+
+std::string to_json_line(const MetricsLine& m) {
+  nlohmann::ordered_json j = {{"step", m.step}, {"loss", m.loss}, {"lr", m.lr}, {"tokens_per_s", m.tokens_per_s}, {"s_per_step", m.seconds_per_step}};
+  if (m.has_val) {
+    j["val_loss"] = m.val_loss;
+    j["val_perplexity"] = m.val_perplexity;
+  }
+  return j.dump();
+}
+
+}  // namespace
+
 std::vector<MetricsLine> read_metrics(const std::string& path) {
   std::vector<MetricsLine> out;
   std::ifstream in(path);
@@ -43,25 +56,13 @@ MetricsLog::MetricsLog(const std::string& run_dir, long resume_step)
   }
   std::ofstream out(path_, std::ios::trunc);
   MESHLM_CHECK(out.good(), path_ << ": cannot write");
-  for (const auto& m : lines_) {
-    nlohmann::ordered_json j = {{"step", m.step}, {"loss", m.loss}, {"lr", m.lr}, {"tokens_per_s", m.tokens_per_s}, {"s_per_step", m.seconds_per_step}};
-    if (m.has_val) {
-      j["val_loss"] = m.val_loss;
-      j["val_perplexity"] = m.val_perplexity;
-    }
-    out << j.dump() << "\n";
-  }
+  for (const auto& m : lines_) out << to_json_line(m) << "\n";
 }
 
 void MetricsLog::append(const MetricsLine& m) {
   lines_.push_back(m);
-  nlohmann::ordered_json j = {{"step", m.step}, {"loss", m.loss}, {"lr", m.lr}, {"tokens_per_s", m.tokens_per_s}, {"s_per_step", m.seconds_per_step}};
-  if (m.has_val) {
-    j["val_loss"] = m.val_loss;
-    j["val_perplexity"] = m.val_perplexity;
-  }
   std::ofstream out(path_, std::ios::app);
-  out << j.dump() << "\n";
+  out << to_json_line(m) << "\n";
 }
 
 void MetricsLog::write_curve() const {
