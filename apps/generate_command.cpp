@@ -2,11 +2,9 @@
 // meshlm init-model: a freshly initialised model file for a config.
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 
 #include "apps/commands.hpp"
 #include "data/error.hpp"
-#include "data/load_quantized.hpp"
 #include "data/mesh_io.hpp"
 #include "data/npy.hpp"
 #include "data/quantize.hpp"

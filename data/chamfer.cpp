@@ -18,7 +18,7 @@ struct Cloud {
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Cloud>, Cloud, 3>;
 
-// Squared distances from each query point to its nearest reference point.
+// Calls on_result(query index, nearest reference index, squared distance).
 template <typename F>
 void for_each_nearest(const Points3& reference, const Points3& query, F&& on_result) {
   Cloud cloud{reference};
@@ -46,13 +46,6 @@ double mean_nearest(const Points3& from, const Points3& to) {
 double chamfer_distance(const Points3& a, const Points3& b) {
   MESHLM_CHECK(a.rows() > 0 && b.rows() > 0, "chamfer distance of an empty point set");
   return mean_nearest(a, b) + mean_nearest(b, a);
-}
-
-Eigen::VectorXi nearest_indices(const Points3& reference, const Points3& query) {
-  MESHLM_CHECK(reference.rows() > 0, "nearest neighbours in an empty point set");
-  Eigen::VectorXi out(query.rows());
-  for_each_nearest(reference, query, [&](Eigen::Index i, std::size_t index, float) { out(i) = static_cast<int>(index); });
-  return out;
 }
 
 }  // namespace meshlm

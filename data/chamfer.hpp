@@ -11,7 +11,4 @@ using Points3 = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
 // unsquared, as MeshAnything V2's evaluation computes it.
 double chamfer_distance(const Points3& a, const Points3& b);
 
-// For each point of `query`, the index of its nearest point in `reference`.
-Eigen::VectorXi nearest_indices(const Points3& reference, const Points3& query);
-
 }  // namespace meshlm

@@ -21,7 +21,6 @@ class MeshBuilder {
     return it->second;
   }
   void add_face(int a, int b, int c) { faces_.push_back({a, b, c}); }
-  int num_vertices() const { return static_cast<int>(vertices_.size()); }
 
   // Cleaned, so that a face repeating a vertex or another face disappears
   // the same way it would from a loaded mesh.
