@@ -26,12 +26,16 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--report-samples", o->report_samples, "ground truth / generation pairs shown in report.html")
       ->capture_default_str();
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->capture_default_str();
+  sub->add_option("--condition-samples", o->condition_samples, "surface samples per mesh for condition accuracy")
+      ->capture_default_str();
   add_sampling_flags(sub, &o->sampling, "sampling seed (sample i uses seed + i)");
   sub->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no line per sample");
   return [o] {
     const EvalSummary s = run_evaluation(*o);
-    std::printf("evaluated %ld samples (%ld decode failures): CD %.3fe-2  ECD %.3fe-2  NC %.3f  perplexity %.3f\n", s.samples,
-                s.decode_failures, s.cd * 100, s.ecd * 100, s.nc, s.perplexity);
+    std::printf("evaluated %ld samples (%ld decode failures): CD %.3fe-2 (floor %.3fe-2)  ECD %.3fe-2  NC %.3f  "
+                "condition accuracy %.3f  perplexity %.3f\n",
+                s.samples, s.decode_failures, s.cd * 100, s.floor_cd * 100, s.ecd * 100, s.nc, s.condition_accuracy,
+                s.perplexity);
     const std::filesystem::path out(o->out);
     std::printf("report: %s\n", (out / "report.html").string().c_str());
     std::printf("summary: %s, per sample: %s\n", (out / "summary.json").string().c_str(), (out / "samples.csv").string().c_str());

@@ -16,3 +16,16 @@ inline std::string format_fixed(double v, int precision = 3) {
 }
 
 }  // namespace meshlm
+
+namespace meshlm {
+
+// "mean [lo, hi]" (a confidence interval), each value times `scale`; the
+// bracket is left out when the interval is missing.
+inline std::string format_interval(double mean, double lo, double hi, double scale = 1, int precision = 3) {
+  std::string s = format_fixed(mean * scale, precision);
+  if (std::isfinite(lo) && std::isfinite(hi))
+    s += " [" + format_fixed(lo * scale, precision) + ", " + format_fixed(hi * scale, precision) + "]";
+  return s;
+}
+
+}  // namespace meshlm

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include "data/checkpoint_folder.hpp"
@@ -55,21 +56,20 @@ GroundTruth ground_truth(const DatasetRecord& r, const Tokenizer& tokenizer, con
   return gt;
 }
 
+// The mean of `value` over `rows` (non-finite values left out) with its
+// bootstrap interval, stored under `name`.
 template <typename F>
-double mean_of(const std::vector<SampleResult>& rows, F&& value) {
-  double sum = 0;
-  long n = 0;
-  for (const auto& r : rows) {
-    const double v = value(r);
-    if (std::isfinite(v)) {
-      sum += v;
-      ++n;
-    }
-  }
-  return n > 0 ? sum / static_cast<double>(n) : kNaN;
+double mean_with_interval(EvalSummary* s, const char* name, const std::vector<SampleResult>& rows, F&& value,
+                          const BootstrapOptions& bootstrap) {
+  std::vector<double> values;
+  values.reserve(rows.size());
+  for (const auto& r : rows) values.push_back(value(r));
+  const Interval ci = bootstrap_mean(values, bootstrap);
+  s->intervals[name] = ci;
+  return ci.mean;
 }
 
-void summarize(EvalSummary* s) {
+void summarize(EvalSummary* s, const BootstrapOptions& b) {
   std::vector<SampleResult> decoded;
   for (const auto& r : s->rows) {
     if (r.decoded) decoded.push_back(r);
@@ -80,17 +80,42 @@ void summarize(EvalSummary* s) {
   s->samples = static_cast<long>(s->rows.size());
   s->decoded = static_cast<long>(decoded.size());
   s->decode_failures = s->samples - s->decoded;
-  s->cd = mean_of(decoded, [](const SampleResult& r) { return r.metrics.cd; });
-  s->ecd = mean_of(decoded, [](const SampleResult& r) { return r.metrics.ecd; });
-  s->nc = mean_of(decoded, [](const SampleResult& r) { return r.metrics.nc; });
-  s->num_v = mean_of(decoded, [](const SampleResult& r) { return static_cast<double>(r.num_v); });
-  s->num_f = mean_of(decoded, [](const SampleResult& r) { return static_cast<double>(r.num_f); });
-  s->v_ratio = mean_of(decoded, [](const SampleResult& r) { return static_cast<double>(r.num_v) / r.gt_vertices; });
-  s->f_ratio = mean_of(decoded, [](const SampleResult& r) { return static_cast<double>(r.num_f) / r.gt_faces; });
-  s->s_ratio = mean_of(s->rows, [](const SampleResult& r) { return r.s_ratio; });
-  s->floor_cd = mean_of(s->rows, [](const SampleResult& r) { return r.floor.cd; });
-  s->floor_ecd = mean_of(s->rows, [](const SampleResult& r) { return r.floor.ecd; });
-  s->floor_nc = mean_of(s->rows, [](const SampleResult& r) { return r.floor.nc; });
+  using R = const SampleResult&;
+  s->cd = mean_with_interval(s, "cd", decoded, [](R r) { return r.metrics.cd; }, b);
+  s->ecd = mean_with_interval(s, "ecd", decoded, [](R r) { return r.metrics.ecd; }, b);
+  s->nc = mean_with_interval(s, "nc", decoded, [](R r) { return r.metrics.nc; }, b);
+  s->num_v = mean_with_interval(s, "num_v", decoded, [](R r) { return static_cast<double>(r.num_v); }, b);
+  s->num_f = mean_with_interval(s, "num_f", decoded, [](R r) { return static_cast<double>(r.num_f); }, b);
+  s->v_ratio = mean_with_interval(s, "v_ratio", decoded, [](R r) { return static_cast<double>(r.num_v) / r.gt_vertices; }, b);
+  s->f_ratio = mean_with_interval(s, "f_ratio", decoded, [](R r) { return static_cast<double>(r.num_f) / r.gt_faces; }, b);
+  s->s_ratio = mean_with_interval(s, "s_ratio", s->rows, [](R r) { return r.s_ratio; }, b);
+  s->condition_accuracy =
+      mean_with_interval(s, "condition_accuracy", s->rows, [](R r) { return r.condition_correct ? 1.0 : 0.0; }, b);
+  s->floor_cd = mean_with_interval(s, "floor_cd", s->rows, [](R r) { return r.floor.cd; }, b);
+  s->floor_ecd = mean_with_interval(s, "floor_ecd", s->rows, [](R r) { return r.floor.ecd; }, b);
+  s->floor_nc = mean_with_interval(s, "floor_nc", s->rows, [](R r) { return r.floor.nc; }, b);
+}
+
+// Every generation against every evaluated ground truth.
+void match_all_conditions(EvalSummary* s, const std::vector<Mesh>& truths, const std::vector<std::optional<Mesh>>& generated,
+                          const EvalOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<const Mesh*> gens;
+  for (const auto& g : generated) gens.push_back(g ? &*g : nullptr);
+  ConditionOptions co;
+  co.samples = o.condition_samples;
+  co.seed = o.sampling.seed;
+  const std::vector<ConditionMatch> matches = match_conditions(gens, truths, co);
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    SampleResult& r = s->rows[i];
+    const ConditionMatch& m = matches[i];
+    if (m.nearest < 0) continue;
+    r.nearest_uid = s->rows[static_cast<std::size_t>(m.nearest)].uid;
+    r.nearest_distance = m.nearest_distance;
+    r.own_distance = m.own_distance;
+    r.condition_correct = m.correct();
+  }
+  s->condition_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -134,6 +159,8 @@ EvalSummary run_evaluation(const EvalOptions& o) {
   metric_options.samples = o.samples;
   metric_options.seed = o.sampling.seed;
   const long count = o.limit > 0 ? std::min(o.limit, dataset.size()) : dataset.size();
+  std::vector<Mesh> truths;
+  std::vector<std::optional<Mesh>> generations;
   for (long i = 0; i < count; ++i) {
     const DatasetRecord record = dataset.read(i);
     const GroundTruth gt = ground_truth(record, *tokenizer, config);
@@ -144,7 +171,9 @@ EvalSummary run_evaluation(const EvalOptions& o) {
     row.gt_tokens = gt.tokens;
     row.s_ratio = gt.tokens > 0 ? static_cast<double>(gt.tokens) / (9.0 * static_cast<double>(row.gt_faces)) : kNaN;
     row.gt_note = gt.note;
+    auto t_metric = std::chrono::steady_clock::now();
     row.floor = sampling_floor(gt.mesh, metric_options);
+    summary.metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
 
     const PointCloud points = record.points.topRows(std::min<Eigen::Index>(o.points, record.points.rows()));
     const int faces = static_cast<int>(std::lround(o.faces_scale * static_cast<double>(row.gt_faces)));
@@ -153,6 +182,9 @@ EvalSummary run_evaluation(const EvalOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     const MeshGenerationResult g = generator.generate(points, config.face_count_condition ? faces : -1, sampling);
     row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary.generation_seconds += row.seconds;
+    truths.push_back(gt.mesh);
+    generations.emplace_back();
     row.status = to_string(g.generated.status);
     row.generated_tokens = static_cast<long>(g.generated.tokens.size());
     const std::string stem = sample_file_stem(record.uid, static_cast<std::size_t>(i));
@@ -166,7 +198,10 @@ EvalSummary run_evaluation(const EvalOptions& o) {
       row.decoded = true;
       row.num_v = generated.vertices.rows();
       row.num_f = generated.faces.rows();
+      t_metric = std::chrono::steady_clock::now();
       row.metrics = compare_meshes(generated, gt.mesh, metric_options);
+      summary.metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+      generations.back() = generated;
       write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);
     }
     if (o.progress) {
@@ -194,7 +229,8 @@ EvalSummary run_evaluation(const EvalOptions& o) {
     summary.perplexity = std::exp(tf.mean_loss);
     summary.perplexity_tokens = tf.tokens;
   }
-  summarize(&summary);
+  match_all_conditions(&summary, truths, generations, o);
+  summarize(&summary, o.bootstrap);
   write_eval_report(summary, o);
   return summary;
 }

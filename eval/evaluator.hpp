@@ -3,9 +3,12 @@
 // report folder (per-sample CSV, summary.json and .md, report.html).
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
+#include "eval/bootstrap.hpp"
+#include "eval/condition_accuracy.hpp"
 #include "eval/metrics.hpp"
 #include "model/sampling.hpp"
 
@@ -23,6 +26,8 @@ struct EvalOptions {
   long perplexity_batches = 0;  // 0: the whole split
   int report_samples = 6;    // shown side by side in report.html
   int threads = 0;           // 0: all cores
+  int condition_samples = 2000;  // surface samples per mesh for condition accuracy
+  BootstrapOptions bootstrap;    // confidence intervals of the means
   bool progress = true;
   SamplingOptions sampling;
 };
@@ -41,13 +46,25 @@ struct SampleResult {
   long num_v = 0, num_f = 0;
   MeshMetrics metrics, floor;  // generation vs truth, truth vs its resampling
   double seconds = 0;          // generation time
+  // Condition: the evaluated ground truth nearest to the generation (its own
+  // target when the model followed the point cloud).
+  std::string nearest_uid;
+  double nearest_distance = 0, own_distance = 0;
+  bool condition_correct = false;
 };
 
 struct EvalSummary {
   long samples = 0, decoded = 0, decode_failures = 0, length_limited = 0, not_encodable = 0;
   double cd = 0, ecd = 0, nc = 0, num_v = 0, num_f = 0, v_ratio = 0, f_ratio = 0, s_ratio = 0, perplexity = 0;
   double floor_cd = 0, floor_ecd = 0, floor_nc = 0;
+  // Share of samples whose generation is nearer its own target than any other
+  // evaluated ground truth (a failed generation counts as not following).
+  double condition_accuracy = 0;
+  double condition_seconds = 0, generation_seconds = 0, metric_seconds = 0;
   long perplexity_tokens = 0, ecd_undefined = 0;
+  // 95% bootstrap intervals over samples of every mean above, by its
+  // summary.json name (cd, ecd, nc, ..., condition_accuracy, floor_cd, ...).
+  std::map<std::string, Interval> intervals;
   std::string tokenizer, checkpoint, data;
   std::vector<SampleResult> rows;
 };

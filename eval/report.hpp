@@ -1,7 +1,6 @@
 // Writes an evaluation's folder: samples.csv (one row per sample),
-// summary.json, summary.md (the paper's Table 1 columns) and report.html
-// (the table and a few ground truth / generation pairs in a 3-D viewer that
-// works offline: plain canvas, no downloads).
+// summary.json, summary.md (the paper's Table 1 columns with intervals and
+// condition accuracy) and report.html (see report_html.hpp).
 #pragma once
 
 #include <cstddef>
@@ -17,8 +16,12 @@ std::string sample_file_stem(const std::string& uid, std::size_t index);
 
 void write_eval_report(const EvalSummary& summary, const EvalOptions& options);
 
+// A summary's mean `name` (times `scale`) with its interval, "mean [lo, hi]".
+std::string summary_cell(const EvalSummary& s, const std::string& name, double mean, double scale, int precision);
+
 // The Markdown table row of a summary: | name | CD | ECD | NC | #V | #F |
-// V_Ratio | F_Ratio | S_Ratio | Perplexity |, CD and ECD x 10^-2.
+// V_Ratio | F_Ratio | S_Ratio | Perplexity | Condition accuracy |, CD and
+// ECD x 10^-2.
 std::string table1_header();
 std::string table1_row(const std::string& name, const EvalSummary& s);
 

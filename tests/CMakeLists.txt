@@ -14,6 +14,7 @@ add_executable(meshlm_tests
   test_config.cpp
   test_prepare.cpp
   test_metrics.cpp
+  test_condition_and_intervals.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_data meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_tests PRIVATE

@@ -42,4 +42,25 @@ Mesh icosphere() {
   return m;
 }
 
+// Axis-aligned cube of side `side` centred at the origin, 12 triangles.
+inline Mesh cube(double side = 1.0) {
+  Mesh m;
+  m.vertices.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+    m.vertices.row(i) << ((i & 1) ? 0.5 : -0.5) * side, ((i & 2) ? 0.5 : -0.5) * side, ((i & 4) ? 0.5 : -0.5) * side;
+  m.faces.resize(12, 3);
+  m.faces << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5;
+  return m;
+}
+
+// A flat unit square in the z = 0 plane (two triangles).
+inline Mesh square() {
+  Mesh m;
+  m.vertices.resize(4, 3);
+  m.vertices << -0.5, -0.5, 0, 0.5, -0.5, 0, 0.5, 0.5, 0, -0.5, 0.5, 0;
+  m.faces.resize(2, 3);
+  m.faces << 0, 1, 2, 0, 2, 3;
+  return m;
+}
+
 }  // namespace meshlm::test

@@ -18,6 +18,7 @@
 #include "tests/tiny_run.hpp"
 #include "trainer/child_process.hpp"
 #include "trainer/sweep.hpp"
+#include "trainer/sweep_table.hpp"
 #include "trainer/trainer.hpp"
 
 using namespace meshlm;
@@ -81,6 +82,21 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
                           "decode_failures", "samples"})
     CHECK(j.contains(key));
   CHECK(j["samples"] == s.samples);
+  // Condition accuracy and the intervals of the means.
+  REQUIRE(j.contains("condition_accuracy"));
+  CHECK(j["condition_accuracy"].get<double>() >= 0.0);
+  CHECK(j["condition_accuracy"].get<double>() <= 1.0);
+  for (const char* key : {"cd", "nc", "f_ratio", "s_ratio", "condition_accuracy", "floor_cd"}) {
+    INFO(key);
+    REQUIRE(j["ci95"].contains(key));
+    CHECK(j["ci95"][key].size() == 2);
+  }
+  CHECK(j["bootstrap"]["resamples"] == o.bootstrap.resamples);
+  CHECK(j["condition"]["samples"] == o.condition_samples);
+  for (const auto& r : s.rows)
+    if (r.decoded) CHECK(!r.nearest_uid.empty());
+  CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains("nearest_uid"));
+  CHECK_THAT(slurp(dir.path("eval/summary.md")), Catch::Contains("Condition accuracy"));
   CHECK(j["failures"].size() == static_cast<std::size_t>(s.decode_failures));
   CHECK(lines_of(dir.path("eval/samples.csv")) == 1 + s.samples);  // header + one per sample
   CHECK(slurp(dir.path("eval/summary.md")).find("S_Ratio") != std::string::npos);
@@ -165,6 +181,33 @@ TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns ski
   o.config = dir.file("no_source.yaml", head + "  reference: {rows: [{name: p, cd: 1}]}\n");
   CHECK_THROWS_WITH(run_sweep(o), Catch::Contains("source"));
   CHECK(!fs::exists(dir.path("out2/runs/x")));
+}
+
+TEST_CASE("sweep table: intervals in the cells, differences larger than them listed", "[eval][sweep]") {
+  const auto row = [](const std::string& name, const std::string& data, double cd, double lo, double hi, double acc) {
+    SweepRow r;
+    r.name = name;
+    r.eval_data = data;
+    r.ok = true;
+    r.cd = cd;
+    r.condition_accuracy = acc;
+    r.ci["cd"] = {lo, hi};
+    r.ci["condition_accuracy"] = {acc - 0.05, acc + 0.05};
+    return r;
+  };
+  const std::vector<SweepRow> rows = {row("amt", "seen.h5", 0.020, 0.018, 0.022, 0.9),
+                                      row("naive", "seen.h5", 0.050, 0.045, 0.055, 0.88),
+                                      row("unsort", "seen.h5", 0.021, 0.017, 0.030, 0.5),
+                                      row("amt-unseen", "unseen.h5", 0.300, 0.290, 0.310, 0.1)};
+  const std::string md = sweep_table_markdown(rows, {});
+  CHECK_THAT(md, Catch::Contains("| amt | 2.000 [1.800, 2.200] |"));
+  CHECK_THAT(md, Catch::Contains("Differences larger than their intervals"));
+  CHECK_THAT(md, Catch::Contains("amt 2.000 vs naive 5.000"));      // CD: apart
+  CHECK_THAT(md, Catch::Contains("unsort 2.100 vs naive 5.000"));
+  CHECK(md.find("amt 2.000 vs unsort") == std::string::npos);         // overlapping: noise
+  CHECK_THAT(md, Catch::Contains("amt 0.900 vs unsort 0.500"));      // accuracy: apart
+  CHECK(md.find("amt-unseen 30") == std::string::npos);               // other data: not compared
+  CHECK(md.find("vs amt-unseen") == std::string::npos);
 }
 
 namespace {

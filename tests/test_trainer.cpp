@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "data/checkpoint_folder.hpp"
 #include "data/error.hpp"
 #include "data/mesh_io.hpp"
 #include "data/prepare.hpp"
@@ -46,6 +47,48 @@ TEST_CASE("training resumes bit for bit and the loss falls", "[trainer][resume]"
   int kept = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.path("a/checkpoints"))) kept += e.is_directory();
   CHECK(kept <= 3);
+}
+
+// A token budget (the equal-compute comparison of tokenizations): the run ends
+// after the first step whose cumulative tokens reach it, and a stopped and
+// resumed budgeted run repeats the uninterrupted one exactly.
+TEST_CASE("train.max_tokens stops at the step that spends the budget and resumes exactly", "[trainer][max-tokens]") {
+  TempDir dir;
+  prepare_data(dir);
+  const std::string config = write_config(dir);
+  run_training({config, dir.path("free"), false, {"train.steps=12"}, true, 0});
+  const auto free_lines = read_metrics(dir.path("free/metrics.jsonl"));
+  REQUIRE(free_lines.size() == 12);
+  for (std::size_t i = 1; i < free_lines.size(); ++i) CHECK(free_lines[i].train_tokens > free_lines[i - 1].train_tokens);
+  // One token short of what 7 steps predicted: the budget is reached at step 7.
+  const long budget = free_lines[6].train_tokens - 1;
+  REQUIRE(budget > free_lines[5].train_tokens);
+  const std::vector<std::string> overrides = {"train.steps=12", "train.max_tokens=" + std::to_string(budget)};
+  const TrainSummary whole = run_training({config, dir.path("budget"), false, overrides, true, 0});
+  CHECK_FALSE(whole.interrupted);
+  CHECK(whole.steps == 7);
+  CHECK(checkpoint_step(latest_checkpoint(dir.path("budget"))) == 7);
+  const auto budget_lines = read_metrics(dir.path("budget/metrics.jsonl"));
+  REQUIRE(budget_lines.size() == 7);
+  CHECK(budget_lines.back().train_tokens == free_lines[6].train_tokens);  // same data, same order
+  CHECK(budget_lines.back().tokens_per_s > 0);  // the last step is a log step
+
+  TrainRunOptions r{config, dir.path("resumed"), false, overrides, true, 3};
+  CHECK(run_training(r).interrupted);
+  r.resume = true;
+  r.stop_after = 0;
+  const TrainSummary rest = run_training(r);
+  CHECK_FALSE(rest.interrupted);
+  CHECK(rest.steps == 4);
+  const auto lb = losses(dir.path("budget")), lr = losses(dir.path("resumed"));
+  REQUIRE(lr.size() == lb.size());
+  for (std::size_t i = 0; i < lb.size(); ++i) {
+    INFO("step " << i + 1);
+    CHECK(std::to_string(lr[i]) == std::to_string(lb[i]));
+    CHECK(lr[i] == lb[i]);
+  }
+  CHECK_THROWS_WITH(run_training({config, dir.path("bad"), false, {"train.max_tokens=-1"}, true, 0}),
+                    Catch::Contains("max_tokens"));
 }
 
 // The sweeps' slow loss curves are generalization, not a model that cannot

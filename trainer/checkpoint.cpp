@@ -29,7 +29,8 @@ std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch
   torch::save(optimizer, (tmp / "optimizer.pt").string());
   torch::save(at::detail::getDefaultCPUGenerator().get_state(), (tmp / "rng.pt").string());
   nlohmann::json s = {{"step", state.step}, {"epoch", state.epoch}, {"batch_in_epoch", state.batch_in_epoch},
-                      {"best_val_loss", state.best_val_loss}, {"best_step", state.best_step}};
+                      {"best_val_loss", state.best_val_loss}, {"best_step", state.best_step},
+                      {"tokens", state.tokens}};
   std::ofstream(tmp / "state.json") << s.dump(2) << "\n";
   write_manifest(tmp.string(), {"model.safetensors", "optimizer.pt", "rng.pt", "state.json"});
   fs::remove_all(final_dir, ec);
@@ -56,6 +57,7 @@ TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::opt
   state.batch_in_epoch = s["batch_in_epoch"];
   state.best_val_loss = s["best_val_loss"];
   state.best_step = s["best_step"];
+  state.tokens = s.value("tokens", 0L);  // checkpoints from before train.max_tokens
   return state;
 }
 

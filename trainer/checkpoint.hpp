@@ -20,6 +20,7 @@ struct TrainState {
   long batch_in_epoch = 0;
   double best_val_loss = -1;
   long best_step = -1;
+  long tokens = 0;  // predicted training tokens so far (train.max_tokens counts these)
 };
 
 std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer,

@@ -13,7 +13,11 @@ namespace meshlm {
 namespace {
 
 std::string to_json_line(const MetricsLine& m) {
-  nlohmann::ordered_json j = {{"step", m.step}, {"loss", m.loss}, {"lr", m.lr}, {"tokens_per_s", m.tokens_per_s}, {"s_per_step", m.seconds_per_step}};
+  nlohmann::ordered_json j = {{"step", m.step}, {"loss", m.loss}, {"lr", m.lr}, {"train_tokens", m.train_tokens}};
+  if (m.seconds_per_step > 0) {
+    j["tokens_per_s"] = m.tokens_per_s;
+    j["s_per_step"] = m.seconds_per_step;
+  }
   if (m.has_val) {
     j["val_loss"] = m.val_loss;
     j["val_perplexity"] = m.val_perplexity;
@@ -37,6 +41,7 @@ std::vector<MetricsLine> read_metrics(const std::string& path) {
     m.lr = j.value("lr", 0.0);
     m.tokens_per_s = j.value("tokens_per_s", 0.0);
     m.seconds_per_step = j.value("s_per_step", 0.0);
+    m.train_tokens = j.value("train_tokens", 0L);
     if (j.contains("val_loss")) {
       m.has_val = true;
       m.val_loss = j["val_loss"];

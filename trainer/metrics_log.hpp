@@ -9,7 +9,11 @@ namespace meshlm {
 
 struct MetricsLine {
   long step = 0;
-  double loss = 0, lr = 0, tokens_per_s = 0, seconds_per_step = 0;
+  double loss = 0, lr = 0;
+  // Throughput since the previous log line; only log steps measure it (0:
+  // not measured, and then not written).
+  double tokens_per_s = 0, seconds_per_step = 0;
+  long train_tokens = 0;  // predicted training tokens so far, over all ranks
   bool has_val = false;
   double val_loss = 0, val_perplexity = 0;
 };

@@ -121,11 +121,22 @@ struct SignalForwarding {
   }
 };
 
-// Finished means the newest checkpoint is the last step: a training stopped
-// by a signal also exits with status 0.
-bool training_complete(const fs::path& run_dir, long steps) {
+// Step and training tokens of a run's newest checkpoint (0, 0 without one).
+std::pair<long, long> trained_so_far(const fs::path& run_dir) {
   const std::string last = latest_checkpoint(run_dir.string());
-  return !last.empty() && checkpoint_step(last) >= steps;
+  if (last.empty()) return {0, 0};
+  long tokens = 0;
+  std::ifstream in(fs::path(last) / "state.json");
+  const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+  if (!s.is_discarded()) tokens = s.value("tokens", 0L);
+  return {checkpoint_step(last), tokens};
+}
+
+// Finished means the newest checkpoint spent the budget (its last step or its
+// token budget): a training stopped by a signal also exits with status 0.
+bool training_complete(const fs::path& run_dir, const SweepVariant& v) {
+  const auto [step, tokens] = trained_so_far(run_dir);
+  return step >= v.train_steps || (v.train_max_tokens > 0 && tokens >= v.train_max_tokens);
 }
 
 }  // namespace
@@ -164,6 +175,7 @@ SweepConfig SweepConfig::from_file(const std::string& path) {
       const RunConfig run = RunConfig::from_file(c.base, overrides);
       if (v.eval.data.empty()) v.eval.data = run.train.eval_data;
       v.train_steps = run.train.steps;
+      v.train_max_tokens = run.train.max_tokens;
     } catch (const Error& e) {
       MESHLM_FAIL(path << ": variant '" << v.name << "': " << e.what());
     }
@@ -199,11 +211,11 @@ SweepResult run_sweep(const SweepOptions& o) {
       if (fs::exists(dir / "done.json")) {
         // A finished run of another length (the base config changed since) would
         // be evaluated as if it were this sweep's.
-        const std::string last = latest_checkpoint(dir.string());
-        const long trained = last.empty() ? 0 : checkpoint_step(last);
-        MESHLM_CHECK(trained == v.train_steps, dir.string() << ": finished with " << trained << " steps, but variant '"
-                                                           << v.name << "' now asks for " << v.train_steps
-                                                           << "; move the run away or set sweep.out to a new folder");
+        const long trained = trained_so_far(dir).first;
+        MESHLM_CHECK(training_complete(dir, v) && (v.train_max_tokens > 0 || trained == v.train_steps),
+                     dir.string() << ": finished with " << trained << " steps, but variant '" << v.name << "' now asks for "
+                                  << v.train_steps << " steps" << (v.train_max_tokens > 0 ? " or " + std::to_string(v.train_max_tokens) + " tokens" : "")
+                                  << "; move the run away or set sweep.out to a new folder");
       } else {
         Job j;
         j.train = true;
@@ -280,7 +292,7 @@ SweepResult run_sweep(const SweepOptions& o) {
     j.exit = e;
     j.finished = true;
     j.failed = e.exit_code != 0 ||
-               (j.train && !training_complete(out / "runs" / j.run, c.variants[j.variant].train_steps));
+               (j.train && !training_complete(out / "runs" / j.run, c.variants[j.variant]));
     child_seconds += e.seconds;
     if (j.train && !j.failed) {
       nlohmann::json done = {{"seconds", e.seconds}, {"peak_mb", e.peak_mb}};
@@ -306,6 +318,8 @@ SweepResult run_sweep(const SweepOptions& o) {
     SweepRow row;
     row.name = c.variants[i].name;
     row.run = run_of_variant[i];
+    row.eval_data = c.variants[i].eval.data;
+    row.faces_scale = c.variants[i].eval.faces_scale;
     const fs::path run_dir = out / "runs" / row.run, eval_dir = out / "variants" / row.name;
     try {
       MESHLM_CHECK(fs::exists(run_dir / "done.json"), "training did not finish (see " << (out / "runs" / (row.run + ".train.log")).string() << ")");
@@ -336,6 +350,11 @@ SweepResult run_sweep(const SweepOptions& o) {
       row.f_ratio = json_double(s, "f_ratio");
       row.s_ratio = json_double(s, "s_ratio");
       row.perplexity = json_double(s, "perplexity");
+      row.condition_accuracy = json_double(s, "condition_accuracy");
+      if (s.contains("ci95") && s["ci95"].is_object())
+        for (const auto& [name, pair] : s["ci95"].items())
+          if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
+            row.ci[name] = {pair[0].get<double>(), pair[1].get<double>()};
       if (s.contains("sampling_floor")) {
         row.floor_cd = json_double(s["sampling_floor"], "cd");
         row.floor_ecd = json_double(s["sampling_floor"], "ecd");

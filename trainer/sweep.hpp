@@ -25,6 +25,7 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,7 +44,8 @@ struct SweepVariant {
   std::string name;
   std::vector<std::string> train;  // overrides on top of the sweep's
   SweepEval eval;
-  long train_steps = 0;  // resolved: a training that exits earlier was interrupted
+  long train_steps = 0;       // resolved: a training that exits earlier was interrupted
+  long train_max_tokens = 0;  // resolved train.max_tokens (0: steps alone end the run)
 };
 
 // A row of someone else's table, in the table's units (CD and ECD x 10^-2,
@@ -79,10 +81,15 @@ struct SweepOptions {
 };
 
 struct SweepRow {
-  std::string name, run;
+  std::string name, run, eval_data;
+  double faces_scale = 1.0;
   bool ok = false;
   std::string error;
   double cd = 0, ecd = 0, nc = 0, num_v = 0, num_f = 0, v_ratio = 0, f_ratio = 0, s_ratio = 0, perplexity = 0;
+  double condition_accuracy = 0;
+  // 95% bootstrap intervals from the evaluation's summary.json ("ci95"), by
+  // the summary's names (cd, condition_accuracy, ...), plain units.
+  std::map<std::string, std::pair<double, double>> ci;
   // The ground truth against a resampling of itself, on this variant's eval set.
   double floor_cd = 0, floor_ecd = 0, floor_nc = 0;
   long decode_failures = 0, samples = 0;

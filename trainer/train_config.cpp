@@ -11,6 +11,7 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.train_data = r.get("train_data", c.train_data);
   c.eval_data = r.get("eval_data", c.eval_data);
   c.steps = r.get("steps", c.steps);
+  c.max_tokens = r.get("max_tokens", c.max_tokens);
   c.batch_size = r.get("batch_size", c.batch_size);
   c.grad_accum = r.get("grad_accum", c.grad_accum);
   c.points = r.get("points", c.points);
@@ -44,6 +45,7 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(eval_every > 0 && log_every > 0 && checkpoint_every > 0 && keep_last >= 1 && eval_batches > 0,
                "train.eval_every, log_every, checkpoint_every, eval_batches, keep_last must be positive");
   MESHLM_CHECK(threads >= 0, "train.threads must not be negative");
+  MESHLM_CHECK(max_tokens >= 0, "train.max_tokens must not be negative (0: no token budget)");
   MESHLM_CHECK(precision == "float32" || precision == "bfloat16",
                "train.precision must be float32 or bfloat16, got '" << precision << "'");
 }
@@ -65,6 +67,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   y << std::boolalpha;
   y << "# resolved from " << path << "\n" << c.model.to_yaml() << "\n";
   y << "train:\n  train_data: " << c.train.train_data << "\n  eval_data: " << c.train.eval_data << "\n  steps: " << c.train.steps
+    << "\n  max_tokens: " << c.train.max_tokens
     << "\n  batch_size: " << c.train.batch_size << "\n  grad_accum: " << c.train.grad_accum << "\n  points: " << c.train.points
     << "\n  lr: " << c.train.lr << "\n  warmup_start_lr: " << c.train.warmup_start_lr << "\n  min_lr: " << c.train.min_lr
     << "\n  warmup_steps: " << c.train.warmup_steps << "\n  weight_decay: " << c.train.weight_decay << "\n  betas: ["

@@ -15,6 +15,10 @@ namespace meshlm {
 struct TrainConfig {
   std::string train_data, eval_data;  // prepared .h5 files
   long steps = 1000;
+  // Token budget: stop after the step at which the predicted training tokens
+  // reach it (0: off). `steps` stays the upper bound; the schedule runs on
+  // whichever budget is further spent, so that it ends where training ends.
+  long max_tokens = 0;
   int batch_size = 1;   // per process, per micro-step
   int grad_accum = 1;
   int points = 4096;    // of each sample's cloud fed to the encoder
@@ -33,6 +37,7 @@ struct TrainConfig {
   // weights, gradients and optimizer state.
   std::string precision = "float32";
   bool bfloat16() const { return precision == "bfloat16"; }
+  bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 
   static TrainConfig read(ConfigReader section);
   void validate() const;

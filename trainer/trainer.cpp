@@ -127,8 +127,8 @@ TrainSummary run_training(const TrainRunOptions& o) {
   long tokens_since_log = 0, steps_since_log = 0;
   const long start_step = state.step;
   bool stop = false;
-  while (state.step < c.train.steps && !stop) {
-    const double lr = learning_rate(c.train, state.step);
+  while (!c.train.budget_spent(state.step, state.tokens) && !stop) {
+    const double lr = learning_rate(c.train, state.step, state.tokens);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     optimizer.zero_grad();
     double loss_sum = 0;
@@ -159,6 +159,8 @@ TrainSummary run_training(const TrainRunOptions& o) {
     if (c.train.grad_clip > 0) torch::nn::utils::clip_grad_norm_(params, c.train.grad_clip);
     optimizer.step();
     ++state.step;
+    state.tokens += tokens;
+    const bool last_step = c.train.budget_spent(state.step, state.tokens);
     tokens_since_log += tokens;
     ++steps_since_log;
     summary.last_loss = loss;
@@ -166,13 +168,14 @@ TrainSummary run_training(const TrainRunOptions& o) {
     const bool local_stop = g_stop || (o.stop_after > 0 && state.step - start_step >= o.stop_after);
     stop = dist.all_reduce_sum({local_stop ? 1.0 : 0.0})[0] > 0;
 
-    const bool log_now = state.step % c.train.log_every == 0 || state.step == c.train.steps;
-    const bool eval_now = !c.train.eval_data.empty() && (state.step % c.train.eval_every == 0 || state.step == c.train.steps);
+    const bool log_now = state.step % c.train.log_every == 0 || last_step;
+    const bool eval_now = !c.train.eval_data.empty() && (state.step % c.train.eval_every == 0 || last_step);
     if (!main_rank) continue;
     MetricsLine line;
     line.step = state.step;
     line.loss = loss;
     line.lr = lr;
+    line.train_tokens = state.tokens;
     if (log_now || eval_now) {
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_log).count();
       line.tokens_per_s = tokens_since_log / dt;
@@ -200,14 +203,14 @@ TrainSummary run_training(const TrainRunOptions& o) {
       t_log = std::chrono::steady_clock::now();
       tokens_since_log = steps_since_log = 0;
     }
-    if (state.step % c.train.checkpoint_every == 0 || state.step == c.train.steps || stop) {
+    if (state.step % c.train.checkpoint_every == 0 || last_step || stop) {
       summary.last_checkpoint = save_checkpoint(o.run_dir, *model, optimizer, state);
       prune_checkpoints(o.run_dir, c.train.keep_last, state.best_step);
     }
   }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
-  summary.interrupted = state.step < c.train.steps;
+  summary.interrupted = !c.train.budget_spent(state.step, state.tokens);
   summary.steps = state.step - start_step;
   summary.best_val_loss = state.best_val_loss;
   if (metrics) metrics->write_curve();
