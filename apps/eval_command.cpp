@@ -20,7 +20,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--samples", o->samples, "metric samples per mesh (the paper: 10000; 100000 for finer edges)")
       ->capture_default_str();
   sub->add_option("--faces-scale", o->faces_scale, "face-count condition: scale x ground-truth faces")->capture_default_str();
-  sub->add_option("--points", o->points, "encoder points per sample")->capture_default_str();
+  sub->add_option("--points", o->points, "encoder points per sample (0: the run's train.points, else 4096)")
+      ->capture_default_str();
   sub->add_option("--perplexity-batches", o->perplexity_batches, "teacher-forced batches for perplexity (0: all)")
       ->capture_default_str();
   sub->add_option("--report-samples", o->report_samples, "ground truth / generation pairs shown in report.html")

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   add(meshlm::cli::add_eval_command);
   add(meshlm::cli::add_sweep_command);
   add(meshlm::cli::add_launch_command);
+  add(meshlm::cli::add_compare_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

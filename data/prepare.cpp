@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,7 @@ PrepareConfig PrepareConfig::read(ConfigReader r) {
   c.points_source = pts.get("source", c.points_source);
   c.dedup_tolerance = r.child("dedup").get("tolerance", c.dedup_tolerance);
   c.eval_size = r.get("eval_size", c.eval_size);
+  c.eval_max_fraction = r.get("eval_max_fraction", c.eval_max_fraction);
   c.seed = r.get("seed", c.seed);
   c.workers = r.get("workers", c.workers);
   c.validate();
@@ -64,6 +66,8 @@ void PrepareConfig::validate() const {
   MESHLM_CHECK(points_source == "watertight" || points_source == "mesh",
                "data.points.source must be 'watertight' or 'mesh', got '" << points_source << "'");
   MESHLM_CHECK(eval_size >= 0 && workers >= 0, "data.eval_size and data.workers must not be negative");
+  MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5,
+               "data.eval_max_fraction must be in [0, 0.5], got " << eval_max_fraction);
   MESHLM_CHECK(shard_count >= 1 && shard_index >= 0 && shard_index < shard_count, "bad shard " << shard_index << "/" << shard_count);
 }
 
@@ -183,8 +187,8 @@ void write_report(const std::string& dir, const PrepareReport& r, const nlohmann
 }
 
 // Dedup, split and write: shared by prepare (in memory) and merge-datasets.
-void assemble(std::vector<DatasetRecord> records, const std::string& output, int eval_size, std::uint64_t seed,
-              double tolerance, int points, PrepareReport* report) {
+void assemble(std::vector<DatasetRecord> records, const std::string& output, int eval_size, double eval_max_fraction,
+              std::uint64_t seed, double tolerance, int points, PrepareReport* report) {
   std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.uid < b.uid; });
   std::vector<DedupItem> items;
   for (const auto& r : records) items.push_back({r.uid, r.mesh});
@@ -199,7 +203,8 @@ void assemble(std::vector<DatasetRecord> records, const std::string& output, int
   std::mt19937_64 rng(seed);
   std::vector<int> order = kept;
   std::shuffle(order.begin(), order.end(), rng);
-  const std::size_t n_eval = std::min<std::size_t>(eval_size, order.size() / 5);
+  const std::size_t n_eval = std::min<std::size_t>(
+      eval_size, static_cast<std::size_t>(std::floor(eval_max_fraction * static_cast<double>(order.size()) + 1e-9)));
   std::set<int> eval(order.begin(), order.begin() + static_cast<long>(n_eval));
   DatasetWriter train((fs::path(output) / "train.h5").string(), points), val((fs::path(output) / "eval.h5").string(), points);
   for (int i : kept) (eval.count(i) ? val : train).append(records[i]);
@@ -297,7 +302,7 @@ PrepareReport run_prepare(const PrepareConfig& c) {
     report.kept = static_cast<long>(records.size());
     report.outputs = {(fs::path(c.output) / name).string()};
   } else {
-    assemble(std::move(records), c.output, c.eval_size, c.seed, c.dedup_tolerance, c.points, &report);
+    assemble(std::move(records), c.output, c.eval_size, c.eval_max_fraction, c.seed, c.dedup_tolerance, c.points, &report);
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report(c.output, report, rejected_assets);
@@ -305,7 +310,7 @@ PrepareReport run_prepare(const PrepareConfig& c) {
 }
 
 PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::string& output, int eval_size,
-                             std::uint64_t seed, double dedup_tolerance) {
+                             std::uint64_t seed, double dedup_tolerance, double eval_max_fraction) {
   const auto t0 = std::chrono::steady_clock::now();
   MESHLM_CHECK(!inputs.empty(), "merge-datasets: no input files");
   std::error_code ec;
@@ -324,7 +329,8 @@ PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::
   report.seen = static_cast<long>(records.size());
   for (const auto& r : records)
     if (r.sdf_chamfer >= 0) report.sdf_chamfer.push_back(r.sdf_chamfer);
-  assemble(std::move(records), output, eval_size, seed, dedup_tolerance, points, &report);
+  MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5, "merge-datasets: eval_max_fraction must be in [0, 0.5]");
+  assemble(std::move(records), output, eval_size, eval_max_fraction, seed, dedup_tolerance, points, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report(output, report, nlohmann::json::array());
   return report;

@@ -24,7 +24,11 @@ struct PrepareConfig {
   int points = 8192;
   std::string points_source = "watertight";  // or "mesh"
   double dedup_tolerance = 1e-3;
-  int eval_size = 4000;  // capped at a fifth of the kept meshes
+  int eval_size = 4000;  // capped at eval_max_fraction of the kept meshes
+  // The cap keeps a large default eval_size from emptying a small corpus'
+  // training split; a study that needs a held-out set of a given size on a
+  // small corpus raises it (at most 0.5: training keeps the larger part).
+  double eval_max_fraction = 0.2;
   std::uint64_t seed = 0;
   int workers = 0;  // 0: all cores
   int shard_index = 0, shard_count = 1;
@@ -52,6 +56,6 @@ PrepareReport run_prepare(const PrepareConfig& config);
 
 // Joins shard files: dedup across them, seeded split, train.h5 / eval.h5.
 PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::string& output, int eval_size,
-                             std::uint64_t seed, double dedup_tolerance);
+                             std::uint64_t seed, double dedup_tolerance, double eval_max_fraction = 0.2);
 
 }  // namespace meshlm

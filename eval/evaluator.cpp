@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "data/checkpoint_folder.hpp"
+#include "data/config_reader.hpp"
 #include "data/dataset.hpp"
 #include "data/error.hpp"
 #include "data/load_quantized.hpp"
@@ -134,7 +135,23 @@ std::string resolve_model_file(const std::string& checkpoint) {
   return (fs::path(latest) / "model.safetensors").string();
 }
 
-EvalSummary run_evaluation(const EvalOptions& o) {
+int training_points(const std::string& checkpoint, int fallback) {
+  // A run folder, a step folder (RUN/checkpoints/step_N) or a model file in one.
+  fs::path p = fs::absolute(checkpoint);
+  if (fs::is_regular_file(p)) p = p.parent_path();
+  for (int up = 0; up < 3 && !p.empty(); ++up, p = p.parent_path()) {
+    if (!fs::exists(p / "config.yaml")) continue;
+    ConfigReader train = ConfigReader::from_file((p / "config.yaml").string()).child("train");
+    return train.get("points", fallback);
+  }
+  return fallback;
+}
+
+EvalSummary run_evaluation(const EvalOptions& options) {
+  EvalOptions o = options;
+  // Fewer or more points than in training change the encoder's prefix: the
+  // condition the model learned is the one of its training point count.
+  if (o.points <= 0) o.points = training_points(o.checkpoint, 4096);
   MESHLM_CHECK(!o.data.empty(), "eval: no eval dataset (--data)");
   MESHLM_CHECK(o.samples > 0, "eval: --samples must be positive");
   MESHLM_CHECK(o.faces_scale > 0, "eval: --faces-scale must be positive");

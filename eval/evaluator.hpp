@@ -22,7 +22,7 @@ struct EvalOptions {
   long limit = 0;            // samples to generate (0: all)
   int samples = 10000;       // metric samples per mesh
   double faces_scale = 1.0;  // face-count condition: scale x ground-truth faces
-  int points = 4096;         // encoder points per sample
+  int points = 0;            // encoder points per sample; 0: the run's train.points (4096 without a run folder)
   long perplexity_batches = 0;  // 0: the whole split
   int report_samples = 6;    // shown side by side in report.html
   int threads = 0;           // 0: all cores
@@ -73,5 +73,9 @@ EvalSummary run_evaluation(const EvalOptions& options);
 
 // The model file a --checkpoint path names (file, step folder, run folder).
 std::string resolve_model_file(const std::string& checkpoint);
+
+// The point count the run behind `checkpoint` trained with (its run folder's
+// config.yaml), or `fallback` when the checkpoint is not in a run folder.
+int training_points(const std::string& checkpoint, int fallback);
 
 }  // namespace meshlm

@@ -98,6 +98,7 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
   j["checkpoint"] = s.checkpoint;
   j["data"] = s.data;
   j["metric_samples"] = o.samples;
+  j["points"] = o.points;
   j["faces_scale"] = o.faces_scale;
   j["seed"] = o.sampling.seed;
   nlohmann::json failures = nlohmann::json::array();

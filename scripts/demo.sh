@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The main job on the bundled default data. For now: fetch real artist meshes
-# from two Debian data packages (minetest-data, minetest-mod-pipeworks; see
-# README for licences), tokenize them with all five methods and print the
-# S_Ratio comparison, prepare them into HDF5 datasets, train the tiny model
-# on them and evaluate the trained model on the eval split.
+# The main job on the bundled default data: fetch real artist meshes from two
+# Debian data packages (minetest-data, minetest-mod-pipeworks; see README for
+# licences), tokenize them with all five methods and print the S_Ratio
+# comparison, prepare the small ones into HDF5 datasets, train the tiny model
+# until it reproduces its training meshes, and evaluate it twice: on those
+# meshes (seen: generated from their own point clouds) and on held-out ones
+# (unseen: what a tiny model trained on a dozen meshes does with a new shape).
 set -euo pipefail
 BUILD_DIR=${1:-build}
 OUT=${2:-demo-out}
@@ -24,18 +26,28 @@ echo "demo: $(find "$OUT/assets" -name '*.obj' | wc -l) meshes in $OUT/assets"
 
 "$BUILD_DIR/meshlm" tokenize --method all --output "$OUT/tokens.jsonl" "$OUT/assets" | tee "$OUT/report.txt"
 "$BUILD_DIR/meshlm" detokenize --method amt --out "$OUT/decoded" "$OUT/tokens.jsonl"
-# Meshes up to 400 faces, the size the tiny model is configured for.
+# Meshes of 40..200 faces: a dozen for training, three held out.
 "$BUILD_DIR/meshlm" prepare --quiet --config configs/data/default.yaml --input "$OUT/assets" --output "$OUT/prepared" \
-  data.eval_size=3 data.max_faces=400
+  data.eval_size=3 data.max_faces=200
 # A fresh run each time: the demo owns demo-out/run.
 rm -rf "$OUT/run"
-"$BUILD_DIR/meshlm" train --config configs/train/tiny.yaml --run-dir "$OUT/run" \
+"$BUILD_DIR/meshlm" train --config configs/train/demo.yaml --run-dir "$OUT/run" \
   train.train_data="$OUT/prepared/train.h5" train.eval_data="$OUT/prepared/eval.h5"
-rm -rf "$OUT/eval"
-"$BUILD_DIR/meshlm" eval --checkpoint "$OUT/run" --data "$OUT/prepared/eval.h5" --out "$OUT/eval" --samples 10000
+# Greedy decoding: the model's most likely mesh for each point cloud.
+for split in seen unseen; do
+  data="$OUT/prepared/train.h5"
+  [ "$split" = unseen ] && data="$OUT/prepared/eval.h5"
+  rm -rf "$OUT/eval-$split"
+  "$BUILD_DIR/meshlm" eval --checkpoint "$OUT/run" --data "$data" --out "$OUT/eval-$split" --samples 10000 --greedy \
+    --report-samples 12 --quiet
+done
+echo
+echo "demo: the trained model on its own training shapes (seen) and on held-out shapes (unseen):"
+"$BUILD_DIR/meshlm" compare --name seen --name unseen "$OUT/eval-seen" "$OUT/eval-unseen" | tee "$OUT/eval-rows.md"
 echo
 echo "demo: tokenizer comparison in $OUT/report.txt, tokens in $OUT/tokens.jsonl, decoded AMT meshes in $OUT/decoded/"
 echo "demo: datasets in $OUT/prepared/ (train.h5, eval.h5), preparation report $OUT/prepared/report.json"
 echo "demo: training run in $OUT/run/ (metrics.jsonl, loss curve $OUT/run/loss.svg, checkpoints/)"
-echo "demo: evaluation in $OUT/eval/ (summary.md, summary.json, samples.csv, meshes/)"
-echo "demo: report $OUT/eval/report.html"
+echo "demo: evaluations in $OUT/eval-seen/ and $OUT/eval-unseen/ (summary.md, summary.json, samples.csv, meshes/)"
+echo "demo: report $OUT/eval-seen/report.html"
+echo "demo: report $OUT/eval-unseen/report.html"

@@ -14,6 +14,7 @@
 #include "data/dataset.hpp"
 #include "data/number_format.hpp"
 #include "eval/evaluator.hpp"
+#include "eval/summary_compare.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/child_process.hpp"
@@ -93,6 +94,13 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   }
   CHECK(j["bootstrap"]["resamples"] == o.bootstrap.resamples);
   CHECK(j["condition"]["samples"] == o.condition_samples);
+  CHECK(j["points"] == 128);  // o.points 128; with 0 it is the run's train.points (also 128)
+  const std::string table = compare_evaluations({{"tiny", dir.path("eval")}});
+  CHECK_THAT(table, Catch::Contains("| tiny | " + std::to_string(s.samples) + " | "));
+  CHECK_THROWS_WITH(compare_evaluations({{"x", dir.path("nowhere")}}), Catch::Contains("nowhere/summary.json"));
+  CHECK(training_points(dir.path("run"), 7) == 128);
+  CHECK(training_points(latest_checkpoint(dir.path("run")), 7) == 128);
+  CHECK(training_points(dir.path("elsewhere.safetensors"), 7) == 7);
   for (const auto& r : s.rows)
     if (r.decoded) CHECK(!r.nearest_uid.empty());
   CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains("nearest_uid"));

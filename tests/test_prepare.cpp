@@ -197,6 +197,14 @@ TEST_CASE("prepare: a rerun reuses finished assets; shards merge to the same res
                                               dir.path("merged"), 1, 0, 1e-3);
   CHECK(merged.kept == 2);
   CHECK(merged.duplicates.size() == 2);
+  CHECK(merged.eval == 0);  // a fifth of two meshes: none held out
+  // A study that needs its held-out set raises the cap, up to half.
+  const PrepareReport half = merge_datasets({dir.path("sharded/shard-0-of-2.h5"), dir.path("sharded/shard-1-of-2.h5")},
+                                            dir.path("merged-half"), 1, 0, 1e-3, 0.5);
+  CHECK(half.eval == 1);
+  CHECK(half.train == 1);
+  CHECK_THROWS_WITH(merge_datasets({dir.path("sharded/shard-0-of-2.h5")}, dir.path("merged-bad"), 1, 0, 1e-3, 0.6),
+                    Catch::Contains("eval_max_fraction"));
 }
 
 TEST_CASE("prepare and datasets: bad input gets clear errors", "[prepare][bad-input]") {
@@ -210,6 +218,9 @@ TEST_CASE("prepare and datasets: bad input gets clear errors", "[prepare][bad-in
   PrepareConfig bad = small_config(dir.path("assets"), dir.path("out"));
   bad.points_source = "surface";
   CHECK_THROWS_WITH(run_prepare(bad), Catch::Contains("data.points.source"));
+  bad = small_config(dir.path("assets"), dir.path("out"));
+  bad.eval_max_fraction = 0.9;
+  CHECK_THROWS_WITH(run_prepare(bad), Catch::Contains("data.eval_max_fraction"));
 }
 
 TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint", "[loader]") {

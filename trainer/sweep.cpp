@@ -37,7 +37,9 @@ SweepEval read_eval(ConfigReader r, const SweepEval& defaults) {
   e.faces_scale = r.get("faces_scale", e.faces_scale);
   e.seed = r.get("seed", e.seed);
   e.greedy = r.get("greedy", e.greedy);
-  MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0, r.where("eval") << ": limit, samples, faces_scale out of range");
+  e.points = r.get("points", e.points);
+  MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0 && e.points >= 0,
+               r.where("eval") << ": limit, samples, faces_scale, points out of range");
   return e;
 }
 
@@ -139,6 +141,76 @@ bool training_complete(const fs::path& run_dir, const SweepVariant& v) {
   return step >= v.train_steps || (v.train_max_tokens > 0 && tokens >= v.train_max_tokens);
 }
 
+// One row per variant, from the files its run and evaluation left; a variant
+// without them gets a row naming what is missing.
+std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, const std::vector<std::string>& run_of_variant,
+                                   std::vector<std::string>* failures) {
+  std::vector<SweepRow> rows;
+  for (std::size_t i = 0; i < c.variants.size(); ++i) {
+    SweepRow row;
+    row.name = c.variants[i].name;
+    row.run = run_of_variant[i];
+    row.eval_data = c.variants[i].eval.data;
+    row.faces_scale = c.variants[i].eval.faces_scale;
+    const fs::path run_dir = out / "runs" / row.run, eval_dir = out / "variants" / row.name;
+    try {
+      MESHLM_CHECK(fs::exists(run_dir / "done.json"), "training did not finish (see " << (out / "runs" / (row.run + ".train.log")).string() << ")");
+      MESHLM_CHECK(fs::exists(eval_dir / "summary.json"), "evaluation did not finish (see " << (out / "variants" / (row.name + ".eval.log")).string() << ")");
+      const nlohmann::json done = nlohmann::json::parse(std::ifstream(run_dir / "done.json"));
+      const nlohmann::json s = nlohmann::json::parse(std::ifstream(eval_dir / "summary.json"));
+      row.train_seconds = json_double(done, "seconds");
+      row.train_peak_mb = json_double(done, "peak_mb");
+      if (fs::exists(eval_dir / "eval_process.json")) {
+        const nlohmann::json ep = nlohmann::json::parse(std::ifstream(eval_dir / "eval_process.json"));
+        row.eval_seconds = json_double(ep, "seconds");
+        row.eval_peak_mb = json_double(ep, "peak_mb");
+      }
+      double tps = 0;
+      long n = 0;
+      for (const auto& m : read_metrics((run_dir / "metrics.jsonl").string()))
+        if (m.tokens_per_s > 0) {
+          tps += m.tokens_per_s;
+          ++n;
+        }
+      row.tokens_per_s = n > 0 ? tps / static_cast<double>(n) : std::nan("");
+      row.cd = json_double(s, "cd");
+      row.ecd = json_double(s, "ecd");
+      row.nc = json_double(s, "nc");
+      row.num_v = json_double(s, "num_v");
+      row.num_f = json_double(s, "num_f");
+      row.v_ratio = json_double(s, "v_ratio");
+      row.f_ratio = json_double(s, "f_ratio");
+      row.s_ratio = json_double(s, "s_ratio");
+      row.perplexity = json_double(s, "perplexity");
+      row.condition_accuracy = json_double(s, "condition_accuracy");
+      if (s.contains("ci95") && s["ci95"].is_object())
+        for (const auto& [name, pair] : s["ci95"].items())
+          if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
+            row.ci[name] = {pair[0].get<double>(), pair[1].get<double>()};
+      if (s.contains("sampling_floor")) {
+        row.floor_cd = json_double(s["sampling_floor"], "cd");
+        row.floor_ecd = json_double(s["sampling_floor"], "ecd");
+        row.floor_nc = json_double(s["sampling_floor"], "nc");
+      }
+      row.decode_failures = s.value("decode_failures", 0L);
+      row.samples = s.value("samples", 0L);
+      row.ok = true;
+    } catch (const std::exception& e) {
+      row.error = e.what();
+      failures->push_back(row.name + ": " + row.error);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// results.md / .csv as far as the sweep has come (rewritten after every
+// evaluation, so that an interrupted sweep leaves its finished rows).
+void write_tables(const SweepConfig& c, const fs::path& out, const std::vector<SweepRow>& rows, const std::string& footer) {
+  std::ofstream(out / "results.md") << sweep_table_markdown(rows, c.reference) << footer;
+  std::ofstream(out / "results.csv") << sweep_table_csv(rows);
+}
+
 }  // namespace
 
 SweepConfig SweepConfig::from_file(const std::string& path) {
@@ -174,6 +246,8 @@ SweepConfig SweepConfig::from_file(const std::string& path) {
     try {
       const RunConfig run = RunConfig::from_file(c.base, overrides);
       if (v.eval.data.empty()) v.eval.data = run.train.eval_data;
+      // The encoder sees as many points as in training unless told otherwise.
+      if (v.eval.points == 0) v.eval.points = run.train.points;
       v.train_steps = run.train.steps;
       v.train_max_tokens = run.train.max_tokens;
     } catch (const Error& e) {
@@ -248,7 +322,7 @@ SweepResult run_sweep(const SweepOptions& o) {
     j.args = {o.meshlm, "eval", "--checkpoint", (out / "runs" / j.run).string(), "--data", v.eval.data, "--out", dir.string(),
               "--quiet", "--limit", std::to_string(v.eval.limit), "--samples", std::to_string(v.eval.samples),
               "--faces-scale", format_fixed(v.eval.faces_scale, 4), "--seed", std::to_string(v.eval.seed), "--threads",
-              std::to_string(threads)};
+              std::to_string(threads), "--points", std::to_string(v.eval.points)};
     if (v.eval.greedy) j.args.push_back("--greedy");
     j.log = (out / "variants" / (v.name + ".eval.log")).string();
     jobs.push_back(j);
@@ -269,7 +343,14 @@ SweepResult run_sweep(const SweepOptions& o) {
   double child_seconds = 0;
   const SignalForwarding forwarding;
   for (;;) {
-    for (std::size_t k = 0; k < jobs.size() && static_cast<int>(running.size()) < o.parallel && !g_stop; ++k) {
+    // Evaluations first: a variant's rows appear as soon as its run is done,
+    // not after every training of the sweep.
+    std::vector<std::size_t> order;
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t k = 0; k < jobs.size(); ++k)
+        if (jobs[k].train == (pass == 1)) order.push_back(k);
+    for (std::size_t k : order) {
+      if (static_cast<int>(running.size()) >= o.parallel || g_stop) break;
       Job& j = jobs[k];
       if (j.started) continue;
       if (run_failed(j)) {
@@ -301,6 +382,8 @@ SweepResult run_sweep(const SweepOptions& o) {
     if (!j.train && !j.failed) {
       nlohmann::json done = {{"seconds", e.seconds}, {"peak_mb", e.peak_mb}};
       std::ofstream(out / "variants" / c.variants[j.variant].name / "eval_process.json") << done.dump(2) << "\n";
+      std::vector<std::string> not_yet;
+      write_tables(c, out, collect_rows(c, out, run_of_variant, &not_yet), "\n(sweep in progress)\n");
     }
     if (!o.quiet) std::printf("sweep: %s %s %s in %.0f s (peak %.0f MB)\n", j.train ? "train" : "eval",
                               j.train ? j.run.c_str() : c.variants[j.variant].name.c_str(),
@@ -311,75 +394,18 @@ SweepResult run_sweep(const SweepOptions& o) {
     std::fflush(stdout);
   }
 
-  // One row per variant, from the files its run and evaluation left.
   SweepResult result;
   std::vector<std::string> failures;
-  for (std::size_t i = 0; i < c.variants.size(); ++i) {
-    SweepRow row;
-    row.name = c.variants[i].name;
-    row.run = run_of_variant[i];
-    row.eval_data = c.variants[i].eval.data;
-    row.faces_scale = c.variants[i].eval.faces_scale;
-    const fs::path run_dir = out / "runs" / row.run, eval_dir = out / "variants" / row.name;
-    try {
-      MESHLM_CHECK(fs::exists(run_dir / "done.json"), "training did not finish (see " << (out / "runs" / (row.run + ".train.log")).string() << ")");
-      MESHLM_CHECK(fs::exists(eval_dir / "summary.json"), "evaluation did not finish (see " << (out / "variants" / (row.name + ".eval.log")).string() << ")");
-      const nlohmann::json done = nlohmann::json::parse(std::ifstream(run_dir / "done.json"));
-      const nlohmann::json s = nlohmann::json::parse(std::ifstream(eval_dir / "summary.json"));
-      row.train_seconds = json_double(done, "seconds");
-      row.train_peak_mb = json_double(done, "peak_mb");
-      if (fs::exists(eval_dir / "eval_process.json")) {
-        const nlohmann::json ep = nlohmann::json::parse(std::ifstream(eval_dir / "eval_process.json"));
-        row.eval_seconds = json_double(ep, "seconds");
-        row.eval_peak_mb = json_double(ep, "peak_mb");
-      }
-      double tps = 0;
-      long n = 0;
-      for (const auto& m : read_metrics((run_dir / "metrics.jsonl").string()))
-        if (m.tokens_per_s > 0) {
-          tps += m.tokens_per_s;
-          ++n;
-        }
-      row.tokens_per_s = n > 0 ? tps / static_cast<double>(n) : std::nan("");
-      row.cd = json_double(s, "cd");
-      row.ecd = json_double(s, "ecd");
-      row.nc = json_double(s, "nc");
-      row.num_v = json_double(s, "num_v");
-      row.num_f = json_double(s, "num_f");
-      row.v_ratio = json_double(s, "v_ratio");
-      row.f_ratio = json_double(s, "f_ratio");
-      row.s_ratio = json_double(s, "s_ratio");
-      row.perplexity = json_double(s, "perplexity");
-      row.condition_accuracy = json_double(s, "condition_accuracy");
-      if (s.contains("ci95") && s["ci95"].is_object())
-        for (const auto& [name, pair] : s["ci95"].items())
-          if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
-            row.ci[name] = {pair[0].get<double>(), pair[1].get<double>()};
-      if (s.contains("sampling_floor")) {
-        row.floor_cd = json_double(s["sampling_floor"], "cd");
-        row.floor_ecd = json_double(s["sampling_floor"], "ecd");
-        row.floor_nc = json_double(s["sampling_floor"], "nc");
-      }
-      row.decode_failures = s.value("decode_failures", 0L);
-      row.samples = s.value("samples", 0L);
-      row.ok = true;
-    } catch (const std::exception& e) {
-      row.error = e.what();
-      failures.push_back(row.name + ": " + row.error);
-    }
-    result.rows.push_back(row);
-  }
+  result.rows = collect_rows(c, out, run_of_variant, &failures);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   result.child_seconds = child_seconds;
-  std::ostringstream md;
-  md << sweep_table_markdown(result.rows, c.reference);
-  md << "\nSweep " << c.source << " (base " << c.base << "): " << format_fixed(result.wall_seconds, 1) << " s wall, "
-     << format_fixed(child_seconds, 1) << " s in training and evaluation processes run by this invocation, parallel "
-     << o.parallel << ", " << threads << " threads each.\n";
-  result.table_md = md.str();
+  std::ostringstream footer;
+  footer << "\nSweep " << c.source << " (base " << c.base << "): " << format_fixed(result.wall_seconds, 1) << " s wall, "
+         << format_fixed(child_seconds, 1) << " s in training and evaluation processes run by this invocation, parallel "
+         << o.parallel << ", " << threads << " threads each.\n";
+  result.table_md = sweep_table_markdown(result.rows, c.reference) + footer.str();
   result.table_csv = sweep_table_csv(result.rows);
-  std::ofstream(out / "results.md") << result.table_md;
-  std::ofstream(out / "results.csv") << result.table_csv;
+  write_tables(c, out, result.rows, footer.str());
   MESHLM_CHECK(!g_stop, "sweep " << c.source << ": interrupted by a signal; finished trainings and evaluations are kept "
                                    "and the interrupted ones saved a checkpoint: run the same command again to resume");
   if (!failures.empty()) {

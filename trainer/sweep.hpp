@@ -5,7 +5,7 @@
 //     base: ../train/tokenization-cpu.yaml   # a run config, relative to this file
 //     out: sweeps-out/tokenization-cpu        # relative to the working folder
 //     train: [train.steps=600]                # overrides for every variant
-//     eval: {limit: 20, samples: 10000, faces_scale: 1.0, seed: 0, data: ""}
+//     eval: {limit: 20, samples: 10000, faces_scale: 1.0, seed: 0, data: "", points: 0}
 //     variants:
 //       - {name: amt, train: [model.tokenizer=amt]}
 //       - {name: scale-0.6, eval: {faces_scale: 0.6}}
@@ -38,6 +38,7 @@ struct SweepEval {
   double faces_scale = 1.0;
   unsigned long seed = 0;
   bool greedy = false;
+  int points = 0;    // encoder points per sample; 0: the run's train.points
 };
 
 struct SweepVariant {

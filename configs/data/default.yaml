@@ -12,5 +12,6 @@ data:
   points: {count: 8192, source: watertight}
   dedup: {tolerance: 0.001}
   eval_size: 4000
+  eval_max_fraction: 0.2   # eval_size is capped at this share of the kept meshes
   seed: 0
   workers: 0
