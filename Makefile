@@ -29,12 +29,13 @@ test: build
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR) $(DEMO_DIR)
 
-# Data for the CPU tokenization sweep: meshes of at most 400 faces from CORPUS
-# (default: the demo's assets; e.g. CORPUS=../shared/corpus/dev).
+# Data for the CPU tokenization study: meshes of 40..100 faces from CORPUS,
+# 32 held out (e.g. CORPUS=../shared/corpus/dev: 32 train, 32 eval; the
+# demo's assets alone are too few).
 CORPUS ?= $(DEMO_DIR)/assets
 sweep-cpu-data: build
 	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input $(CORPUS) \
-	  --output sweep-data/tokenization-cpu data.eval_size=12 data.max_faces=400
+	  --output sweep-data/tokenization-cpu data.eval_size=32 data.eval_max_fraction=0.5 data.max_faces=100
 
 sweep-cpu: sweep-cpu-data
 	$(BUILD_DIR)/meshlm sweep --config configs/sweeps/tokenization-cpu.yaml

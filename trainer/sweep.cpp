@@ -20,6 +20,7 @@
 #include "data/number_format.hpp"
 #include "trainer/child_process.hpp"
 #include "trainer/metrics_log.hpp"
+#include "trainer/sweep_rows.hpp"
 #include "trainer/sweep_table.hpp"
 #include "trainer/train_config.hpp"
 
@@ -72,9 +73,6 @@ SweepReference read_reference(ConfigReader r) {
   return ref;
 }
 
-double json_double(const nlohmann::json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
-}
 
 // One unit of work: train a run, or evaluate a variant once its run is done.
 struct Job {
@@ -139,76 +137,6 @@ std::pair<long, long> trained_so_far(const fs::path& run_dir) {
 bool training_complete(const fs::path& run_dir, const SweepVariant& v) {
   const auto [step, tokens] = trained_so_far(run_dir);
   return step >= v.train_steps || (v.train_max_tokens > 0 && tokens >= v.train_max_tokens);
-}
-
-// One row per variant, from the files its run and evaluation left; a variant
-// without them gets a row naming what is missing.
-std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, const std::vector<std::string>& run_of_variant,
-                                   std::vector<std::string>* failures) {
-  std::vector<SweepRow> rows;
-  for (std::size_t i = 0; i < c.variants.size(); ++i) {
-    SweepRow row;
-    row.name = c.variants[i].name;
-    row.run = run_of_variant[i];
-    row.eval_data = c.variants[i].eval.data;
-    row.faces_scale = c.variants[i].eval.faces_scale;
-    const fs::path run_dir = out / "runs" / row.run, eval_dir = out / "variants" / row.name;
-    try {
-      MESHLM_CHECK(fs::exists(run_dir / "done.json"), "training did not finish (see " << (out / "runs" / (row.run + ".train.log")).string() << ")");
-      MESHLM_CHECK(fs::exists(eval_dir / "summary.json"), "evaluation did not finish (see " << (out / "variants" / (row.name + ".eval.log")).string() << ")");
-      const nlohmann::json done = nlohmann::json::parse(std::ifstream(run_dir / "done.json"));
-      const nlohmann::json s = nlohmann::json::parse(std::ifstream(eval_dir / "summary.json"));
-      row.train_seconds = json_double(done, "seconds");
-      row.train_peak_mb = json_double(done, "peak_mb");
-      if (fs::exists(eval_dir / "eval_process.json")) {
-        const nlohmann::json ep = nlohmann::json::parse(std::ifstream(eval_dir / "eval_process.json"));
-        row.eval_seconds = json_double(ep, "seconds");
-        row.eval_peak_mb = json_double(ep, "peak_mb");
-      }
-      double tps = 0;
-      long n = 0;
-      for (const auto& m : read_metrics((run_dir / "metrics.jsonl").string()))
-        if (m.tokens_per_s > 0) {
-          tps += m.tokens_per_s;
-          ++n;
-        }
-      row.tokens_per_s = n > 0 ? tps / static_cast<double>(n) : std::nan("");
-      row.cd = json_double(s, "cd");
-      row.ecd = json_double(s, "ecd");
-      row.nc = json_double(s, "nc");
-      row.num_v = json_double(s, "num_v");
-      row.num_f = json_double(s, "num_f");
-      row.v_ratio = json_double(s, "v_ratio");
-      row.f_ratio = json_double(s, "f_ratio");
-      row.s_ratio = json_double(s, "s_ratio");
-      row.perplexity = json_double(s, "perplexity");
-      row.condition_accuracy = json_double(s, "condition_accuracy");
-      if (s.contains("ci95") && s["ci95"].is_object())
-        for (const auto& [name, pair] : s["ci95"].items())
-          if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
-            row.ci[name] = {pair[0].get<double>(), pair[1].get<double>()};
-      if (s.contains("sampling_floor")) {
-        row.floor_cd = json_double(s["sampling_floor"], "cd");
-        row.floor_ecd = json_double(s["sampling_floor"], "ecd");
-        row.floor_nc = json_double(s["sampling_floor"], "nc");
-      }
-      row.decode_failures = s.value("decode_failures", 0L);
-      row.samples = s.value("samples", 0L);
-      row.ok = true;
-    } catch (const std::exception& e) {
-      row.error = e.what();
-      failures->push_back(row.name + ": " + row.error);
-    }
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// results.md / .csv as far as the sweep has come (rewritten after every
-// evaluation, so that an interrupted sweep leaves its finished rows).
-void write_tables(const SweepConfig& c, const fs::path& out, const std::vector<SweepRow>& rows, const std::string& footer) {
-  std::ofstream(out / "results.md") << sweep_table_markdown(rows, c.reference) << footer;
-  std::ofstream(out / "results.csv") << sweep_table_csv(rows);
 }
 
 }  // namespace

@@ -1,22 +1,25 @@
 # The appendix's face-count experiment: one model trained with the face-count
 # condition, evaluated with the condition set to 0.6 .. 1.4 x the ground
-# truth's face count (read CD, V_Ratio, F_Ratio). The variants share their
-# train overrides, so the model is trained once. CPU scale: the tiny model,
-# trained 5x longer than the tokenization sweep's runs (600 steps, about
-# ten minutes on 2 cores) so that the condition has a chance to be learned.
+# truth's face count (read F_Ratio against the scale, with its interval).
+# The variants share their train overrides, so the model is trained once. On
+# the CPU study's recipe (configs/train/tokenization-cpu.yaml: the tiny AMT
+# model memorizing 32 small meshes, 1200 steps, about 25 minutes), evaluated
+# on its training shapes (seen) and on held-out ones (unseen), greedy.
 #   build/meshlm sweep --config configs/sweeps/face-count.yaml
 sweep:
   base: ../train/tokenization-cpu.yaml
   out: sweeps-out/face-count
-  train: [model.tokenizer=amt, model.face_count_condition=true, train.steps=600, train.eval_every=200,
-         train.checkpoint_every=200, train.log_every=50]
-  eval: {limit: 12, samples: 10000, seed: 0}
+  train: [model.tokenizer=amt, model.face_count_condition=true]
+  eval: {limit: 32, samples: 10000, seed: 0, greedy: true}
   variants:
-    - {name: scale-0.6, eval: {faces_scale: 0.6}}
-    - {name: scale-0.8, eval: {faces_scale: 0.8}}
-    - {name: scale-1.0, eval: {faces_scale: 1.0}}
-    - {name: scale-1.2, eval: {faces_scale: 1.2}}
-    - {name: scale-1.4, eval: {faces_scale: 1.4}}
+    - {name: seen-0.6, eval: {faces_scale: 0.6, data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: seen-0.8, eval: {faces_scale: 0.8, data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: seen-1.0, eval: {faces_scale: 1.0, data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: seen-1.2, eval: {faces_scale: 1.2, data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: seen-1.4, eval: {faces_scale: 1.4, data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: unseen-0.6, eval: {faces_scale: 0.6}}
+    - {name: unseen-1.0, eval: {faces_scale: 1.0}}
+    - {name: unseen-1.4, eval: {faces_scale: 1.4}}
   # The paper's appendix table (its V2 model, OPT-350M, up to 1600 faces).
   reference:
     source: "MeshAnything V2 (arXiv 2408.02555v3), Table 3 'Experiments on Face Count Condition'"

@@ -1,22 +1,36 @@
-# The paper's Table 1 (tokenization ablation) at CPU scale: the tiny model,
-# 400 steps of batch 2 (about 4 epochs) on meshes of at most 400 faces, each
-# of the five tokenizations with identical data, model, steps and seed, all 12
-# eval meshes generated. About an hour on 2 cores, most of it the two
-# uncompressed variants (make sweep-cpu-data first, or point
-# train.train_data elsewhere).
+# The paper's Table 1 (tokenization ablation) at CPU scale, with equal
+# training tokens: every tokenization gets the same token budget
+# (train.max_tokens), so a compressed one sees more meshes for the same
+# compute, the paper's practical claim. The tiny model memorizes 32 small real
+# meshes (no augmentation); each variant is evaluated on those training
+# shapes (seen, generated from their own point clouds) and on 32 held-out
+# shapes (unseen), greedy decoding, with condition accuracy and 95% bootstrap
+# intervals. Under 3 hours on 2 cores; a rerun resumes.
+#   make sweep-cpu-data CORPUS=../shared/corpus/dev   # or any mesh folder
 #   build/meshlm sweep --config configs/sweeps/tokenization-cpu.yaml
+# The same study with equal steps (the paper's setting): tokenization-cpu-steps.yaml.
 sweep:
   base: ../train/tokenization-cpu.yaml
   out: sweeps-out/tokenization-cpu
-  eval: {limit: 0, samples: 10000, seed: 0}
+  # MAX_TOKENS: AMT's tokens for 1200 steps of batch 4 on this data (measured).
+  train: [train.steps=4000, train.max_tokens=MAX_TOKENS]
+  eval: {limit: 32, samples: 10000, seed: 0, greedy: true}
   variants:
+    # AMT first: its rows (the study's target) appear after its training.
+    - {name: amt-seen, train: [model.tokenizer=amt], eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: amt-unseen, train: [model.tokenizer=amt]}
+    - {name: amt-swap-seen, train: [model.tokenizer=amt_swap], eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: amt-swap-unseen, train: [model.tokenizer=amt_swap]}
+    - {name: polygen-amt-seen, train: [model.tokenizer=polygen_amt], eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: polygen-amt-unseen, train: [model.tokenizer=polygen_amt]}
     # Without compression a sequence is 9F tokens: positions and the
     # loader's ratio filter must allow ratio 1.
-    - {name: baseline, train: [model.tokenizer=naive, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01]}
-    - {name: unsort, train: [model.tokenizer=unsort, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01]}
-    - {name: polygen-amt, train: [model.tokenizer=polygen_amt]}
-    - {name: amt, train: [model.tokenizer=amt]}
-    - {name: amt-swap, train: [model.tokenizer=amt_swap]}
+    - {name: baseline-seen, train: [model.tokenizer=naive, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01],
+       eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: baseline-unseen, train: [model.tokenizer=naive, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01]}
+    - {name: unsort-seen, train: [model.tokenizer=unsort, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01],
+       eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: unsort-unseen, train: [model.tokenizer=unsort, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01]}
   # The paper's numbers for the same comparison (OPT-125M, Objaverse meshes
   # of at most 400 faces, 10K samples; its perplexity is training perplexity).
   reference:
