@@ -3,7 +3,7 @@
 # truth's face count (read F_Ratio against the scale, with its interval).
 # The variants share their train overrides, so the model is trained once. On
 # the CPU study's recipe (configs/train/tokenization-cpu.yaml: the tiny AMT
-# model memorizing 32 small meshes, 1200 steps, about 25 minutes), evaluated
+# model memorizing 41 small meshes, 2000 steps, about 15 minutes), evaluated
 # on its training shapes (seen) and on held-out ones (unseen), greedy.
 #   build/meshlm sweep --config configs/sweeps/face-count.yaml
 sweep:

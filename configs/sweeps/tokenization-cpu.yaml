@@ -1,19 +1,20 @@
 # The paper's Table 1 (tokenization ablation) at CPU scale, with equal
 # training tokens: every tokenization gets the same token budget
 # (train.max_tokens), so a compressed one sees more meshes for the same
-# compute, the paper's practical claim. The tiny model memorizes 32 small real
-# meshes (no augmentation); each variant is evaluated on those training
+# compute, the paper's practical claim. The tiny model memorizes 41 small real
+# meshes (no augmentation); each variant is evaluated on 32 of those training
 # shapes (seen, generated from their own point clouds) and on 32 held-out
 # shapes (unseen), greedy decoding, with condition accuracy and 95% bootstrap
-# intervals. Under 3 hours on 2 cores; a rerun resumes.
+# intervals. About 1.5 hours on 2 cores; a rerun resumes.
 #   make sweep-cpu-data CORPUS=../shared/corpus/dev   # or any mesh folder
 #   build/meshlm sweep --config configs/sweeps/tokenization-cpu.yaml
 # The same study with equal steps (the paper's setting): tokenization-cpu-steps.yaml.
 sweep:
   base: ../train/tokenization-cpu.yaml
   out: sweeps-out/tokenization-cpu
-  # MAX_TOKENS: AMT's tokens for 1200 steps of batch 4 on this data (measured).
-  train: [train.steps=4000, train.max_tokens=MAX_TOKENS]
+  # AMT's training tokens for 2000 steps of batch 4 on this data (measured:
+  # 52554 tokens in 41 steps, 4 epochs of the 41 training meshes; 0.42 s/step).
+  train: [train.steps=4000, train.max_tokens=2560000]
   eval: {limit: 32, samples: 10000, seed: 0, greedy: true}
   variants:
     # AMT first: its rows (the study's target) appear after its training.
