@@ -3,6 +3,7 @@
 #include <limits>
 #include <memory>
 
+#include "data/chamfer.hpp"
 #include "data/error.hpp"
 #include "data/point_cloud.hpp"
 #include "data/point_index.hpp"
@@ -22,12 +23,6 @@ SampledMesh sample(const Mesh& mesh, int count, std::uint64_t seed) {
   s.points = sample_surface(mesh, count, seed).leftCols<3>();
   s.index = std::make_unique<PointIndex>(s.points);
   return s;
-}
-
-double mean_nearest(const Points3& from, const PointIndex& to) {
-  double sum = 0;
-  for (Eigen::Index i = 0; i < from.rows(); ++i) sum += to.nearest(from(i, 0), from(i, 1), from(i, 2)).distance;
-  return sum / static_cast<double>(from.rows());
 }
 
 }  // namespace
@@ -50,7 +45,7 @@ std::vector<ConditionMatch> match_conditions(const std::vector<const Mesh*>& gen
     ConditionMatch& m = out[i];
     m.nearest_distance = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < gt.size(); ++j) {
-      const double d = mean_nearest(g.points, *gt[j].index) + mean_nearest(gt[j].points, *g.index);
+      const double d = mean_nearest_distance(g.points, *gt[j].index) + mean_nearest_distance(gt[j].points, *g.index);
       if (j == i) m.own_distance = d;
       if (d < m.nearest_distance) {
         m.nearest_distance = d;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "data/chamfer.hpp"
 #include "data/error.hpp"
 #include "data/point_index.hpp"
 
@@ -32,12 +33,6 @@ OneWay one_way(const PointCloud& from, const PointCloud& to, const PointIndex& t
   w.distance /= static_cast<double>(from.rows());
   w.abs_cos /= static_cast<double>(from.rows());
   return w;
-}
-
-double mean_nearest(const Points3& from, const PointIndex& to) {
-  double sum = 0;
-  for (Eigen::Index i = 0; i < from.rows(); ++i) sum += to.nearest(from(i, 0), from(i, 1), from(i, 2)).distance;
-  return sum / static_cast<double>(from.rows());
 }
 
 }  // namespace
@@ -74,7 +69,7 @@ MeshMetrics compare_samples(const PointCloud& a, const PointCloud& b, const Metr
     m.ecd = std::numeric_limits<double>::quiet_NaN();
   } else {
     const Points3 pa = rows_of(a, ea), pb = rows_of(b, eb);
-    m.ecd = mean_nearest(pa, PointIndex(pb)) + mean_nearest(pb, PointIndex(pa));
+    m.ecd = mean_nearest_distance(pa, PointIndex(pb)) + mean_nearest_distance(pb, PointIndex(pa));
   }
   return m;
 }
