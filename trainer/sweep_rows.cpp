@@ -30,9 +30,18 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
     row.eval_data = c.variants[i].eval.data;
     row.faces_scale = c.variants[i].eval.faces_scale;
     const fs::path run_dir = out / "runs" / row.run, eval_dir = out / "variants" / row.name;
+    // A missing file is a step not (yet) done, said without a source location:
+    // the table shows it while the sweep runs.
+    if (!fs::exists(run_dir / "done.json"))
+      row.error = "not done: training (log " + (out / "runs" / (row.run + ".train.log")).string() + ")";
+    else if (!fs::exists(eval_dir / "summary.json"))
+      row.error = "not done: evaluation (log " + (out / "variants" / (row.name + ".eval.log")).string() + ")";
+    if (!row.error.empty()) {
+      failures->push_back(row.name + ": " + row.error);
+      rows.push_back(row);
+      continue;
+    }
     try {
-      MESHLM_CHECK(fs::exists(run_dir / "done.json"), "training did not finish (see " << (out / "runs" / (row.run + ".train.log")).string() << ")");
-      MESHLM_CHECK(fs::exists(eval_dir / "summary.json"), "evaluation did not finish (see " << (out / "variants" / (row.name + ".eval.log")).string() << ")");
       const nlohmann::json done = nlohmann::json::parse(std::ifstream(run_dir / "done.json"));
       const nlohmann::json s = nlohmann::json::parse(std::ifstream(eval_dir / "summary.json"));
       row.train_seconds = json_double(done, "seconds");
@@ -73,7 +82,7 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
       row.samples = s.value("samples", 0L);
       row.ok = true;
     } catch (const std::exception& e) {
-      row.error = e.what();
+      row.error = std::string("failed: ") + e.what();
       failures->push_back(row.name + ": " + row.error);
     }
     rows.push_back(row);

@@ -83,7 +83,7 @@ std::string sweep_table_markdown(const std::vector<SweepRow>& rows, const SweepR
   md << kHeader;
   for (const auto& r : rows) {
     if (!r.ok) {
-      md << "| " << r.name << " | failed: " << r.error << " | | | | | | | | | | | | | |\n";
+      md << "| " << r.name << " | " << r.error << " | | | | | | | | | | | | | |\n";
       continue;
     }
     md << "| " << r.name << " | " << with_ci(r, "cd", r.cd, 100) << " | " << with_ci(r, "ecd", r.ecd, 100) << " | "
