@@ -15,10 +15,6 @@ inline std::string format_fixed(double v, int precision = 3) {
   return buf;
 }
 
-}  // namespace meshlm
-
-namespace meshlm {
-
 // "mean [lo, hi]" (a confidence interval), each value times `scale`; the
 // bracket is left out when the interval is missing.
 inline std::string format_interval(double mean, double lo, double hi, double scale = 1, int precision = 3) {

@@ -269,14 +269,14 @@ SweepResult run_sweep(const SweepOptions& o) {
     return !j.train && t != train_job.end() && jobs[t->second].failed;
   };
   double child_seconds = 0;
+  // Evaluations first: a variant's rows appear as soon as its run is done,
+  // not after every training of the sweep.
+  std::vector<std::size_t> order;
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      if (jobs[k].train == (pass == 1)) order.push_back(k);
   const SignalForwarding forwarding;
   for (;;) {
-    // Evaluations first: a variant's rows appear as soon as its run is done,
-    // not after every training of the sweep.
-    std::vector<std::size_t> order;
-    for (int pass = 0; pass < 2; ++pass)
-      for (std::size_t k = 0; k < jobs.size(); ++k)
-        if (jobs[k].train == (pass == 1)) order.push_back(k);
     for (std::size_t k : order) {
       if (static_cast<int>(running.size()) >= o.parallel || g_stop) break;
       Job& j = jobs[k];

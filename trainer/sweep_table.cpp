@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "data/number_format.hpp"
+#include "eval/bootstrap.hpp"
 
 namespace meshlm {
 
@@ -50,8 +51,9 @@ std::string separated_differences(const std::vector<SweepRow>& rows) {
         const auto ia = a.ci.find(m.name), ib = b.ci.find(m.name);
         if (ia == a.ci.end() || ib == b.ci.end()) continue;
         ++pairs;
-        const bool separate = ia->second.second < ib->second.first || ib->second.second < ia->second.first;
-        if (!separate) continue;
+        if (!intervals_separate({a.*m.mean, ia->second.first, ia->second.second, a.samples},
+                                {b.*m.mean, ib->second.first, ib->second.second, b.samples}))
+          continue;
         const bool a_first = m.lower_is_better ? a.*m.mean < b.*m.mean : a.*m.mean > b.*m.mean;
         const SweepRow &better = a_first ? a : b, &worse = a_first ? b : a;
         found.push_back(better.name + " " + format_fixed(better.*m.mean * m.scale) + " vs " + worse.name + " " +
