@@ -153,7 +153,9 @@ std::string report_html(const EvalSummary& s, const EvalOptions& o) {
     meshes << "'gt" << i << "':" << mesh_json((dir / (stem + ".gt.obj")).string()) << ",'gen" << i
            << "':" << mesh_json((dir / (stem + ".gen.obj")).string()) << ",";
     out << "<div class='pair'><div>" << html_escape(r.uid) << " (" << r.gt_faces << " faces; generated "
-        << (r.decoded ? std::to_string(r.num_f) + " faces, CD " + format_fixed(r.metrics.cd * 100) + "e-2" : "no mesh: " + r.status)
+        << (r.decoded ? std::to_string(r.num_f) + " faces, CD " + format_fixed(r.metrics.cd * 100) + "e-2, floor " +
+                             format_fixed(r.floor.cd * 100) + "e-2"
+                       : "no mesh: " + r.status)
         << ")</div>";
     if (r.decoded && !r.condition_correct)
       out << "<div class='miss'>nearest ground truth: " << html_escape(r.nearest_uid) << "</div>";
