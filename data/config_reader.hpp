@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -45,8 +46,13 @@ class ConfigReader {
  private:
   struct Shared {
     std::string file;
-    std::vector<std::string> unknown;
+    // "file:line" (or "override a.b=c") of every key path ("train.steps",
+    // "sweep.variants[0].name") as it stands after defaults and overrides;
+    // empty for from_string, whose YAML marks are right as they are.
+    std::map<std::string, std::string> origins;
   };
+  // `origin` of the value at key, or of the mapping that would hold it.
+  std::string origin(const std::string& key) const;
   ConfigReader(YAML::Node node, std::shared_ptr<Shared> shared, std::string prefix);
   YAML::Node lookup(const std::string& key);
   void collect_unknown(std::vector<std::string>* out) const;

@@ -257,4 +257,35 @@ DatasetRecord DatasetReader::read(long i) const {
   return r;
 }
 
+void DatasetReader::verify() const {
+  const long n = impl_->count;
+  for (long i = 0; i < n; ++i)
+    MESHLM_CHECK(impl_->vertex_offset[i] <= impl_->vertex_offset[i + 1] && impl_->face_offset[i] <= impl_->face_offset[i + 1],
+                 impl_->path << ": offsets descend at record " << i);
+  const std::map<std::string, hsize_t> rows = {
+      {"uid", n},           {"source", n},      {"points", n},
+      {"num_vertices", n},  {"num_faces", n},   {"sdf_chamfer", n},
+      {"duplicates", n},    {"vertices", static_cast<hsize_t>(impl_->vertex_offset[n])},
+      {"faces", static_cast<hsize_t>(impl_->face_offset[n])}};
+  {
+    std::lock_guard<std::mutex> lock(h5_mutex());
+    try {
+      for (const auto& [column, want] : rows) {
+        H5::DataSpace space = impl_->file.openDataSet(column).getSpace();
+        std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
+        space.getSimpleExtentDims(dims.data());
+        MESHLM_CHECK(!dims.empty() && dims[0] == want, impl_->path << ": column '" << column << "' has "
+                                                                   << (dims.empty() ? 0 : dims[0]) << " rows, the offsets say "
+                                                                   << want);
+      }
+    } catch (const H5::Exception& e) {
+      MESHLM_FAIL(impl_->path << ": not a readable HDF5 dataset: " << e.getDetailMsg());
+    }
+  }
+  if (n > 0) {
+    read(0);
+    read(n - 1);
+  }
+}
+
 }  // namespace meshlm

@@ -57,6 +57,10 @@ class DatasetReader {
   long size() const;
   int points_per_mesh() const;
   DatasetRecord read(long index) const;
+  // Throws Error naming the file and column unless every column has the rows
+  // the offsets promise, the offsets ascend, and the first and last records
+  // read: a truncated or half-written file fails here, not mid-run.
+  void verify() const;
   const std::string& path() const;
 
  private:

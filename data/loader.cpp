@@ -121,6 +121,7 @@ void Loader::start_epoch(int epoch, long skip_batches) {
     std::lock_guard<std::mutex> lock(mutex_);
     finished_ = false;
     error_.clear();
+    position_ = skip_batches;
   }
   thread_ = std::thread([this, epoch, skip_batches] { produce(epoch, skip_batches); });
 }
@@ -154,7 +155,8 @@ void Loader::produce(int epoch, long skip) {
       cv_.wait(lock, [&] { return stopping_ || static_cast<int>(queue_.size()) < config_.prefetch; });
       if (stopping_) return;
       // With several ranks an empty batch (all dropped) is still a step.
-      if (!batch.empty() || config_.world_size > 1) queue_.push_back(std::move(batch));
+      const long slot = static_cast<long>(b / static_cast<std::size_t>(config_.batch_size));
+      if (!batch.empty() || config_.world_size > 1) queue_.emplace_back(slot, std::move(batch));
       cv_.notify_all();
     }
   } catch (const std::exception& e) {
@@ -171,10 +173,16 @@ bool Loader::next(std::vector<Sample>* batch) {
   cv_.wait(lock, [&] { return !queue_.empty() || finished_; });
   MESHLM_CHECK(error_.empty(), reader_->path() << ": loader failed: " << error_);
   if (queue_.empty()) return false;
-  *batch = std::move(queue_.front());
+  position_ = queue_.front().first + 1;
+  *batch = std::move(queue_.front().second);
   queue_.pop_front();
   cv_.notify_all();
   return true;
+}
+
+long Loader::position() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return position_;
 }
 
 }  // namespace meshlm

@@ -56,8 +56,12 @@ class Loader {
 
   // Starts producing `epoch`'s batches (this rank's share, in a seeded order).
   void start_epoch(int epoch, long skip_batches = 0);
-  // The next batch, or false at the end of the epoch.
+  // The next batch, or false at the end of the epoch. Batches whose samples
+  // were all dropped are passed over (with one rank).
   bool next(std::vector<Sample>* batch);
+  // Batch slots of the epoch consumed so far, dropped ones included: where
+  // start_epoch(epoch, position()) continues exactly.
+  long position() const;
   long batches_per_epoch() const;
   LoaderStats stats() const;
 
@@ -77,7 +81,8 @@ class Loader {
   std::thread thread_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<std::vector<Sample>> queue_;
+  std::deque<std::pair<long, std::vector<Sample>>> queue_;  // (slot in the epoch, batch)
+  long position_ = 0;
   bool finished_ = true, stopping_ = false;
   std::string error_;
   LoaderStats stats_;

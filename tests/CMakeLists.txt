@@ -36,6 +36,7 @@ add_executable(meshlm_model_tests
   test_trainer.cpp
   test_eval.cpp
   test_distributed.cpp
+  test_run_folder.cpp
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep Catch2::Catch2
                       nlohmann_json::nlohmann_json)

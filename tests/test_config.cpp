@@ -41,3 +41,45 @@ TEST_CASE("config reader: an empty value is an empty string, also from an overri
   CHECK(r.child("train").get("name", std::string("default")).empty());
   CHECK_THROWS_WITH(ConfigReader::from_string("n:\n", "n.yaml").get("n", 3), Catch::Contains("an integer"));
 }
+
+// Every shipped run config starts with `defaults:`; errors must still point
+// at the file and line where the key stands, at any depth, or at the
+// command-line override that put it there.
+TEST_CASE("config reader: file and line through defaults, and overrides named as given", "[config][bad-input]") {
+  test::TempDir dir;
+  dir.file("model/base.yaml", "model:\n  decoder:\n    layers: 2\n    heads: four\n");
+  dir.file("train/mid.yaml", "defaults: [../model/base.yaml]\ntrain:\n  lr: 0.1\n  steps: 3\n");
+  const std::string typo = dir.file("train/typo.yaml", "defaults: [mid.yaml]\n# a comment\n\ntrain:\n  stpes: 5\n");
+  const std::string type = dir.file("train/type.yaml", "defaults: [mid.yaml]\n# a comment\n\ntrain:\n  steps: two\n");
+  auto read_all = [](ConfigReader r) {
+    ConfigReader t = r.child("train");
+    t.get("steps", 1);
+    t.get("lr", 0.0);
+    r.child("model").child("decoder").get("layers", 1);
+    r.finish();
+  };
+  CHECK_THROWS_WITH(read_all(ConfigReader::from_file(typo)),
+                    Catch::Contains("typo.yaml:5: unknown key 'train.stpes'") && Catch::Contains("did you mean 'train.steps'"));
+  CHECK_THROWS_WITH(ConfigReader::from_file(type).child("train").get("steps", 1),
+                    Catch::Contains("type.yaml:5: train.steps") && Catch::Contains("an integer"));
+  // A value from two files down names that file and its line.
+  CHECK_THROWS_WITH(ConfigReader::from_file(typo).child("model").child("decoder").get("heads", 1),
+                    Catch::Contains("model/base.yaml:4: model.decoder.heads"));
+  // An included key that the top file overrides is blamed on the top file.
+  CHECK_THROWS_WITH(ConfigReader::from_file(dir.file("train/over.yaml", "defaults: [mid.yaml]\nmodel:\n  decoder: {heads: x}\n"))
+                        .child("model").child("decoder").get("heads", 1),
+                    Catch::Contains("over.yaml:3: model.decoder.heads"));
+  // Command-line mistakes are the override's, not a file's.
+  const std::string file = dir.path("train/mid.yaml");
+  CHECK_THROWS_WITH(read_all(ConfigReader::from_file(file, {"train.stpes=3"})),
+                    Catch::Contains("override train.stpes=3: unknown key 'train.stpes'"));
+  CHECK_THROWS_WITH(ConfigReader::from_file(file, {"train.steps=two"}).child("train").get("steps", 1),
+                    Catch::Contains("override train.steps=two: train.steps"));
+  CHECK_THROWS_WITH(read_all(ConfigReader::from_file(file, {"extra={a: 1}"})),
+                    Catch::Contains("override extra={a: 1}: unknown key 'extra'"));
+  // Values that merged correctly are still read.
+  ConfigReader ok = ConfigReader::from_file(file, {"train.steps=7"});
+  CHECK(ok.child("train").get("steps", 1) == 7);
+  CHECK(ok.child("train").get("lr", 0.0) == 0.1);
+  CHECK(ok.child("model").child("decoder").get("layers", 1) == 2);
+}

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <optional>
 
+#include "data/dataset.hpp"
 #include "data/error.hpp"
 #include "data/loader.hpp"
 #include "model/autocast.hpp"
@@ -63,30 +64,67 @@ MicroStep micro_step(MeshLM& model, const std::vector<Sample>& samples, const Ru
   return m;
 }
 
+// Opens and reads through a dataset so that a missing, truncated or
+// half-written file fails before the run folder is touched.
+void check_dataset(const char* key, const std::string& path) {
+  MESHLM_CHECK(fs::exists(path), key << ": " << path << ": no such dataset");
+  try {
+    DatasetReader(path).verify();
+  } catch (const Error& e) {
+    MESHLM_FAIL(key << ": " << e.what());
+  }
+}
+
+// The checkpoint to continue from, or "" to start (over). A folder that a
+// kill stopped before its first checkpoint holds nothing to keep: it starts
+// over, with --resume or without.
+std::string choose_start(const TrainRunOptions& o) {
+  const std::string latest = latest_checkpoint(o.run_dir);
+  const fs::path dir(o.run_dir);
+  if (!latest.empty()) {
+    MESHLM_CHECK(o.resume, o.run_dir << ": already holds a run (newest checkpoint " << latest
+                                     << "); pass --resume to continue it or choose another --run-dir");
+    return latest;
+  }
+  const bool started = fs::exists(dir / "config.yaml") || fs::exists(dir / "metrics.jsonl");
+  MESHLM_CHECK(!o.resume || fs::is_directory(dir), o.run_dir << ": no run to resume (no such folder)");
+  if (started || o.resume)
+    std::fprintf(stderr, "%s: no complete checkpoint (stopped before the first one): starting the run over\n",
+                 o.run_dir.c_str());
+  return "";
+}
+
+// The last check, then the first write: the folder can be made and written;
+// config.yaml replaced whole (written aside, then renamed).
+void write_run_config(const std::string& run_dir, const std::string& yaml) {
+  std::error_code ec;
+  fs::create_directories(run_dir, ec);
+  MESHLM_CHECK(!ec, run_dir << ": cannot create run folder: " << ec.message());
+  const fs::path tmp = fs::path(run_dir) / "config.yaml.tmp";
+  {
+    std::ofstream out(tmp);
+    out << yaml;
+    out.close();
+    MESHLM_CHECK(out.good(), run_dir << ": run folder is not writable");
+  }
+  fs::rename(tmp, fs::path(run_dir) / "config.yaml", ec);
+  MESHLM_CHECK(!ec, run_dir << ": cannot write config.yaml: " << ec.message());
+}
+
 }  // namespace
 
 TrainSummary run_training(const TrainRunOptions& o) {
   MESHLM_CHECK(!o.run_dir.empty(), "train: no run folder (--run-dir)");
-  // Everything that can be wrong is checked before the first step.
+  // Everything that can be wrong is checked before anything in the run
+  // folder is written: a start that fails leaves an earlier run as it was.
   const RunConfig c = RunConfig::from_file(o.config, o.overrides);
-  MESHLM_CHECK(fs::exists(c.train.train_data), "train.train_data: " << c.train.train_data << ": no such dataset");
-  MESHLM_CHECK(c.train.eval_data.empty() || fs::exists(c.train.eval_data), "train.eval_data: " << c.train.eval_data << ": no such dataset");
+  check_dataset("train.train_data", c.train.train_data);
+  if (!c.train.eval_data.empty()) check_dataset("train.eval_data", c.train.eval_data);
   const DistributedEnv env = DistributedEnv::from_environment();
   // Rank 0 alone owns the run folder: config, metrics, checkpoints.
   const bool main_rank = env.rank == 0;
   std::string resume_from;
-  if (main_rank) {
-    resume_from = o.resume ? latest_checkpoint(o.run_dir) : "";
-    MESHLM_CHECK(!o.resume || !resume_from.empty(), o.run_dir << ": no checkpoint to resume from");
-    MESHLM_CHECK(o.resume || !fs::exists(fs::path(o.run_dir) / "metrics.jsonl"),
-                 o.run_dir << ": already holds a run; pass --resume to continue it or choose another --run-dir");
-    std::error_code ec;
-    fs::create_directories(o.run_dir, ec);
-    MESHLM_CHECK(!ec, o.run_dir << ": cannot create run folder: " << ec.message());
-    std::ofstream probe(fs::path(o.run_dir) / "config.yaml");
-    MESHLM_CHECK(probe.good(), o.run_dir << ": run folder is not writable");
-    probe << c.resolved_yaml;
-  }
+  if (main_rank) resume_from = choose_start(o);
   Distributed dist(env);
   // All ranks resume from the checkpoint rank 0 chose (a shared folder).
   resume_from = dist.broadcast_string(resume_from);
@@ -105,7 +143,8 @@ TrainSummary run_training(const TrainRunOptions& o) {
                                             .betas({c.train.betas[0], c.train.betas[1]})
                                             .weight_decay(c.train.weight_decay));
   TrainState state;
-  if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer);
+  if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer);  // the model's shape checked
+  if (main_rank) write_run_config(o.run_dir, c.resolved_yaml);
   dist.broadcast_parameters(params);
 
   LoaderConfig shard = c.loader;  // this rank's share of the training split
@@ -147,7 +186,7 @@ TrainSummary run_training(const TrainRunOptions& o) {
         state.batch_in_epoch = 0;
         loader.start_epoch(state.epoch);
       }
-      ++state.batch_in_epoch;
+      state.batch_in_epoch = loader.position();  // dropped batches count: resume continues after them
       const MicroStep m = micro_step(model, samples, c, dist);
       loss_sum += m.loss;
       tokens += m.tokens;
