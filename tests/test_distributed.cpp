@@ -1,17 +1,26 @@
-// Data parallelism: two processes on 127.0.0.1 with per-rank batch b follow
-// the losses of one process with batch 2b.
+// Data parallelism: two processes with per-rank batch b follow the losses of
+// one process with batch 2b, on 127.0.0.1 and across two network namespaces
+// (two hosts as far as the network goes), where a host that dies stops the
+// other.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "data/dataset.hpp"
 #include "data/prepare.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
+#include "trainer/child_process.hpp"
 #include "trainer/distributed.hpp"
 #include "trainer/metrics_log.hpp"
 
@@ -23,18 +32,83 @@ namespace {
 
 int run(const std::string& args) { return std::system((std::string(MESHLM_BINARY) + " " + args + " > /dev/null 2>&1").c_str()); }
 
-}  // namespace
-
-TEST_CASE("two processes with batch b give the losses of one process with batch 2b", "[distributed]") {
-  TempDir dir;
-  // The two ranks split an epoch evenly only when the split is even: one
-  // process would otherwise see a last half batch that they leave out.
+// A training set of an even size: two ranks split an epoch evenly only then
+// (one process would otherwise see a last half batch that they leave out).
+void prepare_even(const TempDir& dir) {
   test::prepare_data(dir, 8);
   if (DatasetReader(dir.path("data/train.h5")).size() % 2 != 0) {
     std::filesystem::remove_all(dir.path("data"));
     test::prepare_data(dir, 9);
   }
   REQUIRE(DatasetReader(dir.path("data/train.h5")).size() % 2 == 0);
+}
+
+bool sh(const std::string& command) { return std::system((command + " > /dev/null 2>&1").c_str()) == 0; }
+
+// Two network namespaces joined by a veth pair, 192.0.2.1 and 192.0.2.2
+// (TEST-NET-1), no other link and no route out; removed with the object.
+struct TwoHosts {
+  std::string ns[2], dev[2];
+  bool ok = false;
+  TwoHosts() {
+    const std::string id = std::to_string(getpid() % 100000);
+    for (int h = 0; h < 2; ++h) {
+      ns[h] = "meshlm-test-" + id + (h ? "b" : "a");
+      dev[h] = "mlm" + id + (h ? "b" : "a");
+    }
+    ok = sh("ip netns add " + ns[0]) && sh("ip netns add " + ns[1]) &&
+         sh("ip link add " + dev[0] + " netns " + ns[0] + " type veth peer name " + dev[1] + " netns " + ns[1]);
+    for (int h = 0; ok && h < 2; ++h)
+      ok = sh("ip -n " + ns[h] + " addr add 192.0.2." + std::to_string(h + 1) + "/24 dev " + dev[h]) &&
+           sh("ip -n " + ns[h] + " link set " + dev[h] + " up") && sh("ip -n " + ns[h] + " link set lo up");
+  }
+  ~TwoHosts() {
+    for (int h = 0; h < 2; ++h) sh("ip netns del " + ns[h]);  // takes the veth pair along
+  }
+  // `meshlm launch` for host h (one process each), the command after `--`.
+  ChildProcess launch(int h, const std::string& port, const std::vector<std::string>& command, const std::string& log) const {
+    std::vector<std::string> args = {"/usr/bin/env", "ip", "netns", "exec", ns[h], MESHLM_BINARY, "launch", "--nproc", "1",
+                                     "--nnodes", "2", "--node-rank", std::to_string(h), "--master-addr", "192.0.2.1",
+                                     "--master-port", port, "--"};
+    args.insert(args.end(), command.begin(), command.end());
+    return spawn_child(args, log, {"GLOO_SOCKET_IFNAME=" + dev[h]});
+  }
+};
+
+// -1 while running after `seconds`, else the exit code.
+int wait_for(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return -1;
+}
+
+// The first child process of `parent` (launch's training process).
+pid_t child_of(pid_t parent) {
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(e.path() / "stat");
+    std::string pid, name, state;
+    long ppid = 0;
+    if (in >> pid >> name >> state >> ppid && ppid == parent) return static_cast<pid_t>(std::stol(pid));
+  }
+  return -1;
+}
+
+long lines_of(const std::string& path) {
+  std::ifstream in(path);
+  long n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("two processes with batch b give the losses of one process with batch 2b", "[distributed]") {
+  TempDir dir;
+  prepare_even(dir);
   const std::string config = test::write_config(dir);
   const std::string common = " train.steps=5 train.log_every=1 train.eval_every=100 model.decoder.dropout=0 train.threads=1";
   REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one") + common + " train.batch_size=2") == 0);
@@ -69,4 +143,62 @@ TEST_CASE("torchrun variables: read, and refused when malformed", "[distributed]
 TEST_CASE("launch stops with the failing process's status", "[distributed]") {
   TempDir dir;
   CHECK(run("launch --nproc 2 -- train --config " + dir.path("missing.yaml") + " --run-dir " + dir.path("r")) != 0);
+}
+
+TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead host stops the other", "[distributed][two-hosts]") {
+  TwoHosts hosts;
+  if (!hosts.ok) {
+    WARN("skipped: cannot create network namespaces here (needs root and iproute2: ip netns add)");
+    return;
+  }
+  TempDir dir;
+  prepare_even(dir);
+  const std::string config = test::write_config(dir);
+  const std::vector<std::string> common = {"train.log_every=1", "train.eval_every=100", "model.decoder.dropout=0",
+                                           "train.threads=1"};
+  auto train = [&](const std::string& run, std::vector<std::string> extra) {
+    std::vector<std::string> c = {"train", "--quiet", "--config", config, "--run-dir", run};
+    c.insert(c.end(), common.begin(), common.end());
+    c.insert(c.end(), extra.begin(), extra.end());
+    return c;
+  };
+  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one") + " train.steps=5 train.batch_size=2 " +
+              "train.log_every=1 train.eval_every=100 model.decoder.dropout=0 train.threads=1") == 0);
+  const std::string port = std::to_string(31500 + getpid() % 2000);
+  // Both hosts' processes see the same folder, as machines sharing a file system would.
+  const auto cmd = train(dir.path("two"), {"train.steps=5", "train.batch_size=1"});
+  const ChildProcess a = hosts.launch(0, port, cmd, dir.path("a.log")), b = hosts.launch(1, port, cmd, dir.path("b.log"));
+  const int ea = wait_for(a.pid, 300), eb = wait_for(b.pid, 60);
+  {
+    std::ifstream la(dir.path("a.log")), lb(dir.path("b.log"));
+    INFO("host a: " << std::string(std::istreambuf_iterator<char>(la), {}) << "\nhost b: "
+                    << std::string(std::istreambuf_iterator<char>(lb), {}));
+    REQUIRE(ea == 0);
+    REQUIRE(eb == 0);
+  }
+  test::check_curves_match(losses(dir.path("two")), losses(dir.path("one")), 5, 1e-5);
+
+  // A long run; host b's training process is killed after a few steps.
+  const auto long_cmd = train(dir.path("long"), {"train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000"});
+  const ChildProcess a2 = hosts.launch(0, port, long_cmd, dir.path("a2.log")),
+                     b2 = hosts.launch(1, port, long_cmd, dir.path("b2.log"));
+  for (int i = 0; i < 3000 && lines_of(dir.path("long/metrics.jsonl")) < 3; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  REQUIRE(lines_of(dir.path("long/metrics.jsonl")) >= 3);
+  const pid_t victim = child_of(b2.pid);
+  REQUIRE(victim > 0);
+  REQUIRE(kill(victim, SIGKILL) == 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int survivor = wait_for(a2.pid, 60);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (survivor < 0) {  // do not leave it running
+    kill(child_of(a2.pid), SIGKILL);
+    wait_for(a2.pid, 10);
+  }
+  std::ifstream la(dir.path("a2.log"));
+  const std::string log_a(std::istreambuf_iterator<char>(la), {});
+  INFO("host a after " << took << " s: " << log_a);
+  CHECK(survivor > 0);  // ended (not -1, still running), and not with success
+  CHECK_THAT(log_a, Catch::Contains("rank 0 of 2") && Catch::Contains("failed"));
+  CHECK(wait_for(b2.pid, 30) == 128 + SIGKILL);
 }

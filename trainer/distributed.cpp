@@ -77,6 +77,17 @@ Distributed::Distributed(const DistributedEnv& env) : env_(env) {
 
 Distributed::~Distributed() = default;
 
+// A peer that died or a network that broke surfaces here first: say so with
+// this rank's place in the group.
+void Distributed::finish(const c10::intrusive_ptr<c10d::Work>& work, const char* what) const {
+  try {
+    work->wait();
+  } catch (const std::exception& e) {
+    MESHLM_FAIL("rank " << env_.rank << " of " << env_.world_size << ": " << what
+                        << " failed (another process or machine stopped, or the network broke): " << e.what());
+  }
+}
+
 void Distributed::all_reduce_gradients(const std::vector<torch::Tensor>& params, double bucket_mb) {
   if (!group_) return;
   torch::NoGradGuard no_grad;
@@ -94,7 +105,7 @@ void Distributed::all_reduce_gradients(const std::vector<torch::Tensor>& params,
     std::vector<torch::Tensor> flat_parts;
     for (std::size_t i = start; i < end; ++i) flat_parts.push_back(grads[i].reshape({-1}));
     std::vector<torch::Tensor> bucket{torch::cat(flat_parts)};
-    group_->pg->allreduce(bucket)->wait();
+    finish(group_->pg->allreduce(bucket), "gradient all-reduce");
     int64_t offset = 0;
     for (std::size_t i = start; i < end; ++i) {
       const int64_t n = grads[i].numel();
@@ -108,7 +119,7 @@ void Distributed::all_reduce_gradients(const std::vector<torch::Tensor>& params,
 std::vector<double> Distributed::all_reduce_sum(const std::vector<double>& values) {
   if (!group_) return values;
   std::vector<torch::Tensor> t{torch::tensor(values, torch::kFloat64)};
-  group_->pg->allreduce(t)->wait();
+  finish(group_->pg->allreduce(t), "all-reduce");
   std::vector<double> out(values.size());
   for (std::size_t i = 0; i < values.size(); ++i) out[i] = t[0][static_cast<int64_t>(i)].item<double>();
   return out;
@@ -119,7 +130,7 @@ void Distributed::broadcast_parameters(const std::vector<torch::Tensor>& params)
   torch::NoGradGuard no_grad;
   for (const auto& p : params) {
     std::vector<torch::Tensor> t{p.detach()};
-    group_->pg->broadcast(t)->wait();
+    finish(group_->pg->broadcast(t), "parameter broadcast");
   }
 }
 
@@ -136,7 +147,7 @@ std::string Distributed::broadcast_string(const std::string& value) {
 
 void Distributed::barrier() {
   if (!group_) return;
-  group_->pg->barrier()->wait();
+  finish(group_->pg->barrier(), "barrier");
 }
 
 }  // namespace meshlm

@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+namespace c10d {
+class Work;
+}
+
 namespace meshlm {
 
 struct DistributedEnv {
@@ -45,6 +49,8 @@ class Distributed {
 
  private:
   struct Group;
+  // Waits for a collective; its failure becomes an Error naming this rank.
+  void finish(const c10::intrusive_ptr<c10d::Work>& work, const char* what) const;
   DistributedEnv env_;
   std::unique_ptr<Group> group_;
 };
