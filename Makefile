@@ -43,12 +43,15 @@ sweep-cpu: sweep-cpu-data
 bench: build
 	$(BUILD_DIR)/bench/bench_tokenizers
 
-# libFuzzer targets for decode and the loaders (clang), each run briefly.
+# libFuzzer targets for decode, the mesh loaders and the safetensors header
+# (clang), each run briefly.
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMESHLM_FUZZ=ON
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_decode fuzz_load
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_decode fuzz_load fuzz_safetensors
 	build-fuzz/fuzz/fuzz_decode -max_total_time=$(FUZZ_SECONDS)
 	build-fuzz/fuzz/fuzz_load -max_total_time=$(FUZZ_SECONDS)
+	mkdir -p build-fuzz/corpus-safetensors
+	build-fuzz/fuzz/fuzz_safetensors -max_total_time=$(FUZZ_SECONDS) build-fuzz/corpus-safetensors fuzz/seeds/safetensors
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -19,6 +19,7 @@ add_library(meshlm_data
   chamfer.cpp
   point_index.cpp
   checkpoint_folder.cpp
+  safetensors_header.cpp
   dedup.cpp
   dataset.cpp
   asset_result.cpp

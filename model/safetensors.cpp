@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "data/error.hpp"
+#include "data/safetensors_header.hpp"
 
 namespace meshlm {
 namespace {
@@ -44,61 +45,19 @@ SafetensorsFile read_safetensors(const std::string& path) {
   MESHLM_CHECK(in.good(), path << ": cannot open for reading");
   std::error_code ec;
   const std::uint64_t file_size = std::filesystem::file_size(path, ec);
-  MESHLM_CHECK(!ec && file_size >= 8, path << ": too short for a safetensors file");
-  unsigned char size_bytes[8];
-  in.read(reinterpret_cast<char*>(size_bytes), 8);
-  std::uint64_t header_size = 0;
-  for (int i = 7; i >= 0; --i) header_size = (header_size << 8) | size_bytes[i];
-  MESHLM_CHECK(header_size <= file_size - 8 && header_size < (std::uint64_t{1} << 30),
-               path << ": header size " << header_size << " does not fit in a file of " << file_size << " bytes");
-  std::string header(header_size, '\0');
-  in.read(header.data(), static_cast<std::streamsize>(header_size));
-  MESHLM_CHECK(in.good(), path << ": cannot read the header");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(header);
-  } catch (const nlohmann::json::exception& e) {
-    MESHLM_FAIL(path << ": header is not valid JSON: " << e.what());
-  }
-  MESHLM_CHECK(j.is_object(), path << ": header is not a JSON object");
-  const std::uint64_t data_size = file_size - 8 - header_size;
-  std::vector<char> data(data_size);
-  in.read(data.data(), static_cast<std::streamsize>(data_size));
-  MESHLM_CHECK(in.good() || data_size == 0, path << ": cannot read the tensor data");
+  MESHLM_CHECK(!ec, path << ": cannot read its size: " << ec.message());
+  const SafetensorsHeader header = read_safetensors_header(in, file_size, path);
+  std::vector<char> data(header.data_size);
+  in.read(data.data(), static_cast<std::streamsize>(header.data_size));
+  MESHLM_CHECK(in.good() || header.data_size == 0, path << ": cannot read the tensor data");
 
   SafetensorsFile out;
-  for (const auto& [name, entry] : j.items()) {
-    const std::string where = path + ": tensor '" + name + "'";
-    if (name == "__metadata__") {
-      MESHLM_CHECK(entry.is_object(), path << ": __metadata__ is not an object");
-      for (const auto& [k, v] : entry.items())
-        out.metadata[k] = v.is_string() ? v.get<std::string>() : v.dump();
-      continue;
-    }
-    MESHLM_CHECK(entry.is_object() && entry.contains("dtype") && entry["dtype"].is_string() && entry.contains("shape") &&
-                     entry["shape"].is_array() && entry.contains("data_offsets") && entry["data_offsets"].is_array() &&
-                     entry["data_offsets"].size() == 2,
-                 where << ": needs dtype, shape and data_offsets [begin, end]");
-    const torch::ScalarType type = dtype_from_name(entry["dtype"].get<std::string>(), where);
-    std::vector<int64_t> shape;
-    std::uint64_t numel = 1;
-    for (const auto& d : entry["shape"]) {
-      MESHLM_CHECK(d.is_number_unsigned() || (d.is_number_integer() && d.get<int64_t>() >= 0), where << ": bad shape");
-      const std::uint64_t n = d.get<std::uint64_t>();
-      MESHLM_CHECK(n < (std::uint64_t{1} << 40) && (n == 0 || numel <= (std::uint64_t{1} << 40) / n), where << ": shape too large");
-      numel *= n;
-      shape.push_back(static_cast<int64_t>(n));
-    }
-    const auto& offsets = entry["data_offsets"];
-    MESHLM_CHECK(offsets[0].is_number_unsigned() && offsets[1].is_number_unsigned(), where << ": bad data_offsets");
-    const std::uint64_t begin = offsets[0].get<std::uint64_t>(), end = offsets[1].get<std::uint64_t>();
-    MESHLM_CHECK(begin <= end && end <= data_size,
-                 where << ": data_offsets [" << begin << ", " << end << "] outside the " << data_size << " data bytes");
-    const std::uint64_t bytes = numel * torch::elementSize(type);
-    MESHLM_CHECK(end - begin == bytes, where << ": " << end - begin << " bytes for shape " << entry["shape"].dump()
-                                              << " of " << entry["dtype"].get<std::string>() << " (needs " << bytes << ")");
-    torch::Tensor t = torch::empty(shape, torch::TensorOptions().dtype(type));
-    if (bytes > 0) std::memcpy(t.data_ptr(), data.data() + begin, bytes);
+  out.metadata = header.metadata;
+  // The header checked every range against the data bytes.
+  for (const auto& [name, e] : header.tensors) {
+    const torch::ScalarType type = dtype_from_name(e.dtype, path + ": tensor '" + name + "'");
+    torch::Tensor t = torch::empty(e.shape, torch::TensorOptions().dtype(type));
+    if (e.end > e.begin) std::memcpy(t.data_ptr(), data.data() + e.begin, e.end - e.begin);
     out.tensors[name] = t;
   }
   return out;

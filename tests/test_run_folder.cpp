@@ -206,3 +206,23 @@ TEST_CASE("a start that fails leaves the run folder byte for byte as it was", "[
   run_training({config, run, true, {"train.steps=8"}, true, 0});
   CHECK(test::losses(run).size() == 8);
 }
+
+// A reader plotting throughput must not get zeros: a step's line carries
+// tokens_per_s and s_per_step only when it measured them (log and eval steps).
+TEST_CASE("metrics.jsonl: throughput on log steps only, never a zero", "[trainer][metrics]") {
+  TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir);
+  run_training({config, dir.path("run"), false, {"train.steps=12", "train.log_every=5", "train.eval_every=100"}, true, 0});
+  std::ifstream in(dir.path("run/metrics.jsonl"));
+  long step = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++step;
+    INFO(line);
+    const bool measured = step % 5 == 0 || step == 12;
+    CHECK((line.find("\"tokens_per_s\":") != std::string::npos) == measured);
+    CHECK((line.find("\"s_per_step\":") != std::string::npos) == measured);
+    CHECK(line.find("\"tokens_per_s\":0.0") == std::string::npos);
+  }
+  CHECK(step == 12);
+}

@@ -71,5 +71,14 @@ TEST_CASE("malformed safetensors files are refused without reading out of bounds
   CHECK_THAT(error_of(dir.file("neg.safetensors",
                                raw_file(R"({"w":{"dtype":"F32","shape":[-1],"data_offsets":[0,4]}})", std::string(4, '\0')))),
              Catch::Contains("bad shape"));
+  // Sizes whose product overflows 64 bits, offsets that run backwards, an
+  // entry that is not an object: all refused before any copy.
+  CHECK_THAT(error_of(dir.file("overflow.safetensors",
+                               raw_file(R"({"w":{"dtype":"F64","shape":[4294967296,4294967296,16],"data_offsets":[0,0]}})", ""))),
+             Catch::Contains("shape too large"));
+  CHECK_THAT(error_of(dir.file("back.safetensors",
+                               raw_file(R"({"w":{"dtype":"U8","shape":[4],"data_offsets":[8,4]}})", std::string(8, '\0')))),
+             Catch::Contains("outside"));
+  CHECK_THAT(error_of(dir.file("entry.safetensors", raw_file(R"({"w":3})", ""))), Catch::Contains("needs dtype"));
   CHECK_THAT(error_of(dir.path("missing.safetensors")), Catch::Contains("cannot open"));
 }
