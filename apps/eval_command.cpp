@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "apps/commands.hpp"
+#include "apps/torch_commands.hpp"
 #include "apps/sampling_flags.hpp"
 #include "eval/evaluator.hpp"
 
@@ -10,7 +11,7 @@ namespace meshlm::cli {
 
 std::function<int()> add_eval_command(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
-  CLI::App* sub = app.add_subcommand("eval", "Evaluate a checkpoint: generate, measure, report");
+  CLI::App* sub = app.add_subcommand("eval", torch_command_description("eval"));
   sub->add_option("--checkpoint", o->checkpoint, "model .safetensors, checkpoint folder, or run folder (its newest checkpoint)")
       ->required();
   sub->add_option("--model-config", o->model_config, "model config, for weights without meshlm metadata");

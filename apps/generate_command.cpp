@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "apps/commands.hpp"
+#include "apps/torch_commands.hpp"
 #include "apps/sampling_flags.hpp"
 #include "data/error.hpp"
 #include "data/mesh_io.hpp"
@@ -46,7 +47,7 @@ int run_generate(const GenerateOptions& o) {
 
 std::function<int()> add_generate_command(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
-  CLI::App* sub = app.add_subcommand("generate", "Generate a mesh for a point cloud or a mesh");
+  CLI::App* sub = app.add_subcommand("generate", torch_command_description("generate"));
   sub->add_option("--checkpoint", o->checkpoint, "model weights (.safetensors)")->required();
   sub->add_option("--model-config", o->model_config, "model config, for weights without meshlm metadata");
   sub->add_option("--points", o->points, "point cloud .npy, P x 6 (xyz, normal)");
@@ -63,7 +64,7 @@ std::function<int()> add_init_model_command(CLI::App& app) {
   auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto seed = std::make_shared<std::uint64_t>(0);
-  CLI::App* sub = app.add_subcommand("init-model", "Write a freshly initialised model for a config");
+  CLI::App* sub = app.add_subcommand("init-model", torch_command_description("init-model"));
   sub->add_option("--config", *config, "model config (configs/model/*.yaml)")->required();
   sub->add_option("--out", *out, "output .safetensors")->required();
   sub->add_option("--seed", *seed)->capture_default_str();

@@ -1,45 +1,38 @@
-// meshlm: the command-line entry point. Errors from any layer are caught here
-// once, printed, and turned into a non-zero exit status.
-#include <iostream>
-#include <map>
+// meshlm: the command-line entry point. Commands that need no model run
+// here, without LibTorch; the others (apps/torch_commands.hpp) are handed to
+// meshlm-torch in the same folder with their arguments unchanged.
+#include <unistd.h>
 
-#include "apps/commands.hpp"
-#include "data/error.hpp"
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "apps/run_app.hpp"
+#include "apps/torch_commands.hpp"
+
+namespace {
+
+int exec_torch_part(char** argv) {
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  const std::string torch_part = (self.parent_path() / "meshlm-torch").string();
+  argv[0] = const_cast<char*>(torch_part.c_str());
+  execv(torch_part.c_str(), argv);
+  std::cerr << "meshlm: error: " << argv[1] << " needs " << torch_part << " (the LibTorch part of meshlm): "
+            << std::strerror(errno) << "\n";
+  return 127;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1)
+    for (const auto& c : meshlm::cli::kTorchCommands)
+      if (std::strcmp(argv[1], c.name) == 0) return exec_torch_part(argv);
   CLI::App app{"meshlm: autoregressive artist-mesh generation (MeshAnything V2 reproduction)"};
   app.require_subcommand(1);
-  std::map<CLI::App*, std::function<int()>> actions;
-  auto add = [&](const std::function<std::function<int()>(CLI::App&)>& adder) {
-    const std::size_t before = app.get_subcommands({}).size();
-    auto action = adder(app);
-    actions[app.get_subcommands({})[before]] = action;
-  };
-  add(meshlm::cli::add_tokenize_command);
-  add(meshlm::cli::add_detokenize_command);
-  add(meshlm::cli::add_generate_command);
-  add(meshlm::cli::add_init_model_command);
-  add(meshlm::cli::add_prepare_command);
-  add(meshlm::cli::add_merge_datasets_command);
-  add(meshlm::cli::add_train_command);
-  add(meshlm::cli::add_eval_command);
-  add(meshlm::cli::add_sweep_command);
-  add(meshlm::cli::add_launch_command);
-  add(meshlm::cli::add_compare_command);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  try {
-    for (auto& [sub, action] : actions)
-      if (sub->parsed()) return action();
-  } catch (const meshlm::Error& e) {
-    std::cerr << "meshlm: error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "meshlm: unexpected error: " << e.what() << "\n";
-    return 1;
-  }
-  return 1;
+  // Listed in the help; never parsed here (handed over above).
+  for (const auto& c : meshlm::cli::kTorchCommands) app.add_subcommand(c.name, c.description);
+  return meshlm::cli::run_app(app, meshlm::cli::torch_free_commands(), argc, argv);
 }

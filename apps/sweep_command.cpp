@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "apps/commands.hpp"
+#include "apps/torch_commands.hpp"
 #include "trainer/child_process.hpp"
 #include "trainer/sweep.hpp"
 
@@ -9,7 +10,7 @@ namespace meshlm::cli {
 
 std::function<int()> add_sweep_command(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
-  CLI::App* sub = app.add_subcommand("sweep", "Train and evaluate the variants of a sweep (configs/sweeps/*.yaml)");
+  CLI::App* sub = app.add_subcommand("sweep", torch_command_description("sweep"));
   sub->add_option("--config", o->config, "sweep config")->required();
   sub->add_option("--parallel", o->parallel, "variants run at once")->capture_default_str();
   sub->add_option("--threads", o->threads, "threads per child process (0: cores / parallel)")->capture_default_str();

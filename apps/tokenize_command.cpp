@@ -1,11 +1,13 @@
 // meshlm tokenize: meshes -> tokens.jsonl and an S_Ratio summary per method.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <numeric>
+#include <thread>
 
 #include "apps/commands.hpp"
 #include "data/error.hpp"
@@ -64,48 +66,89 @@ int run(const Options& opt) {
   std::vector<MethodStats> stats(methods.size());
   int tokenized = 0;
   const auto start = std::chrono::steady_clock::now();
-  for (const std::string& file : files) {
+  // Files are tokenized by every core in chunks, then reported and written
+  // in their order: the output is the same as one thread's.
+  struct MethodResult {
+    TokenRecord record;
+    std::string error;
+    double seconds = 0;
+  };
+  struct FileResult {
     QuantizedMesh mesh;
+    std::string load_error;
+    std::vector<MethodResult> methods;
+  };
+  auto tokenize_file = [&](const std::string& file, FileResult* r) {
     try {
-      mesh = load_quantized(file, opt.bins);
+      r->mesh = load_quantized(file, opt.bins);
     } catch (const Error& e) {
-      failures.push_back({file, e.what()});
-      std::cerr << "meshlm tokenize: skipped " << e.what() << "\n";
-      continue;
+      r->load_error = e.what();
+      return;
     }
-    bool ok = true;
+    r->methods.resize(tokenizers.size());
     for (std::size_t m = 0; m < tokenizers.size(); ++m) {
       const auto t0 = std::chrono::steady_clock::now();
-      TokenRecord record;
+      MethodResult& mr = r->methods[m];
       try {
-        const Encoded enc = tokenizers[m]->encode(mesh);
+        const Encoded enc = tokenizers[m]->encode(r->mesh);
         bool roundtrip = false;
         try {
-          roundtrip = same_triangles(tokenizers[m]->decode(enc.tokens), mesh);
+          roundtrip = same_triangles(tokenizers[m]->decode(enc.tokens), r->mesh);
         } catch (const DecodeError&) {
         }
-        record.tokens = enc.tokens;
-        record.roundtrip = roundtrip;
+        mr.record.tokens = enc.tokens;
+        mr.record.roundtrip = roundtrip;
       } catch (const Error& e) {
-        failures.push_back({file, methods[m] + ": " + e.what()});
-        std::cerr << "meshlm tokenize: " << file << ": " << methods[m] << ": " << e.what() << "\n";
-        ok = false;
+        mr.error = e.what();
+      }
+      mr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  };
+  const std::size_t workers = std::max(1u, std::thread::hardware_concurrency());
+  constexpr std::size_t kChunk = 256;
+  for (std::size_t first = 0; first < files.size(); first += kChunk) {
+    const std::size_t count = std::min(kChunk, files.size() - first);
+    std::vector<FileResult> results(count);
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    for (std::size_t w = 0; w < std::min(workers, count); ++w)
+      pool.emplace_back([&] {
+        for (std::size_t i; (i = next++) < count;) tokenize_file(files[first + i], &results[i]);
+      });
+    for (auto& t : pool) t.join();
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::string& file = files[first + i];
+      FileResult& r = results[i];
+      if (!r.load_error.empty()) {
+        failures.push_back({file, r.load_error});
+        std::cerr << "meshlm tokenize: skipped " << r.load_error << "\n";
         continue;
       }
-      stats[m].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      record.name = std::filesystem::path(file).filename().string();
-      if (methods.size() > 1) record.method = methods[m];
-      record.vertices = mesh.vertices.rows();
-      record.faces = mesh.faces.rows();
-      record.s_ratio = static_cast<double>(record.tokens.size()) / (9.0 * static_cast<double>(mesh.faces.rows()));
-      stats[m].ratios.push_back(record.s_ratio);
-      if (!record.roundtrip) {
-        ++stats[m].roundtrip_failures;
-        std::cerr << "meshlm tokenize: " << file << ": " << methods[m] << " round trip FAILED\n";
+      bool ok = true;
+      for (std::size_t m = 0; m < tokenizers.size(); ++m) {
+        MethodResult& mr = r.methods[m];
+        if (!mr.error.empty()) {
+          failures.push_back({file, methods[m] + ": " + mr.error});
+          std::cerr << "meshlm tokenize: " << file << ": " << methods[m] << ": " << mr.error << "\n";
+          ok = false;
+          continue;
+        }
+        TokenRecord& record = mr.record;
+        stats[m].seconds += mr.seconds;
+        record.name = std::filesystem::path(file).filename().string();
+        if (methods.size() > 1) record.method = methods[m];
+        record.vertices = r.mesh.vertices.rows();
+        record.faces = r.mesh.faces.rows();
+        record.s_ratio = static_cast<double>(record.tokens.size()) / (9.0 * static_cast<double>(r.mesh.faces.rows()));
+        stats[m].ratios.push_back(record.s_ratio);
+        if (!record.roundtrip) {
+          ++stats[m].roundtrip_failures;
+          std::cerr << "meshlm tokenize: " << file << ": " << methods[m] << " round trip FAILED\n";
+        }
+        if (out.is_open()) out << to_jsonl_line(record) << '\n';
       }
-      if (out.is_open()) out << to_jsonl_line(record) << '\n';
+      if (ok) ++tokenized;
     }
-    if (ok) ++tokenized;
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (out.is_open()) {

@@ -2,13 +2,14 @@
 #include <cstdio>
 
 #include "apps/commands.hpp"
+#include "apps/torch_commands.hpp"
 #include "trainer/trainer.hpp"
 
 namespace meshlm::cli {
 
 std::function<int()> add_train_command(CLI::App& app) {
   auto o = std::make_shared<TrainRunOptions>();
-  CLI::App* sub = app.add_subcommand("train", "Train a MeshLM from a run config");
+  CLI::App* sub = app.add_subcommand("train", torch_command_description("train"));
   sub->add_option("--config", o->config, "run config (configs/train/*.yaml)")->required();
   sub->add_option("--run-dir", o->run_dir, "run folder (config, metrics.jsonl, loss.svg, checkpoints/)")->required();
   sub->add_flag("--resume", o->resume, "continue the run in --run-dir from its newest checkpoint");

@@ -20,7 +20,7 @@ target_link_libraries(meshlm_tests PRIVATE meshlm_data meshlm_metrics Catch2::Ca
 target_compile_definitions(meshlm_tests PRIVATE
   MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MESHLM_BINARY="$<TARGET_FILE:meshlm>")
-add_dependencies(meshlm_tests meshlm)
+add_dependencies(meshlm_tests meshlm meshlm-torch)
 
 include(Catch)
 catch_discover_tests(meshlm_tests)
@@ -43,6 +43,6 @@ target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer mes
 target_compile_definitions(meshlm_model_tests PRIVATE
   MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MESHLM_BINARY="$<TARGET_FILE:meshlm>")
-add_dependencies(meshlm_model_tests meshlm)
+add_dependencies(meshlm_model_tests meshlm meshlm-torch)
 target_precompile_headers(meshlm_model_tests REUSE_FROM meshlm_model)
 catch_discover_tests(meshlm_model_tests)
