@@ -32,6 +32,11 @@ void LoaderConfig::validate() const {
   MESHLM_CHECK(scale_min > 0 && scale_max >= scale_min, "loader.augment.scale_min/scale_max out of order");
   MESHLM_CHECK(shift_scale >= 0 && max_seq_ratio > 0 && prefetch >= 1, "loader settings out of range");
   MESHLM_CHECK(world_size >= 1 && rank >= 0 && rank < world_size, "bad rank " << rank << " of " << world_size);
+  MESHLM_CHECK(tokens_per_batch >= 0 && prefix_tokens >= 0, "train.tokens_per_batch must not be negative");
+  // Ranks would cut their shards into different numbers of batches, and the
+  // checkpoint's position in the epoch is rank 0's.
+  MESHLM_CHECK(tokens_per_batch == 0 || world_size == 1,
+               "train.tokens_per_batch works with one process only so far; use train.batch_size with train.pack: true");
 }
 
 Loader::Loader(const std::string& dataset, const LoaderConfig& config)
@@ -48,7 +53,6 @@ long Loader::samples_per_rank() const {
   return config_.world_size > 1 ? reader_->size() / config_.world_size : reader_->size();
 }
 
-long Loader::batches_per_epoch() const { return (samples_per_rank() + config_.batch_size - 1) / config_.batch_size; }
 
 LoaderStats Loader::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -115,15 +119,15 @@ void Loader::stop() {
   queue_.clear();
 }
 
-void Loader::start_epoch(int epoch, long skip_batches) {
+void Loader::start_epoch(int epoch, long skip_samples) {
   stop();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     finished_ = false;
     error_.clear();
-    position_ = skip_batches;
+    position_ = skip_samples;
   }
-  thread_ = std::thread([this, epoch, skip_batches] { produce(epoch, skip_batches); });
+  thread_ = std::thread([this, epoch, skip_samples] { produce(epoch, skip_samples); });
 }
 
 void Loader::produce(int epoch, long skip) {
@@ -138,26 +142,37 @@ void Loader::produce(int epoch, long skip) {
     std::vector<long> mine;
     // Ranks take every world_size-th sample of the shuffled order.
     for (long k = 0; k < samples_per_rank(); ++k) mine.push_back(order[static_cast<std::size_t>(k * config_.world_size + config_.rank)]);
-    for (std::size_t b = static_cast<std::size_t>(skip) * config_.batch_size; b < mine.size(); b += config_.batch_size) {
-      std::vector<Sample> batch;
-      for (std::size_t k = b; k < std::min(mine.size(), b + config_.batch_size); ++k) {
-        Sample s;
-        const bool ok = make_sample(mine[k], epoch, &s);
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (ok) {
-          ++stats_.samples;
-          batch.push_back(std::move(s));
-        } else {
-          ++stats_.dropped;
-        }
-      }
+    std::vector<Sample> batch;
+    long cost = 0;
+    // Queues the batch that ends before sample `position`; false when stopped.
+    auto emit = [&](long position) {
       std::unique_lock<std::mutex> lock(mutex_);
       cv_.wait(lock, [&] { return stopping_ || static_cast<int>(queue_.size()) < config_.prefetch; });
-      if (stopping_) return;
+      if (stopping_) return false;
       // With several ranks an empty batch (all dropped) is still a step.
-      const long slot = static_cast<long>(b / static_cast<std::size_t>(config_.batch_size));
-      if (!batch.empty() || config_.world_size > 1) queue_.emplace_back(slot, std::move(batch));
+      if (!batch.empty() || config_.world_size > 1) queue_.emplace_back(position, std::move(batch));
+      batch.clear();
+      cost = 0;
       cv_.notify_all();
+      return true;
+    };
+    const bool by_tokens = config_.tokens_per_batch > 0;
+    const long n = static_cast<long>(mine.size());
+    for (long k = skip; k < n; ++k) {
+      Sample s;
+      const bool ok = make_sample(mine[static_cast<std::size_t>(k)], epoch, &s);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++(ok ? stats_.samples : stats_.dropped);
+      }
+      if (ok && by_tokens) {
+        const long c = config_.prefix_tokens + static_cast<long>(s.encoded.tokens.size()) + 2;
+        if (!batch.empty() && cost + c > config_.tokens_per_batch && !emit(k)) return;
+        cost += c;
+      }
+      if (ok) batch.push_back(std::move(s));
+      const bool slot_full = !by_tokens && ((k + 1) % config_.batch_size == 0 || k + 1 == n);
+      if ((slot_full || (by_tokens && k + 1 == n && !batch.empty())) && !emit(k + 1)) return;
     }
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -173,7 +188,7 @@ bool Loader::next(std::vector<Sample>* batch) {
   cv_.wait(lock, [&] { return !queue_.empty() || finished_; });
   MESHLM_CHECK(error_.empty(), reader_->path() << ": loader failed: " << error_);
   if (queue_.empty()) return false;
-  position_ = queue_.front().first + 1;
+  position_ = queue_.front().first;
   *batch = std::move(queue_.front().second);
   queue_.pop_front();
   cv_.notify_all();

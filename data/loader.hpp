@@ -23,6 +23,11 @@ struct LoaderConfig {
   std::string tokenizer = "amt";
   int bins = 128;
   int batch_size = 1;
+  // > 0: a batch is as many samples as fit this many positions (each costs
+  // prefix_tokens + its tokens + bos and eos; at least one per batch), the
+  // budget of a packed row; batch_size is then unused.
+  long tokens_per_batch = 0;
+  long prefix_tokens = 0;
   bool shuffle = true;
   bool augment = true;
   double scale_min = 0.75, scale_max = 1.25;  // per axis
@@ -54,15 +59,17 @@ class Loader {
   Loader(const std::string& dataset, const LoaderConfig& config);
   ~Loader();
 
-  // Starts producing `epoch`'s batches (this rank's share, in a seeded order).
-  void start_epoch(int epoch, long skip_batches = 0);
+  // Starts producing `epoch`'s batches (this rank's share, in a seeded
+  // order) from its `skip_samples`-th sample.
+  void start_epoch(int epoch, long skip_samples = 0);
   // The next batch, or false at the end of the epoch. Batches whose samples
   // were all dropped are passed over (with one rank).
   bool next(std::vector<Sample>* batch);
-  // Batch slots of the epoch consumed so far, dropped ones included: where
+  // Samples of the epoch consumed so far, dropped ones included: where
   // start_epoch(epoch, position()) continues exactly.
   long position() const;
-  long batches_per_epoch() const;
+  // Samples of an epoch this rank takes, before any is dropped.
+  long samples_per_epoch() const { return samples_per_rank(); }
   LoaderStats stats() const;
 
   // One sample, as the background thread makes it (for tests and tools).
@@ -81,7 +88,7 @@ class Loader {
   std::thread thread_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<std::pair<long, std::vector<Sample>>> queue_;  // (slot in the epoch, batch)
+  std::deque<std::pair<long, std::vector<Sample>>> queue_;  // (position after it, batch)
   long position_ = 0;
   bool finished_ = true, stopping_ = false;
   std::string error_;

@@ -9,7 +9,7 @@ namespace meshlm {
 torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
                         const AttentionOptions& options) {
   const bool dropout = options.dropout > 0 && options.training;
-  if (options.fused && !dropout) return fused_attention(q, k, v, options.causal, options.key_mask);
+  if (options.fused && !dropout) return fused_attention(q, k, v, options.causal, options.key_mask, options.sample_ids);
   return reference_attention(q, k, v, options);
 }
 
@@ -25,6 +25,10 @@ torch::Tensor reference_attention(const torch::Tensor& q, const torch::Tensor& k
   if (options.key_mask.defined()) {
     torch::Tensor keys = options.key_mask.to(torch::kBool).view({options.key_mask.size(0), 1, 1, tk});
     allowed = allowed.defined() ? allowed.logical_and(keys) : keys;
+  }
+  if (options.sample_ids.defined()) {
+    const torch::Tensor same = options.sample_ids.unsqueeze(2).eq(options.sample_ids.unsqueeze(1)).unsqueeze(1);
+    allowed = allowed.defined() ? allowed.logical_and(same) : same;
   }
   if (allowed.defined()) scores = scores.masked_fill(allowed.logical_not(), -std::numeric_limits<float>::infinity());
   torch::Tensor weights = torch::softmax(scores, -1);

@@ -12,6 +12,9 @@ struct AttentionOptions {
   bool causal = false;
   // Optional (B, Tk) boolean, true for keys that may be attended to.
   torch::Tensor key_mask;
+  // Optional (B, T) sample of each position in a packed row (Tq = Tk):
+  // attention stays inside each sample.
+  torch::Tensor sample_ids;
   double dropout = 0.0;
   bool training = false;
   // The fused kernel (fused_attention.hpp) unless the reference is asked

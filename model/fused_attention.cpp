@@ -28,10 +28,15 @@ struct Slice {
   int64_t tq, tk, d;
   int64_t offset;      // tk - tq: query i sees keys j <= i + offset when causal
   bool causal;
-  const bool* keys;    // (tk) visibility of each key, or nullptr
+  const bool* keys;       // (tk) visibility of each key, or nullptr
+  const int64_t* starts;  // (tq) first key of query i's packed sample, or nullptr
   // Number of keys before the first one hidden by causality for query i.
   int64_t causal_end(int64_t i) const { return causal ? std::clamp<int64_t>(i + offset + 1, 0, tk) : tk; }
-  bool visible(int64_t i, int64_t j) const { return j < causal_end(i) && (!keys || keys[j]); }
+  int64_t key_begin(int64_t i) const { return starts ? starts[i] : 0; }
+  // The first key tile that a query tile starting at i0 needs: tiles wholly
+  // before its packed sample are skipped (starts ascend with i).
+  int64_t first_tile(int64_t i0) const { return key_begin(i0) / kKeyTile * kKeyTile; }
+  bool visible(int64_t i, int64_t j) const { return j < causal_end(i) && j >= key_begin(i) && (!keys || keys[j]); }
 };
 
 // The products of a tile go through ATen, which calls BLAS (float, double)
@@ -63,7 +68,7 @@ void forward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tenso
     std::fill(row_max.begin(), row_max.end(), -inf);
     std::fill(row_sum.begin(), row_sum.end(), A(0));
     A* acc_data = acc.data_ptr<A>();
-    for (int64_t j0 = 0; j0 < key_end; j0 += kKeyTile) {
+    for (int64_t j0 = s.first_tile(i0); j0 < key_end; j0 += kKeyTile) {
       const int64_t nk = std::min(kKeyTile, key_end - j0);
       Tensor sij = scores.narrow(0, 0, nq).narrow(1, 0, nk);
       at::mm_out(sij, qi, k.narrow(0, j0, nk).t());
@@ -118,7 +123,7 @@ void backward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tens
     const int64_t nq = std::min(kQueryTile, s.tq - i0);
     const int64_t key_end = s.causal_end(i0 + nq - 1);
     const Tensor qi = q.narrow(0, i0, nq), gi = grad_out.narrow(0, i0, nq);
-    for (int64_t j0 = 0; j0 < key_end; j0 += kKeyTile) {
+    for (int64_t j0 = s.first_tile(i0); j0 < key_end; j0 += kKeyTile) {
       const int64_t nk = std::min(kKeyTile, key_end - j0);
       const Tensor kj = k.narrow(0, j0, nk), vj = v.narrow(0, j0, nk);
       Tensor pij = probs.narrow(0, 0, nq).narrow(1, 0, nk);
@@ -171,16 +176,36 @@ Tensor visible_keys(const Tensor& key_mask, int64_t b, int64_t tk) {
   return key_mask.to(torch::kBool).contiguous();
 }
 
-Slice make_slice(const Tensor& q, const Tensor& k, bool causal, const Tensor& keys, int64_t batch) {
-  Slice s{q.size(2), k.size(2), q.size(3), k.size(2) - q.size(2), causal, nullptr};
+// Per position, where its run of equal sample ids begins: the first key it
+// may see. An empty tensor stands for "one sample per row".
+Tensor sample_starts(const Tensor& sample_ids, int64_t b, int64_t tq, int64_t tk) {
+  if (!sample_ids.defined()) return torch::empty({0}, torch::kLong);
+  MESHLM_CHECK(sample_ids.dim() == 2 && sample_ids.size(0) == b && sample_ids.size(1) == tq && tq == tk,
+               "fused_attention: sample_ids must be (" << b << ", " << tq << ") with as many keys as queries, got "
+                                                       << sample_ids.sizes() << " for " << tk << " keys");
+  const Tensor ids = sample_ids.to(torch::kLong).contiguous();
+  Tensor starts = torch::empty({b, tq}, torch::kLong);
+  const int64_t* id = ids.data_ptr<int64_t>();
+  int64_t* out = starts.data_ptr<int64_t>();
+  for (int64_t r = 0; r < b; ++r)
+    for (int64_t i = 0; i < tq; ++i) {
+      const int64_t at = r * tq + i;
+      out[at] = i > 0 && id[at] == id[at - 1] ? out[at - 1] : i;
+    }
+  return starts;
+}
+
+Slice make_slice(const Tensor& q, const Tensor& k, bool causal, const Tensor& keys, const Tensor& starts, int64_t batch) {
+  Slice s{q.size(2), k.size(2), q.size(3), k.size(2) - q.size(2), causal, nullptr, nullptr};
   if (keys.numel() > 0) s.keys = keys.data_ptr<bool>() + batch * s.tk;
+  if (starts.numel() > 0) s.starts = starts.data_ptr<int64_t>() + batch * s.tq;
   return s;
 }
 
 // Returns the output in (B, Tq, H, D) layout and lse (B, H, Tq).
 template <typename T>
 std::pair<Tensor, Tensor> forward_kernel(const Tensor& q, const Tensor& k, const Tensor& v, bool causal,
-                                         const Tensor& keys) {
+                                         const Tensor& keys, const Tensor& starts) {
   using A = acc_t<T>;
   const int64_t b = q.size(0), h = q.size(1), tq = q.size(2), d = q.size(3);
   // Output in (B, T, H, D) layout: the caller's merge of heads is then a view.
@@ -192,7 +217,7 @@ std::pair<Tensor, Tensor> forward_kernel(const Tensor& q, const Tensor& k, const
     return std::make_pair(torch::empty({kQueryTile, kKeyTile}, q.options()), torch::empty({kQueryTile, d}, lse.options()));
   };
   for_each_slice(b, h, buffers, [&](int64_t bi, int64_t hi, int64_t idx, std::pair<Tensor, Tensor>& tiles) {
-    const Slice s = make_slice(q, k, causal, keys, bi);
+    const Slice s = make_slice(q, k, causal, keys, starts, bi);
     forward_slice<T>(s, q[bi][hi], k[bi][hi], v[bi][hi], out_data + (bi * tq * h + hi) * d, h * d, lse_data + idx * tq,
                      tiles.first, tiles.second);
   });
@@ -201,7 +226,8 @@ std::pair<Tensor, Tensor> forward_kernel(const Tensor& q, const Tensor& k, const
 
 template <typename T>
 std::vector<Tensor> backward_kernel(const Tensor& q, const Tensor& k, const Tensor& v, const Tensor& out,
-                                    const Tensor& lse, const Tensor& grad_out, bool causal, const Tensor& keys) {
+                                    const Tensor& lse, const Tensor& grad_out, bool causal, const Tensor& keys,
+                                    const Tensor& starts) {
   using A = acc_t<T>;
   const int64_t b = q.size(0), h = q.size(1);
   const auto acc_options = q.options().dtype(c10::CppTypeToScalarType<A>::value);
@@ -216,7 +242,7 @@ std::vector<Tensor> backward_kernel(const Tensor& q, const Tensor& k, const Tens
     return std::make_pair(torch::empty({kQueryTile, kKeyTile}, q.options()), torch::empty({kQueryTile, kKeyTile}, q.options()));
   };
   for_each_slice(b, h, buffers, [&](int64_t bi, int64_t hi, int64_t idx, std::pair<Tensor, Tensor>& tiles) {
-    const Slice s = make_slice(q, k, causal, keys, bi);
+    const Slice s = make_slice(q, k, causal, keys, starts, bi);
     backward_slice<T>(s, q[bi][hi], k[bi][hi], v[bi][hi], grad_out[bi][hi], lse_data + idx * s.tq, delta_data + idx * s.tq,
                       dq[bi][hi], dk[bi][hi], dv[bi][hi], tiles.first, tiles.second);
   });
@@ -226,16 +252,17 @@ std::vector<Tensor> backward_kernel(const Tensor& q, const Tensor& k, const Tens
 
 struct FusedAttentionFunction : public torch::autograd::Function<FusedAttentionFunction> {
   static Tensor forward(torch::autograd::AutogradContext* ctx, const Tensor& q_in, const Tensor& k_in,
-                        const Tensor& v_in, const Tensor& keys, bool causal) {
+                        const Tensor& v_in, const Tensor& keys, const Tensor& starts, bool causal) {
     KernelScope scope;
     const Tensor q = inner_contiguous(q_in.detach()), k = inner_contiguous(k_in.detach()),
                  v = inner_contiguous(v_in.detach());
     std::pair<Tensor, Tensor> result;
     AT_DISPATCH_FLOATING_TYPES_AND(at::ScalarType::BFloat16, q.scalar_type(), "fused_attention", [&] {
-      result = forward_kernel<scalar_t>(q, k, v, causal, keys);
+      result = forward_kernel<scalar_t>(q, k, v, causal, keys, starts);
     });
     ctx->save_for_backward({q, k, v, result.first.transpose(1, 2), result.second});
     ctx->saved_data["keys"] = keys;
+    ctx->saved_data["starts"] = starts;
     ctx->saved_data["causal"] = causal;
     return result.first;
   }
@@ -245,29 +272,32 @@ struct FusedAttentionFunction : public torch::autograd::Function<FusedAttentionF
     KernelScope scope;
     const auto saved = ctx->get_saved_variables();
     const Tensor keys = ctx->saved_data["keys"].toTensor();
+    const Tensor starts = ctx->saved_data["starts"].toTensor();
     const bool causal = ctx->saved_data["causal"].toBool();
     // Under autocast the incoming gradient can be float32 for a bfloat16 output.
     const Tensor grad_out = inner_contiguous(grads[0].transpose(1, 2).to(saved[0].scalar_type()));
     std::vector<Tensor> g;
     AT_DISPATCH_FLOATING_TYPES_AND(at::ScalarType::BFloat16, saved[0].scalar_type(), "fused_attention_backward", [&] {
-      g = backward_kernel<scalar_t>(saved[0], saved[1], saved[2], saved[3], saved[4], grad_out, causal, keys);
+      g = backward_kernel<scalar_t>(saved[0], saved[1], saved[2], saved[3], saved[4], grad_out, causal, keys, starts);
     });
-    return {g[0], g[1], g[2], Tensor(), Tensor()};
+    return {g[0], g[1], g[2], Tensor(), Tensor(), Tensor()};
   }
 };
 
 }  // namespace
 
-Tensor fused_attention(const Tensor& q, const Tensor& k, const Tensor& v, bool causal, const Tensor& key_mask) {
+Tensor fused_attention(const Tensor& q, const Tensor& k, const Tensor& v, bool causal, const Tensor& key_mask,
+                       const Tensor& sample_ids) {
   MESHLM_CHECK(q.dim() == 4 && k.dim() == 4 && v.dim() == 4, "fused_attention: q, k, v must be (B, H, T, D)");
   MESHLM_CHECK(k.sizes() == v.sizes() && q.size(0) == k.size(0) && q.size(1) == k.size(1) && q.size(3) == k.size(3),
                "fused_attention: shapes q " << q.sizes() << ", k " << k.sizes() << ", v " << v.sizes() << " do not match");
   MESHLM_CHECK(q.scalar_type() == k.scalar_type() && q.scalar_type() == v.scalar_type(),
                "fused_attention: q, k, v must share one type");
   const Tensor keys = visible_keys(key_mask, q.size(0), k.size(2));
+  const Tensor starts = sample_starts(sample_ids, q.size(0), q.size(2), k.size(2));
   // The function's output is (B, Tq, H, D); the transpose back is a view, so
   // the caller's merge of heads costs no copy.
-  return FusedAttentionFunction::apply(q, k, v, keys, causal).transpose(1, 2);
+  return FusedAttentionFunction::apply(q, k, v, keys, starts, causal).transpose(1, 2);
 }
 
 }  // namespace meshlm

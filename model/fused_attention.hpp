@@ -13,9 +13,12 @@ namespace meshlm {
 // double or bfloat16; bfloat16 keeps its softmax statistics and accumulators
 // in float). key_mask: undefined or (B, Tk), true where a key may be seen.
 // With causal, query i sees keys 0..(Tk - Tq + i). A query that sees no key
-// gets zeros. Differentiable in q, k and v. Attention dropout is not
-// supported: the caller uses the reference attention for that.
+// gets zeros. sample_ids: undefined or (B, T) for a row of several samples
+// packed end to end (Tq = Tk): a query sees only keys of its own sample, and
+// key tiles before that sample are skipped (flash attention's varlen rows).
+// Differentiable in q, k and v. Attention dropout is not supported: the
+// caller uses the reference attention for that.
 torch::Tensor fused_attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v, bool causal,
-                              const torch::Tensor& key_mask);
+                              const torch::Tensor& key_mask, const torch::Tensor& sample_ids = {});
 
 }  // namespace meshlm

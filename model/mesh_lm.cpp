@@ -38,6 +38,32 @@ TokenBatch make_token_batch(const std::vector<Encoded>& sequences) {
   return out;
 }
 
+PackedTokens make_packed_tokens(const std::vector<Encoded>& sequences) {
+  PackedTokens out;
+  int64_t total = 0;
+  for (const auto& s : sequences) {
+    MESHLM_CHECK(s.tokens.size() == s.roles.size(), "a sequence's tokens and roles differ in length");
+    out.lengths.push_back(static_cast<int64_t>(s.tokens.size()) + 2);
+    total += out.lengths.back();
+  }
+  out.tokens = torch::empty({total}, torch::kLong);
+  out.roles = torch::empty({total}, torch::kLong);
+  int64_t* tok = out.tokens.data_ptr<int64_t>();
+  int64_t* rol = out.roles.data_ptr<int64_t>();
+  int64_t at = 0;
+  for (const auto& s : sequences) {
+    tok[at] = rol[at] = kBos;
+    ++at;
+    for (std::size_t j = 0; j < s.tokens.size(); ++j, ++at) {
+      tok[at] = s.tokens[j] + kTokenShift;
+      rol[at] = s.roles[j];
+    }
+    tok[at] = rol[at] = kEos;
+    ++at;
+  }
+  return out;
+}
+
 MeshLMImpl::MeshLMImpl(const ModelConfig& config) : config_(config) {
   config_.validate();
   const auto tokenizer = make_tokenizer(config.tokenizer, TokenizerOptions{config.bins});
@@ -96,14 +122,52 @@ LossOutput MeshLMImpl::forward(const torch::Tensor& points, const TokenBatch& ba
   const torch::Tensor positions = mask.to(torch::kLong).cumsum(1) * mask.to(torch::kLong) - 1;
   const torch::Tensor logits = decoder_logits(x, segment, positions, mask, nullptr).index({Slice(), Slice(p - 1, p - 1 + l)});
   const torch::Tensor targets = batch.tokens.masked_fill(batch.mask.logical_not(), -100);
+  return token_loss(logits, targets, batch.mask.sum().item<int64_t>());
+}
+
+LossOutput MeshLMImpl::token_loss(torch::Tensor logits, const torch::Tensor& targets, int64_t tokens) const {
   LossOutput out;
   out.logits = logits;
-  torch::Tensor flat = logits.reshape({b * l, -1});
+  torch::Tensor flat = logits.reshape({targets.numel(), -1});
   if (flat.scalar_type() == torch::kBFloat16) flat = flat.to(torch::kFloat32);  // the loss in float32 under autocast
-  out.loss = torch::nn::functional::cross_entropy(flat, targets.reshape({b * l}),
+  out.loss = torch::nn::functional::cross_entropy(flat, targets.reshape({-1}),
                                                   torch::nn::functional::CrossEntropyFuncOptions().ignore_index(-100));
-  out.tokens = batch.mask.sum().item<int64_t>();
+  out.tokens = tokens;
   return out;
+}
+
+LossOutput MeshLMImpl::forward_packed(const torch::Tensor& points, const PackedTokens& packed, const torch::Tensor& face_ids) {
+  const torch::Tensor prefix = encode_prefix(points, face_ids);
+  const int64_t n = prefix.size(0), p = prefix.size(1);
+  MESHLM_CHECK(n == static_cast<int64_t>(packed.lengths.size()),
+               n << " point clouds for " << packed.lengths.size() << " packed sequences");
+  OptDecoder& decoder = transformer->model->decoder;
+  const torch::Tensor embedded = decoder->embed(packed.tokens.unsqueeze(0), packed.roles.unsqueeze(0));
+  // Row layout, per sample: its prefix, then its bos, tokens, eos.
+  std::vector<torch::Tensor> pieces;
+  std::vector<int64_t> segment, positions, sample_ids, predicting;
+  int64_t token_at = 0, row_at = 0;
+  for (int64_t s = 0; s < n; ++s) {
+    const int64_t l = packed.lengths[s];
+    MESHLM_CHECK(p + l <= config_.max_positions(), "sequence of " << l << " tokens after a prefix of " << p
+                                                                  << " exceeds max positions " << config_.max_positions());
+    pieces.push_back(prefix.narrow(0, s, 1));
+    pieces.push_back(embedded.narrow(1, token_at, l));
+    for (int64_t j = 0; j < p + l; ++j) {
+      segment.push_back(j < p ? 0 : 1);
+      positions.push_back(j);
+      sample_ids.push_back(s);
+    }
+    // Position j predicts the token at j + 1: the last prefix position predicts bos.
+    for (int64_t j = 0; j < l; ++j) predicting.push_back(row_at + p - 1 + j);
+    token_at += l;
+    row_at += p + l;
+  }
+  auto row = [](const std::vector<int64_t>& v) { return torch::tensor(v, torch::kLong).unsqueeze(0); };
+  const torch::Tensor hidden = decoder->forward(torch::cat(pieces, 1), row(segment), row(positions), {}, nullptr, row(sample_ids));
+  // The LM head only where a token is predicted.
+  const torch::Tensor logits = transformer->lm_head(hidden.index_select(1, torch::tensor(predicting, torch::kLong)));
+  return token_loss(logits, packed.tokens, packed.tokens.numel());
 }
 
 torch::Tensor MeshLMImpl::start(const torch::Tensor& prefix, KVCache* cache) {

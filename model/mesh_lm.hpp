@@ -26,6 +26,16 @@ struct TokenBatch {
 // Lays out encoded sequences (raw tokens and roles) with bos, eos and padding.
 TokenBatch make_token_batch(const std::vector<Encoded>& sequences);
 
+// The same sequences end to end, without padding: each one's bos, tokens + 3
+// and eos, one after another. forward_packed puts each sample's prefix
+// before its tokens in one row.
+struct PackedTokens {
+  torch::Tensor tokens;          // (N) int64
+  torch::Tensor roles;           // (N) int64
+  std::vector<int64_t> lengths;  // per sample, bos and eos included; they sum to N
+};
+PackedTokens make_packed_tokens(const std::vector<Encoded>& sequences);
+
 struct LossOutput {
   torch::Tensor loss;     // mean cross entropy over predicted positions
   torch::Tensor logits;   // (B, L, vocab): logits[:, j] predicts tokens[:, j]
@@ -48,6 +58,11 @@ class MeshLMImpl : public torch::nn::Module {
   // Teacher-forced logits for a batch: bos is predicted from the last prefix
   // position, each later token from the one before it.
   LossOutput forward(const torch::Tensor& points, const TokenBatch& batch, const torch::Tensor& face_ids = {});
+  // The same loss with the samples packed into one row (prefix, bos, tokens,
+  // eos per sample; attention and positions restart at each): no product is
+  // spent on padding. Equal to forward() on the padded batch up to rounding.
+  // logits: (1, N, vocab), the predictions of packed.tokens in order.
+  LossOutput forward_packed(const torch::Tensor& points, const PackedTokens& packed, const torch::Tensor& face_ids = {});
 
   // Runs the prefix through the decoder, filling `cache`; returns the logits
   // of the last prefix position (B, vocab).
@@ -66,6 +81,7 @@ class MeshLMImpl : public torch::nn::Module {
  private:
   torch::Tensor decoder_logits(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
                                const torch::Tensor& key_mask, KVCache* cache);
+  LossOutput token_loss(torch::Tensor logits, const torch::Tensor& targets, int64_t tokens) const;
   ModelConfig config_;
   int vocab_size_;
   int num_roles_;

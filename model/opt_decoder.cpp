@@ -17,7 +17,7 @@ OptAttentionImpl::OptAttentionImpl(int hidden, int heads, double dropout, bool f
 }
 
 torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
-                                        torch::Tensor* cache_v) {
+                                        torch::Tensor* cache_v, const torch::Tensor& sample_ids) {
   const int64_t b = x.size(0), t = x.size(1), hidden = x.size(2), d = hidden / heads_;
   auto split = [&](const torch::Tensor& y) { return y.view({b, t, heads_, d}).transpose(1, 2); };
   // OPT scales the query projection by head_dim^-0.5 before the product.
@@ -35,6 +35,7 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
   AttentionOptions opt;
   opt.causal = true;
   opt.key_mask = key_mask;
+  opt.sample_ids = sample_ids;
   opt.dropout = dropout_;
   opt.training = is_training();
   opt.fused = fused_;
@@ -51,9 +52,9 @@ OptLayerImpl::OptLayerImpl(const DecoderConfig& c) : pre_ln_(c.pre_layer_norm), 
 }
 
 torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
-                                    torch::Tensor* cache_v) {
+                                    torch::Tensor* cache_v, const torch::Tensor& sample_ids) {
   torch::Tensor h = pre_ln_ ? self_attn_layer_norm(x) : x;
-  h = torch::dropout(self_attn(h, key_mask, cache_k, cache_v), dropout_, is_training());
+  h = torch::dropout(self_attn(h, key_mask, cache_k, cache_v, sample_ids), dropout_, is_training());
   x = x + h;
   if (!pre_ln_) x = self_attn_layer_norm(x);
   h = pre_ln_ ? final_layer_norm(x) : x;
@@ -80,7 +81,7 @@ torch::Tensor OptDecoderImpl::embed(const torch::Tensor& tokens, const torch::Te
 }
 
 torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
-                                      const torch::Tensor& key_mask, KVCache* cache) {
+                                      const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids) {
   x = x + cond_embed(segment) + embed_positions(positions + 2);
   if (cache && cache->keys.empty()) {
     cache->keys.resize(layers->size());
@@ -88,7 +89,7 @@ torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segm
   }
   for (std::size_t i = 0; i < layers->size(); ++i) {
     x = layers[i]->as<OptLayer>()->forward(x, key_mask, cache ? &cache->keys[i] : nullptr,
-                                           cache ? &cache->values[i] : nullptr);
+                                           cache ? &cache->values[i] : nullptr, sample_ids);
   }
   if (pre_ln_) x = final_layer_norm(x);
   return x;

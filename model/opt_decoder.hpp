@@ -22,7 +22,7 @@ class OptAttentionImpl : public torch::nn::Module {
   OptAttentionImpl(int hidden, int heads, double dropout, bool fused);
   // x: (B, T, hidden). With a cache, appends this step's keys and values.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
-                        torch::Tensor* cache_v);
+                        torch::Tensor* cache_v, const torch::Tensor& sample_ids = {});
 
  private:
   int heads_;
@@ -35,7 +35,8 @@ TORCH_MODULE(OptAttention);
 class OptLayerImpl : public torch::nn::Module {
  public:
   OptLayerImpl(const DecoderConfig& c);
-  torch::Tensor forward(torch::Tensor x, const torch::Tensor& key_mask, torch::Tensor* cache_k, torch::Tensor* cache_v);
+  torch::Tensor forward(torch::Tensor x, const torch::Tensor& key_mask, torch::Tensor* cache_k, torch::Tensor* cache_v,
+                        const torch::Tensor& sample_ids = {});
 
  private:
   bool pre_ln_;
@@ -57,8 +58,10 @@ class OptDecoderImpl : public torch::nn::Module {
   // x: (B, T, hidden) already embedded; segment: (B, T) 0 prefix / 1 tokens;
   // key_mask: (B, T_total) true for real positions, covering the cache too;
   // positions: (B, T) 0-based. Returns the final hidden states.
+  // sample_ids: (B, T) for rows of packed samples (attention stays inside
+  // each), undefined otherwise.
   torch::Tensor forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
-                        const torch::Tensor& key_mask, KVCache* cache);
+                        const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids = {});
 
   int hidden() const { return hidden_; }
 

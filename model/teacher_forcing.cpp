@@ -6,7 +6,7 @@
 
 namespace meshlm {
 
-SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points) {
+SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points, bool packed) {
   SampleBatch b;
   std::vector<Encoded> encoded;
   std::vector<torch::Tensor> clouds;
@@ -17,7 +17,11 @@ SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points) {
     b.faces.push_back(s.faces);
   }
   b.points = torch::stack(clouds);
-  b.tokens = make_token_batch(encoded);
+  if (packed) {
+    b.packed = make_packed_tokens(encoded);
+  } else {
+    b.tokens = make_token_batch(encoded);
+  }
   return b;
 }
 

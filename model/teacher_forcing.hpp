@@ -14,11 +14,12 @@ namespace meshlm {
 
 struct SampleBatch {
   torch::Tensor points;  // (B, P, 6), the first `points` of each cloud
-  TokenBatch tokens;
+  TokenBatch tokens;     // padded rows, unless packed
+  PackedTokens packed;   // end to end, when packed
   std::vector<int> faces;
 };
 
-SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points);
+SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points, bool packed = false);
 
 struct TeacherForcedLoss {
   double mean_loss = 0;  // per predicted token (NaN when there were none)

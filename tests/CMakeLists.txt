@@ -37,6 +37,7 @@ add_executable(meshlm_model_tests
   test_eval.cpp
   test_distributed.cpp
   test_run_folder.cpp
+  test_packing.cpp
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep Catch2::Catch2
                       nlohmann_json::nlohmann_json)

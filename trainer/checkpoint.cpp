@@ -28,7 +28,7 @@ std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch
   save_model(model, (tmp / "model.safetensors").string());
   torch::save(optimizer, (tmp / "optimizer.pt").string());
   torch::save(at::detail::getDefaultCPUGenerator().get_state(), (tmp / "rng.pt").string());
-  nlohmann::json s = {{"step", state.step}, {"epoch", state.epoch}, {"batch_in_epoch", state.batch_in_epoch},
+  nlohmann::json s = {{"step", state.step}, {"epoch", state.epoch}, {"position_in_epoch", state.position_in_epoch},
                       {"best_val_loss", state.best_val_loss}, {"best_step", state.best_step},
                       {"tokens", state.tokens}};
   std::ofstream(tmp / "state.json") << s.dump(2) << "\n";
@@ -54,7 +54,11 @@ TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::opt
   TrainState state;
   state.step = s["step"];
   state.epoch = s["epoch"];
-  state.batch_in_epoch = s["batch_in_epoch"];
+  if (s.contains("position_in_epoch")) {
+    state.position_in_epoch = s["position_in_epoch"];
+  } else {
+    state.old_batch_in_epoch = s.value("batch_in_epoch", 0L);
+  }
   state.best_val_loss = s["best_val_loss"];
   state.best_step = s["best_step"];
   state.tokens = s.value("tokens", 0L);  // checkpoints from before train.max_tokens

@@ -17,7 +17,10 @@ namespace meshlm {
 struct TrainState {
   long step = 0;
   int epoch = 0;
-  long batch_in_epoch = 0;
+  long position_in_epoch = 0;  // samples of the epoch consumed, dropped ones included
+  // Checkpoints from before packing counted batches ("batch_in_epoch"); the
+  // trainer turns that into a position with its batch size (-1: none).
+  long old_batch_in_epoch = -1;
   double best_val_loss = -1;
   long best_step = -1;
   long tokens = 0;  // predicted training tokens so far (train.max_tokens counts these)

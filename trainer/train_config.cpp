@@ -13,6 +13,8 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.steps = r.get("steps", c.steps);
   c.max_tokens = r.get("max_tokens", c.max_tokens);
   c.batch_size = r.get("batch_size", c.batch_size);
+  c.pack = r.get("pack", c.pack);
+  c.tokens_per_batch = r.get("tokens_per_batch", c.tokens_per_batch);
   c.grad_accum = r.get("grad_accum", c.grad_accum);
   c.points = r.get("points", c.points);
   c.lr = r.get("lr", c.lr);
@@ -46,6 +48,7 @@ void TrainConfig::validate() const {
                "train.eval_every, log_every, checkpoint_every, eval_batches, keep_last must be positive");
   MESHLM_CHECK(threads >= 0, "train.threads must not be negative");
   MESHLM_CHECK(max_tokens >= 0, "train.max_tokens must not be negative (0: no token budget)");
+  MESHLM_CHECK(tokens_per_batch >= 0, "train.tokens_per_batch must not be negative (0: batch_size samples)");
   MESHLM_CHECK(precision == "float32" || precision == "bfloat16",
                "train.precision must be float32 or bfloat16, got '" << precision << "'");
 }
@@ -61,6 +64,11 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   c.loader.tokenizer = c.model.tokenizer;
   c.loader.bins = c.model.bins;
   c.loader.batch_size = c.train.batch_size;
+  c.loader.tokens_per_batch = c.train.tokens_per_batch;
+  c.loader.prefix_tokens = c.model.prefix_length();
+  MESHLM_CHECK(c.train.tokens_per_batch == 0 || c.train.tokens_per_batch >= c.model.max_positions(),
+               "train.tokens_per_batch " << c.train.tokens_per_batch << " is below the model's " << c.model.max_positions()
+                                         << " positions: the longest sample would not fit");
   c.loader.seed = c.train.seed;
   c.loader.max_tokens = c.model.max_mesh_tokens() - 2;  // bos and eos take two positions
   std::ostringstream y;
@@ -68,7 +76,8 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   y << "# resolved from " << path << "\n" << c.model.to_yaml() << "\n";
   y << "train:\n  train_data: " << c.train.train_data << "\n  eval_data: " << c.train.eval_data << "\n  steps: " << c.train.steps
     << "\n  max_tokens: " << c.train.max_tokens
-    << "\n  batch_size: " << c.train.batch_size << "\n  grad_accum: " << c.train.grad_accum << "\n  points: " << c.train.points
+    << "\n  batch_size: " << c.train.batch_size << "\n  pack: " << c.train.pack << "\n  tokens_per_batch: "
+    << c.train.tokens_per_batch << "\n  grad_accum: " << c.train.grad_accum << "\n  points: " << c.train.points
     << "\n  lr: " << c.train.lr << "\n  warmup_start_lr: " << c.train.warmup_start_lr << "\n  min_lr: " << c.train.min_lr
     << "\n  warmup_steps: " << c.train.warmup_steps << "\n  weight_decay: " << c.train.weight_decay << "\n  betas: ["
     << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  eval_every: "

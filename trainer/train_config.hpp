@@ -20,6 +20,13 @@ struct TrainConfig {
   // whichever budget is further spent, so that it ends where training ends.
   long max_tokens = 0;
   int batch_size = 1;   // per process, per micro-step
+  // Packed training: a micro-batch's samples end to end in one row (prefix
+  // and tokens per sample, attention inside each), no padding. With
+  // tokens_per_batch > 0 a micro-batch is as many samples as fit that many
+  // positions (one process only), else batch_size samples.
+  bool pack = false;
+  long tokens_per_batch = 0;
+  bool packed() const { return pack || tokens_per_batch > 0; }
   int grad_accum = 1;
   int points = 4096;    // of each sample's cloud fed to the encoder
   double lr = 1e-4, warmup_start_lr = 1e-6, min_lr = 6e-5;

@@ -43,11 +43,11 @@ MicroStep micro_step(MeshLM& model, const std::vector<Sample>& samples, const Ru
   MicroStep m;
   LossOutput out;
   if (!samples.empty()) {
-    const SampleBatch b = to_sample_batch(samples, c.train.points);
+    const SampleBatch b = to_sample_batch(samples, c.train.points, c.train.packed());
     torch::Tensor face_ids;
     if (c.model.face_count_condition) face_ids = model->face_count_ids(b.faces, true);
     AutocastScope autocast(c.train.bfloat16());
-    out = model->forward(b.points, b.tokens, face_ids);
+    out = c.train.packed() ? model->forward_packed(b.points, b.packed, face_ids) : model->forward(b.points, b.tokens, face_ids);
     m.tokens = out.tokens;
   }
   if (dist.world_size() == 1) {
@@ -144,6 +144,7 @@ TrainSummary run_training(const TrainRunOptions& o) {
                                             .weight_decay(c.train.weight_decay));
   TrainState state;
   if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer);  // the model's shape checked
+  if (state.old_batch_in_epoch >= 0) state.position_in_epoch = state.old_batch_in_epoch * c.train.batch_size;
   if (main_rank) write_run_config(o.run_dir, c.resolved_yaml);
   dist.broadcast_parameters(params);
 
@@ -151,8 +152,8 @@ TrainSummary run_training(const TrainRunOptions& o) {
   shard.rank = env.rank;
   shard.world_size = env.world_size;
   Loader loader(c.train.train_data, shard);
-  MESHLM_CHECK(loader.batches_per_epoch() > 0, c.train.train_data << ": no samples");
-  loader.start_epoch(state.epoch, state.batch_in_epoch);
+  MESHLM_CHECK(loader.samples_per_epoch() > 0, c.train.train_data << ": no samples");
+  loader.start_epoch(state.epoch, state.position_in_epoch);
   std::optional<MetricsLog> metrics;
   if (main_rank) metrics.emplace(o.run_dir, state.step);
   const bool quiet = o.quiet || !main_rank;
@@ -176,17 +177,17 @@ TrainSummary run_training(const TrainRunOptions& o) {
       std::vector<Sample> samples;
       while (!loader.next(&samples)) {
         // An epoch that yields no batch at all would loop forever.
-        MESHLM_CHECK(state.batch_in_epoch > 0 || loader.stats().samples > 0,
+        MESHLM_CHECK(state.position_in_epoch > 0 || loader.stats().samples > 0,
                      c.train.train_data << ": every sample was dropped by the loader (" << loader.stats().dropped
                                         << " dropped: tokens / 9F reached loader.max_seq_ratio "
                                         << c.loader.max_seq_ratio << ", or longer than the model's positions); "
                                         << "for tokenizers without compression (naive, unsort) set "
                                         << "loader.max_seq_ratio above 1 and model.max_seq_ratio to 1");
         ++state.epoch;
-        state.batch_in_epoch = 0;
+        state.position_in_epoch = 0;
         loader.start_epoch(state.epoch);
       }
-      state.batch_in_epoch = loader.position();  // dropped batches count: resume continues after them
+      state.position_in_epoch = loader.position();  // dropped samples count: resume continues after them
       const MicroStep m = micro_step(model, samples, c, dist);
       loss_sum += m.loss;
       tokens += m.tokens;
