@@ -38,6 +38,7 @@ find_package(Torch REQUIRED)
 
 enable_testing()
 
+add_subdirectory(core)
 add_subdirectory(data)
 add_subdirectory(model)
 add_subdirectory(trainer)

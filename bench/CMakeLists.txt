@@ -19,3 +19,8 @@ target_precompile_headers(bench_attention REUSE_FROM meshlm_model)
 
 add_executable(bench_metrics bench_metrics.cpp)
 target_link_libraries(bench_metrics PRIVATE meshlm_metrics)
+
+add_executable(bench_packing bench_packing.cpp)
+target_link_libraries(bench_packing PRIVATE meshlm_trainer)
+target_precompile_headers(bench_packing REUSE_FROM meshlm_model)
+target_compile_definitions(bench_packing PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,5 +5,5 @@ target_include_directories(meshlm_metrics PUBLIC ${PROJECT_SOURCE_DIR})
 
 # meshlm_eval: checkpoint evaluation and its report; reads weights through model/.
 add_library(meshlm_eval evaluator.cpp report.cpp report_html.cpp)
-target_link_libraries(meshlm_eval PUBLIC meshlm_metrics meshlm_model PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_eval PUBLIC meshlm_metrics meshlm_model meshlm_core PRIVATE nlohmann_json::nlohmann_json)
 target_precompile_headers(meshlm_eval REUSE_FROM meshlm_model)

@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/machine_share.hpp"
 #include "data/checkpoint_folder.hpp"
 #include "data/config_reader.hpp"
 #include "data/dataset.hpp"
@@ -160,7 +161,10 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   std::error_code ec;
   fs::create_directories(fs::path(o.out) / "meshes", ec);
   MESHLM_CHECK(!ec, o.out << ": cannot create the output folder: " << ec.message());
-  torch::set_num_threads(o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  // --threads 0: this run's share of the machine (core/machine_share.hpp), taken once.
+  std::optional<MachineShare> share;
+  if (o.threads <= 0) share.emplace(static_cast<int>(std::thread::hardware_concurrency()));
+  torch::set_num_threads(o.threads > 0 ? o.threads : share->threads());
 
   MeshGenerator generator(model_file, o.model_config);
   const ModelConfig& config = generator.config();

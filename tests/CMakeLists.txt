@@ -15,8 +15,9 @@ add_executable(meshlm_tests
   test_prepare.cpp
   test_metrics.cpp
   test_condition_and_intervals.cpp
+  test_machine_share.cpp
 )
-target_link_libraries(meshlm_tests PRIVATE meshlm_data meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_data meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_tests PRIVATE
   MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MESHLM_BINARY="$<TARGET_FILE:meshlm>")

@@ -9,7 +9,7 @@ add_library(meshlm_trainer
 )
 # c10d lives in libtorch_cpu; its Gloo headers need libgloo-dev.
 find_library(GLOO_LIBRARY gloo REQUIRED)
-target_link_libraries(meshlm_trainer PUBLIC meshlm_model PRIVATE nlohmann_json::nlohmann_json ${GLOO_LIBRARY})
+target_link_libraries(meshlm_trainer PUBLIC meshlm_model meshlm_core PRIVATE nlohmann_json::nlohmann_json ${GLOO_LIBRARY})
 target_precompile_headers(meshlm_trainer REUSE_FROM meshlm_model)
 
 # meshlm_child_process: child processes for sweeps and `meshlm launch`; no torch.

@@ -18,6 +18,7 @@
 #include "model/teacher_forcing.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/distributed.hpp"
+#include "core/machine_share.hpp"
 #include "trainer/metrics_log.hpp"
 #include "trainer/schedule.hpp"
 #include "trainer/train_config.hpp"
@@ -131,8 +132,13 @@ TrainSummary run_training(const TrainRunOptions& o) {
   MESHLM_CHECK(resume_from.empty() || fs::exists(resume_from),
                "rank " << env.rank << ": checkpoint " << resume_from << " is not visible here (the run folder must be shared)");
 
+  // train.threads: 0 shares the machine with the other runs on it (see
+  // machine_share.hpp); a fixed count is kept, for bit-reproducible runs.
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
-  torch::set_num_threads(c.train.threads > 0 ? c.train.threads : std::max(1, cores / env.local_world_size));
+  std::optional<MachineShare> share;
+  if (c.train.threads == 0) share.emplace(cores);
+  int threads = c.train.threads > 0 ? c.train.threads : share->threads();
+  torch::set_num_threads(threads);
   torch::manual_seed(c.train.seed);
   MeshLM model(c.model);
   model->train();
@@ -168,6 +174,7 @@ TrainSummary run_training(const TrainRunOptions& o) {
   const long start_step = state.step;
   bool stop = false;
   while (!c.train.budget_spent(state.step, state.tokens) && !stop) {
+    if (share && share->threads() != threads) torch::set_num_threads(threads = share->threads());
     const double lr = learning_rate(c.train, state.step, state.tokens);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     optimizer.zero_grad();
