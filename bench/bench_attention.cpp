@@ -2,7 +2,8 @@
 // OPT-125M's heads (12 x 64), batch 1, causal: time and peak tensor memory.
 //
 //   build/bench/bench_attention [--quick] [--fused-only]
-//   (--quick: T = 1024 and 2048 only; --fused-only: skip the reference, for profiling)
+//   (--quick: T = 1024 and 2048 only; --fused-only: skip the reference, for
+//    profiling and the bfloat16 / float32 ratio)
 #include <torch/torch.h>
 
 #include <chrono>
@@ -70,20 +71,18 @@ int main(int argc, char** argv) {
   for (int64_t t : lengths) {
     const int reps = t <= 2048 ? 3 : 1;
     Row row{t, fwd_bwd(true, t, torch::kFloat32, reps), {0, 0}, {0, 0}};
-    if (!fused_only) {
-      row.reference = fwd_bwd(false, t, torch::kFloat32, reps);
-      row.fused_bf16 = fwd_bwd(true, t, torch::kBFloat16, reps);
-    }
+    if (!fused_only) row.reference = fwd_bwd(false, t, torch::kFloat32, reps);
+    row.fused_bf16 = fwd_bwd(true, t, torch::kBFloat16, reps);
     std::printf("T=%lld done\n", static_cast<long long>(t));
     std::fflush(stdout);
     rows.push_back(row);
   }
-  std::printf("\n%6s %12s %12s %8s %14s %14s %14s\n", "T", "fused s", "reference s", "speedup", "fused MB",
-              "reference MB", "fused bf16 s");
+  std::printf("\n%6s %12s %12s %8s %14s %14s %14s %10s\n", "T", "fused s", "reference s", "speedup", "fused MB",
+              "reference MB", "fused bf16 s", "bf16 gain");
   for (const Row& r : rows) {
-    std::printf("%6lld %12.3f %12.3f %7.1fx %14.1f %14.1f %14.3f\n", static_cast<long long>(r.t), r.fused.seconds,
+    std::printf("%6lld %12.3f %12.3f %7.1fx %14.1f %14.1f %14.3f %9.2fx\n", static_cast<long long>(r.t), r.fused.seconds,
                 r.reference.seconds, r.reference.seconds / r.fused.seconds, r.fused.peak_mb, r.reference.peak_mb,
-                r.fused_bf16.seconds);
+                r.fused_bf16.seconds, r.fused.seconds / r.fused_bf16.seconds);
   }
   return 0;
 }
