@@ -26,6 +26,7 @@ find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED)
 # OpenVDB's own FindOpenVDB wants Boost.Iostreams for features meshlm does
 # not use; its library and TBB are all it needs here.
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)

@@ -4,6 +4,7 @@ add_library(meshlm_data
   mesh_io.cpp
   text_mesh_readers.cpp
   gltf_reader.cpp
+  assimp_reader.cpp
   quantize.cpp
   clean.cpp
   sort.cpp
@@ -34,5 +35,5 @@ add_library(meshlm_data
   tokenizers/polygen_amt.cpp
 )
 target_include_directories(meshlm_data PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen yaml-cpp PRIVATE meshlm_openvdb ${HDF5_LIBRARIES} OpenMeshCore nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_data PUBLIC Eigen3::Eigen yaml-cpp PRIVATE assimp::assimp meshlm_openvdb ${HDF5_LIBRARIES} OpenMeshCore nlohmann_json::nlohmann_json)
 target_include_directories(meshlm_data PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -8,7 +8,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-openmp libgloo-dev
   libeigen3-dev libhdf5-dev libyaml-cpp-dev libopenmesh-dev
   nlohmann-json3-dev libcli11-dev
-  libopenvdb-dev libboost-dev libtinygltf-dev libnanoflann-dev
+  libopenvdb-dev libboost-dev libtinygltf-dev libnanoflann-dev libassimp-dev
   catch2 libbenchmark-dev
   python3 python3-numpy python3-torch
 )

@@ -16,6 +16,7 @@ add_executable(meshlm_tests
   test_metrics.cpp
   test_condition_and_intervals.cpp
   test_machine_share.cpp
+  test_assimp_formats.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_data meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_tests PRIVATE
