@@ -8,7 +8,7 @@ export CCACHE_BASEDIR := $(CURDIR)
 export CCACHE_NOHASHDIR := true
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test demo bench fuzz clean sweep-cpu-data sweep-cpu
+.PHONY: all deps configure build test demo bench fuzz clean sweep-cpu-data sweep-cpu corpus
 
 all: build
 
@@ -33,6 +33,10 @@ demo: build
 # 32 held out (e.g. CORPUS=../shared/corpus/dev: 32 train, 32 eval; the
 # demo's assets alone are too few).
 CORPUS ?= $(DEMO_DIR)/assets
+# Real meshes from Debian data packages (configs/corpus/packages.tsv) into corpus/.
+corpus: build
+	scripts/corpus.sh corpus
+
 sweep-cpu-data: build
 	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input $(CORPUS) \
 	  --output sweep-data/tokenization-cpu data.eval_size=32 data.eval_max_fraction=0.5 data.max_faces=100

@@ -12,7 +12,7 @@ namespace meshlm::cli {
 
 using CommandAdder = std::function<std::function<int()>(CLI::App&)>;
 
-// tokenize, detokenize, prepare, merge-datasets, compare, launch.
+// tokenize, detokenize, prepare, merge-datasets, compare, launch, corpus-manifest.
 std::vector<CommandAdder> torch_free_commands();
 
 // Registers `adders` on `app`, parses, runs the chosen command.

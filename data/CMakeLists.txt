@@ -5,6 +5,7 @@ add_library(meshlm_data
   text_mesh_readers.cpp
   gltf_reader.cpp
   assimp_reader.cpp
+  pmd_reader.cpp
   quantize.cpp
   clean.cpp
   sort.cpp

@@ -17,6 +17,7 @@
 #include "data/gltf_reader.hpp"
 #include "data/merge_vertices.hpp"
 #include "data/assimp_reader.hpp"
+#include "data/pmd_reader.hpp"
 #include "data/text_mesh_readers.hpp"
 
 namespace meshlm {
@@ -82,7 +83,7 @@ bool is_mesh_file(const std::string& path) {
   const std::string ext = lower_extension(path);
   const auto& more = assimp_extensions();
   return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off" || ext == ".glb" || ext == ".gltf" ||
-         std::find(more.begin(), more.end(), ext) != more.end();
+         ext == ".pmd" || std::find(more.begin(), more.end(), ext) != more.end();
 }
 
 Mesh load_mesh(const std::string& path) {
@@ -91,8 +92,8 @@ Mesh load_mesh(const std::string& path) {
   MESHLM_CHECK(fs::exists(path, ec), path << ": no such file");
   MESHLM_CHECK(fs::is_regular_file(path, ec), path << ": not a regular file");
   MESHLM_CHECK(is_mesh_file(path), path << ": unsupported extension '" << lower_extension(path)
-                                        << "' (expected .obj, .ply, .stl, .off, .glb, .gltf or a format Assimp "
-                                           "reads: .fbx, .dae, .3ds, .ac, .b3d, .md3, ...)");
+                                        << "' (expected .obj, .ply, .stl, .off, .glb, .gltf, .pmd or a format "
+                                           "Assimp reads: .fbx, .dae, .3ds, .ac, .b3d, .md3, ...)");
   MESHLM_CHECK(fs::file_size(path, ec) > 0, path << ": file is empty");
   {
     std::ifstream probe(path, std::ios::binary);
@@ -104,6 +105,7 @@ Mesh load_mesh(const std::string& path) {
              : ext == ".off"                   ? read_off(path)
              : ext == ".glb" || ext == ".gltf" ? read_gltf(path)
              : ext == ".ply" || ext == ".stl"  ? read_with_openmesh(path)
+             : ext == ".pmd"                   ? read_pmd(path)
                                                : read_with_assimp(path);
   MESHLM_CHECK(raw.faces.rows() > 0, path << ": no faces");
   for (Eigen::Index i = 0; i < raw.vertices.rows(); ++i)
