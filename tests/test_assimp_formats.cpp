@@ -203,3 +203,52 @@ TEST_CASE("Assimp formats: corrupt and empty files are refused with the reason",
   CHECK(is_mesh_file("a/b.dae"));
   CHECK_FALSE(is_mesh_file("notes.xml"));  // Assimp would claim it; a folder scan must not
 }
+
+namespace {
+
+// A 0 A.D. PMD model: `uv_sets` texture coordinate sets (version 4; version
+// 3 has one and no count), a triangle and a second one sharing an edge.
+std::string pmd(std::uint32_t version, std::uint32_t uv_sets) {
+  std::string out = "PSMD";
+  auto u32 = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  u32(version);
+  u32(0);  // data size, unused by the reader
+  u32(4);
+  if (version >= 4) u32(uv_sets);
+  const float xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {1, 2, 3}};
+  for (const auto& p : xyz) {
+    for (float c : p) out += f32(c);
+    for (int k = 0; k < 3; ++k) out += f32(0.5f);                            // normal
+    for (std::uint32_t k = 0; k < 2 * (version >= 4 ? uv_sets : 1); ++k) out += f32(0.25f);  // uv
+    out += std::string("\x01\x02\xff\xff", 4);                               // bone ids
+    for (int k = 0; k < 4; ++k) out += f32(0.25f);                           // weights
+  }
+  u32(2);
+  for (std::uint16_t i : {0, 1, 2, 1, 3, 2}) out += u16(i);
+  u32(0);  // bones
+  u32(0);  // props
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("0 A.D. PMD models: positions and triangles of versions 3 and 4; damage refused", "[mesh_io][pmd]") {
+  TempDir dir;
+  const std::multiset<Triangle> want = {tri({0, 0, 0, 1, 0, 0, 0, 2, 0}), tri({1, 0, 0, 1, 2, 3, 0, 2, 0})};
+  for (const auto& [version, uvs] : {std::pair<std::uint32_t, std::uint32_t>{3, 1}, {4, 2}}) {
+    INFO("version " << version << ", " << uvs << " uv sets");
+    const Mesh m = load_mesh(dir.file("m" + std::to_string(version) + ".pmd", pmd(version, uvs)));
+    CHECK(m.vertices.rows() == 4);
+    CHECK(triangles(m) == want);
+  }
+  const std::string whole = pmd(4, 2);
+  CHECK_THROWS_WITH(load_mesh(dir.file("cut.pmd", whole.substr(0, whole.size() - 20))), Catch::Contains("cut.pmd") && Catch::Contains("ends early"));
+  std::string bad = whole;
+  bad[0] = 'X';
+  CHECK_THROWS_WITH(load_mesh(dir.file("magic.pmd", bad)), Catch::Contains("PSMD"));
+  std::string index = whole;
+  index[index.size() - 8 - 2] = 9;  // the last face's last index: vertex 9 of 4
+  CHECK_THROWS_WITH(load_mesh(dir.file("index.pmd", index)), Catch::Contains("refers to vertex 9"));
+}
