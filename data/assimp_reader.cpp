@@ -24,7 +24,7 @@ Mesh read_with_assimp(const std::string& path) {
   Assimp::Importer importer;
   // Points and lines are dropped by the importer itself once sorted out.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType);
   MESHLM_CHECK(scene && !(scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) && scene->mRootNode,
                path << ": not a readable mesh: " << importer.GetErrorString());
   std::vector<double> xyz;
