@@ -29,15 +29,16 @@ test: build
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR) $(DEMO_DIR)
 
-# Data for the CPU tokenization study: meshes of 40..100 faces from CORPUS,
-# 32 held out (e.g. CORPUS=../shared/corpus/dev: 32 train, 32 eval; the
-# demo's assets alone are too few).
-CORPUS ?= $(DEMO_DIR)/assets
 # Real meshes from Debian data packages (configs/corpus/packages.tsv) into corpus/.
 corpus: build
-	scripts/corpus.sh corpus
+	MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus
 
+# Data for the CPU tokenization study: meshes of 40..100 faces from CORPUS,
+# 32 held out. The default is `make corpus`'s meshes (built when missing);
+# the README's study ran on CORPUS=../shared/corpus/dev (41 train, 32 eval).
+CORPUS ?= corpus/meshes
 sweep-cpu-data: build
+	@if [ "$(CORPUS)" = corpus/meshes ] && [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
 	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input $(CORPUS) \
 	  --output sweep-data/tokenization-cpu data.eval_size=32 data.eval_max_fraction=0.5 data.max_faces=100
 
