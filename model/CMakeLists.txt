@@ -4,6 +4,7 @@ add_library(meshlm_model
   model_config.cpp
   attention.cpp
   fused_attention.cpp
+  attention_rows.cpp
   opt_decoder.cpp
   point_encoder.cpp
   mesh_lm.cpp
@@ -17,3 +18,8 @@ add_library(meshlm_model
 target_link_libraries(meshlm_model PUBLIC meshlm_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})
 target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)
+# The attention's row kernels: `omp simd` reductions (no OpenMP runtime), no
+# FP-exception semantics (so the clamp in exp does not block vectorizing), and
+# no torch header, so no precompiled header either.
+set_source_files_properties(attention_rows.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-trapping-math"
+                            SKIP_PRECOMPILE_HEADERS ON)

@@ -8,16 +8,20 @@
 #include <type_traits>
 
 #include "data/error.hpp"
+#include "model/attention_rows.hpp"
 
 namespace meshlm {
 namespace {
 
 using torch::Tensor;
 
-// 128 x 128 tiles keep a tile's scores in L2 and make each BLAS call large
-// enough (2 MFLOP at head size 64) that call overhead stays small.
-constexpr int64_t kQueryTile = 128;
-constexpr int64_t kKeyTile = 128;
+// Tiles of 256 (512 in bfloat16) queries x 512 keys: few enough BLAS /
+// oneDNN calls that their fixed cost stays small next to the products
+// (measured at heads of 64: 128 x 128 tiles made bfloat16 slower than
+// float32, 512 x 512 made it 2x faster), with a tile's scores still in L2.
+template <typename T>
+constexpr int64_t query_tile = std::is_same_v<T, c10::BFloat16> ? 512 : 256;
+constexpr int64_t kKeyTile = 512;
 
 // Softmax statistics and accumulators: float for float and bfloat16 inputs.
 template <typename T>
@@ -50,6 +54,27 @@ void accumulate_product(Tensor acc, const Tensor& a, const Tensor& b) {
   }
 }
 
+// Row work in float: float tiles in place, bfloat16 rows through a float copy.
+template <typename T>
+float* float_row(T* row, float* scratch, int64_t n) {
+  if constexpr (std::is_same_v<T, float>) {
+    return row;
+  } else {
+    rows::bf16_to_float(reinterpret_cast<const uint16_t*>(row), scratch, n);
+    return scratch;
+  }
+}
+
+template <typename T>
+void store_row(T* row, const float* f, int64_t n) {
+  if constexpr (!std::is_same_v<T, float>) rows::float_to_bf16(f, reinterpret_cast<uint16_t*>(row), n);
+}
+
+// The visible keys of query i within the tile [j0, j0 + nk): [lo, hi).
+inline std::pair<int64_t, int64_t> visible_range(const Slice& s, int64_t i, int64_t j0, int64_t nk) {
+  return {std::clamp<int64_t>(s.key_begin(i) - j0, 0, nk), std::clamp<int64_t>(s.causal_end(i) - j0, 0, nk)};
+}
+
 // Forward over the query tiles of one slice. Q, K, V: (T, D) views; O is
 // written through `out_row(i)`; lse gets log(sum(exp(s))) per row (+inf for a
 // row that sees no key, so that the backward pass gives it zero weight).
@@ -58,9 +83,10 @@ void forward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tenso
                    acc_t<T>* lse, Tensor& scores, Tensor& acc) {
   using A = acc_t<T>;
   const A inf = std::numeric_limits<A>::infinity();
-  std::vector<A> row_max(kQueryTile), row_sum(kQueryTile);
-  for (int64_t i0 = 0; i0 < s.tq; i0 += kQueryTile) {
-    const int64_t nq = std::min(kQueryTile, s.tq - i0);
+  std::vector<A> row_max(query_tile<T>), row_sum(query_tile<T>);
+  std::vector<float> scratch(kKeyTile);
+  for (int64_t i0 = 0; i0 < s.tq; i0 += query_tile<T>) {
+    const int64_t nq = std::min(query_tile<T>, s.tq - i0);
     const int64_t key_end = s.causal_end(i0 + nq - 1);
     const Tensor qi = q.narrow(0, i0, nq);
     Tensor acc_i = acc.narrow(0, 0, nq);
@@ -76,20 +102,30 @@ void forward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tenso
       for (int64_t r = 0; r < nq; ++r) {
         T* row = sdata + r * kKeyTile;
         const int64_t i = i0 + r;
-        A tile_max = -inf;
-        for (int64_t c = 0; c < nk; ++c) {
-          if (s.visible(i, j0 + c)) tile_max = std::max(tile_max, static_cast<A>(row[c]));
+        A tile_max = -inf, sum = 0;
+        if constexpr (std::is_same_v<T, double>) {  // the reference path: std::exp, element by element
+          for (int64_t c = 0; c < nk; ++c)
+            if (s.visible(i, j0 + c)) tile_max = std::max(tile_max, static_cast<A>(row[c]));
+        } else {
+          const auto [lo, hi] = visible_range(s, i, j0, nk);
+          if (lo < hi) tile_max = rows::visible_max(float_row(row, scratch.data(), nk), lo, hi, s.keys ? s.keys + j0 : nullptr);
         }
         const A new_max = std::max(row_max[r], tile_max);
         if (new_max == -inf) {  // nothing visible yet in this row
           std::fill(row, row + nk, T(0));
           continue;
         }
-        A sum = 0;
-        for (int64_t c = 0; c < nk; ++c) {
-          const A p = s.visible(i, j0 + c) ? std::exp(static_cast<A>(row[c]) - new_max) : A(0);
-          row[c] = static_cast<T>(p);
-          sum += p;
+        if constexpr (std::is_same_v<T, double>) {
+          for (int64_t c = 0; c < nk; ++c) {
+            const A p = s.visible(i, j0 + c) ? std::exp(static_cast<A>(row[c]) - new_max) : A(0);
+            row[c] = static_cast<T>(p);
+            sum += p;
+          }
+        } else {
+          const auto [lo, hi] = visible_range(s, i, j0, nk);
+          float* f = std::is_same_v<T, float> ? reinterpret_cast<float*>(row) : scratch.data();  // converted above
+          sum = rows::exp_shifted(f, nk, lo, hi, new_max, s.keys ? s.keys + j0 : nullptr);
+          store_row(row, f, nk);
         }
         const A rescale = std::exp(row_max[r] - new_max);  // 0 when row_max was -inf
         if (rescale != A(1)) {
@@ -119,8 +155,9 @@ void backward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tens
                     const acc_t<T>* lse, const acc_t<T>* delta, Tensor dq, Tensor dk, Tensor dv, Tensor& probs,
                     Tensor& dscores) {
   using A = acc_t<T>;
-  for (int64_t i0 = 0; i0 < s.tq; i0 += kQueryTile) {
-    const int64_t nq = std::min(kQueryTile, s.tq - i0);
+  std::vector<float> scratch_p(kKeyTile), scratch_d(kKeyTile);
+  for (int64_t i0 = 0; i0 < s.tq; i0 += query_tile<T>) {
+    const int64_t nq = std::min(query_tile<T>, s.tq - i0);
     const int64_t key_end = s.causal_end(i0 + nq - 1);
     const Tensor qi = q.narrow(0, i0, nq), gi = grad_out.narrow(0, i0, nq);
     for (int64_t j0 = s.first_tile(i0); j0 < key_end; j0 += kKeyTile) {
@@ -136,10 +173,19 @@ void backward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tens
         const int64_t i = i0 + r;
         T* prow = pdata + r * kKeyTile;
         T* drow = ddata + r * kKeyTile;
-        for (int64_t c = 0; c < nk; ++c) {
-          const A p = s.visible(i, j0 + c) ? std::exp(static_cast<A>(prow[c]) - lse[i]) : A(0);
-          prow[c] = static_cast<T>(p);
-          drow[c] = static_cast<T>(p * (static_cast<A>(drow[c]) - delta[i]));
+        if constexpr (std::is_same_v<T, double>) {
+          for (int64_t c = 0; c < nk; ++c) {
+            const A p = s.visible(i, j0 + c) ? std::exp(static_cast<A>(prow[c]) - lse[i]) : A(0);
+            prow[c] = static_cast<T>(p);
+            drow[c] = static_cast<T>(p * (static_cast<A>(drow[c]) - delta[i]));
+          }
+        } else {
+          const auto [lo, hi] = visible_range(s, i, j0, nk);
+          float* fp = float_row(prow, scratch_p.data(), nk);
+          float* fd = float_row(drow, scratch_d.data(), nk);
+          rows::softmax_grad(fp, fd, nk, lo, hi, lse[i], delta[i], s.keys ? s.keys + j0 : nullptr);
+          store_row(prow, fp, nk);
+          store_row(drow, fd, nk);
         }
       }
       accumulate_product<T>(dv.narrow(0, j0, nk), pij.t(), gi);
@@ -214,7 +260,7 @@ std::pair<Tensor, Tensor> forward_kernel(const Tensor& q, const Tensor& k, const
   T* out_data = out.data_ptr<T>();
   A* lse_data = lse.data_ptr<A>();
   auto buffers = [&] {
-    return std::make_pair(torch::empty({kQueryTile, kKeyTile}, q.options()), torch::empty({kQueryTile, d}, lse.options()));
+    return std::make_pair(torch::empty({query_tile<T>, kKeyTile}, q.options()), torch::empty({query_tile<T>, d}, lse.options()));
   };
   for_each_slice(b, h, buffers, [&](int64_t bi, int64_t hi, int64_t idx, std::pair<Tensor, Tensor>& tiles) {
     const Slice s = make_slice(q, k, causal, keys, starts, bi);
@@ -239,7 +285,7 @@ std::vector<Tensor> backward_kernel(const Tensor& q, const Tensor& k, const Tens
   const A* lse_data = lse.data_ptr<A>();
   const A* delta_data = delta.data_ptr<A>();
   auto buffers = [&] {
-    return std::make_pair(torch::empty({kQueryTile, kKeyTile}, q.options()), torch::empty({kQueryTile, kKeyTile}, q.options()));
+    return std::make_pair(torch::empty({query_tile<T>, kKeyTile}, q.options()), torch::empty({query_tile<T>, kKeyTile}, q.options()));
   };
   for_each_slice(b, h, buffers, [&](int64_t bi, int64_t hi, int64_t idx, std::pair<Tensor, Tensor>& tiles) {
     const Slice s = make_slice(q, k, causal, keys, starts, bi);
