@@ -1,8 +1,11 @@
-// A fresh folder under the system temp dir, removed when the test ends.
+// A fresh folder under the system temp dir, removed when the test ends, and
+// small readers of the files tests check.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -30,5 +33,17 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// A file's bytes ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Newlines in a file: the lines a log or metrics.jsonl has completed.
+inline long lines_of(const std::string& path) {
+  const std::string s = slurp(path);
+  return static_cast<long>(std::count(s.begin(), s.end(), '\n'));
+}
 
 }  // namespace meshlm::test

@@ -26,6 +26,8 @@
 
 using namespace meshlm;
 using test::TempDir;
+using test::lines_of;
+using test::slurp;
 using test::losses;
 
 namespace {
@@ -95,13 +97,6 @@ pid_t child_of(pid_t parent) {
     if (in >> pid >> name >> state >> ppid && ppid == parent) return static_cast<pid_t>(std::stol(pid));
   }
   return -1;
-}
-
-long lines_of(const std::string& path) {
-  std::ifstream in(path);
-  long n = 0;
-  for (std::string line; std::getline(in, line);) ++n;
-  return n;
 }
 
 }  // namespace

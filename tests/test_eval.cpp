@@ -24,15 +24,12 @@
 
 using namespace meshlm;
 using test::TempDir;
+using test::lines_of;
+using test::slurp;
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Options for running `config` with the meshlm binary under test, silently.
 SweepOptions quiet_sweep(const std::string& config) {
@@ -41,11 +38,6 @@ SweepOptions quiet_sweep(const std::string& config) {
   o.meshlm = MESHLM_BINARY;
   o.quiet = true;
   return o;
-}
-
-long lines_of(const std::string& path) {
-  const std::string s = slurp(path);
-  return static_cast<long>(std::count(s.begin(), s.end(), '\n'));
 }
 
 }  // namespace

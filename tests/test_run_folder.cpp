@@ -25,15 +25,12 @@
 
 using namespace meshlm;
 using test::TempDir;
+using test::lines_of;
+using test::slurp;
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Every file under `dir` with its bytes.
 std::map<std::string, std::string> snapshot(const std::string& dir) {
@@ -53,11 +50,6 @@ std::vector<std::string> loss_texts(const std::string& run) {
     out.push_back(s.str());
   }
   return out;
-}
-
-long lines_of(const std::string& path) {
-  std::ifstream in(path);
-  return std::count(std::istreambuf_iterator<char>(in), {}, '\n');
 }
 
 struct CliRun {
