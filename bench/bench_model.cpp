@@ -5,13 +5,16 @@
 //     4096, float32 and bfloat16, next to the same step in PyTorch eager
 //     (bench/eager_step.py, run by this benchmark with Debian's python3-torch).
 //
-//   build/bench/bench_model [--quick]    (--quick: tiny only, shorter runs)
+//   build/bench/bench_model [--quick] [--rounds N]
+//   (--quick: tiny only, shorter decode; N alternating rounds, default 5)
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,8 +29,8 @@ namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-double gemm_gflops(int m, int k, int n) {
-  torch::Tensor a = torch::randn({m, k}), b = torch::randn({k, n});
+double gemm_gflops(int m, int k, int n, torch::ScalarType type = torch::kFloat32) {
+  torch::Tensor a = torch::randn({m, k}).to(type), b = torch::randn({k, n}).to(type);
   torch::mm(a, b);
   int reps = 0;
   const auto t0 = Clock::now();
@@ -99,38 +102,58 @@ StepResult step_result(const ModelConfig& c, int length, int vocab, double secon
 
 // One training step of the decoder alone (no point-encoder prefix) on one
 // sequence of `length` positions: forward, cross entropy, backward, AdamW.
-// The same shape as bench/eager_step.py.
-StepResult bench_train_step(ModelConfig c, int length, bool bf16, int reps) {
-  c.max_faces = std::max(c.max_faces, static_cast<int>(length / (9 * c.max_seq_ratio)) + 1);
-  torch::manual_seed(0);
-  MeshLM model(c);
-  model->train();
-  OptDecoder& decoder = model->transformer->model->decoder;
-  torch::optim::AdamW optimizer(model->transformer->parameters(), torch::optim::AdamWOptions(1e-4).weight_decay(0.1));
-  const torch::Tensor ids = torch::randint(kTokenShift, model->vocab_size(), {1, length}, torch::kLong);
-  const torch::Tensor roles = torch::full({1, length}, 4, torch::kLong);
-  const torch::Tensor segment = torch::ones({1, length}, torch::kLong);
-  const torch::Tensor positions = torch::arange(length, torch::kLong).unsqueeze(0);
-  auto run = [&] {
-    optimizer.zero_grad();
-    torch::Tensor loss;
-    {
-      AutocastScope autocast(bf16);
-      const torch::Tensor h = decoder->forward(decoder->embed(ids, roles), segment, positions, {}, nullptr);
-      const torch::Tensor logits = model->transformer->lm_head(h).to(torch::kFloat32);
-      loss = torch::nn::functional::cross_entropy(logits[0].slice(0, 0, length - 1), ids[0].slice(0, 1));
-    }
-    loss.backward();
-    optimizer.step();
-  };
-  run();  // warm-up
-  double best = 1e30;
-  for (int r = 0; r < reps; ++r) {
+// The same shape as bench/eager_step.py. The model stays alive so that the
+// caller can time one step at a time, alternating with eager.
+class TrainStep {
+ public:
+  TrainStep(ModelConfig c, int length, bool bf16) : length_(length), bf16_(bf16) {
+    c.max_faces = std::max(c.max_faces, static_cast<int>(length / (9 * c.max_seq_ratio)) + 1);
+    config_ = c;
+    torch::manual_seed(0);
+    model_ = MeshLM(c);
+    model_->train();
+    optimizer_ = std::make_unique<torch::optim::AdamW>(model_->transformer->parameters(),
+                                                       torch::optim::AdamWOptions(1e-4).weight_decay(0.1));
+    ids_ = torch::randint(kTokenShift, model_->vocab_size(), {1, length}, torch::kLong);
+    run();  // warm-up
+  }
+  double seconds() {
     const auto t0 = Clock::now();
     run();
-    best = std::min(best, seconds_since(t0));
+    return seconds_since(t0);
   }
-  return step_result(c, length, model->vocab_size(), best);
+  const ModelConfig& config() const { return config_; }
+  int vocab() const { return model_->vocab_size(); }
+
+ private:
+  void run() {
+    OptDecoder& decoder = model_->transformer->model->decoder;
+    const torch::Tensor roles = torch::full({1, length_}, 4, torch::kLong);
+    const torch::Tensor segment = torch::ones({1, length_}, torch::kLong);
+    const torch::Tensor positions = torch::arange(length_, torch::kLong).unsqueeze(0);
+    optimizer_->zero_grad();
+    torch::Tensor loss;
+    {
+      AutocastScope autocast(bf16_);
+      const torch::Tensor h = decoder->forward(decoder->embed(ids_, roles), segment, positions, {}, nullptr);
+      const torch::Tensor logits = model_->transformer->lm_head(h).to(torch::kFloat32);
+      loss = torch::nn::functional::cross_entropy(logits[0].slice(0, 0, length_ - 1), ids_[0].slice(0, 1));
+    }
+    loss.backward();
+    optimizer_->step();
+  }
+  int length_;
+  bool bf16_;
+  ModelConfig config_;
+  MeshLM model_{nullptr};
+  std::unique_ptr<torch::optim::AdamW> optimizer_;
+  torch::Tensor ids_;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 // The same step in PyTorch eager (bench/eager_step.py, Debian's python3-torch),
@@ -155,7 +178,12 @@ double eager_step_seconds(const ModelConfig& c, int length, int vocab, bool bf16
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  int rounds = 5;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    if (std::strcmp(argv[i], "--rounds") == 0 && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
+  }
   // LibTorch's default can be 1 here; use every core unless MESHLM_THREADS says otherwise.
   const char* threads = std::getenv("MESHLM_THREADS");
   torch::set_num_threads(threads ? std::atoi(threads) : static_cast<int>(std::thread::hardware_concurrency()));
@@ -163,7 +191,9 @@ int main(int argc, char** argv) {
   std::printf("threads: %d   OPENBLAS_CORETYPE: %s\n", torch::get_num_threads(), coretype ? coretype : "(unset)");
   const double gemm = gemm_gflops(1024, 1024, 1024);
   const double gemm_ffn = gemm_gflops(1281, 768, 3072);
-  std::printf("GEMM float32 1024^3: %.1f GFLOP/s   1281x768x3072: %.1f GFLOP/s\n\n", gemm, gemm_ffn);
+  const double gemm_bf16 = gemm_gflops(1281, 768, 3072, torch::kBFloat16);
+  std::printf("GEMM float32 1024^3: %.1f GFLOP/s   1281x768x3072: %.1f GFLOP/s   bfloat16 1281x768x3072: %.1f GFLOP/s\n\n",
+              gemm, gemm_ffn, gemm_bf16);
 
   std::vector<std::string> models = quick ? std::vector<std::string>{"tiny"} : std::vector<std::string>{"tiny", "opt-125m"};
   const int decode_tokens = quick ? 512 : 2048;
@@ -177,23 +207,29 @@ int main(int argc, char** argv) {
     std::string model;
     int length;
   };
-  std::vector<StepCase> steps = quick ? std::vector<StepCase>{{"tiny", 1024}}
-                                      : std::vector<StepCase>{{"tiny", 1024}, {"opt-125m", 1024}, {"opt-125m", 4096}};
+  std::vector<StepCase> steps = quick ? std::vector<StepCase>{{"tiny", 1024}, {"tiny", 4096}}
+                                      : std::vector<StepCase>{{"tiny", 1024}, {"tiny", 4096}, {"opt-125m", 1024}, {"opt-125m", 4096}};
   std::printf("\nTraining step (decoder forward + backward + AdamW, batch 1; GFLOP/s of the causal model's matmuls):\n");
   std::printf("%-9s %5s %5s | %9s %9s %8s %7s | %9s %9s %8s | %8s\n", "model", "T", "prec", "meshlm s", "tok/s",
               "GFLOP/s", "of GEMM", "eager s", "tok/s", "GFLOP/s", "speedup");
   std::fflush(stdout);
   for (const auto& sc : steps) {
-    const ModelConfig c = named_config(sc.model);
     for (bool bf16 : {false, true}) {
-      const int reps = sc.length >= 4096 && sc.model != "tiny" ? 1 : 3;
-      const StepResult mine = bench_train_step(c, sc.length, bf16, reps);
-      const int vocab = MeshLM(c)->vocab_size();
-      const double eager_s = eager_step_seconds(c, sc.length, vocab, bf16, reps, torch::get_num_threads());
+      // Alternating rounds (meshlm, eager, meshlm, ...): a noisy spell falls
+      // on both; medians, so one lucky or unlucky round does not decide.
+      TrainStep mine_step(named_config(sc.model), sc.length, bf16);
+      const ModelConfig& c = mine_step.config();
+      std::vector<double> mine_s, eager_s;
+      for (int r = 0; r < rounds; ++r) {
+        mine_s.push_back(mine_step.seconds());
+        const double e = eager_step_seconds(c, sc.length, mine_step.vocab(), bf16, 1, torch::get_num_threads());
+        if (e > 0) eager_s.push_back(e);
+      }
+      const StepResult mine = step_result(c, sc.length, mine_step.vocab(), median(mine_s));
       std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% | ", sc.model.c_str(), sc.length, bf16 ? "bf16" : "fp32",
-                  mine.seconds, mine.tokens_per_s, mine.gflops, 100 * mine.gflops / gemm_ffn);
-      if (eager_s > 0) {
-        const StepResult eager = step_result(c, sc.length, vocab, eager_s);
+                  mine.seconds, mine.tokens_per_s, mine.gflops, 100 * mine.gflops / (bf16 ? gemm_bf16 : gemm_ffn));
+      if (!eager_s.empty()) {
+        const StepResult eager = step_result(c, sc.length, mine_step.vocab(), median(eager_s));
         std::printf("%9.3f %9.1f %8.1f | %7.2fx\n", eager.seconds, eager.tokens_per_s, eager.gflops, eager.seconds / mine.seconds);
       } else {
         std::printf("%9s %9s %8s | %8s\n", "n/a", "", "", "");
@@ -201,5 +237,7 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
+  std::printf("medians of %d alternating rounds (meshlm step, eager step in its own process); \"of GEMM\" against the "
+              "GEMM rate of the step's precision\n", rounds);
   return 0;
 }
