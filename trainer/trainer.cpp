@@ -174,7 +174,10 @@ TrainSummary run_training(const TrainRunOptions& o) {
   const long start_step = state.step;
   bool stop = false;
   while (!c.train.budget_spent(state.step, state.tokens) && !stop) {
-    if (share && share->threads() != threads) torch::set_num_threads(threads = share->threads());
+    if (share) {
+      const int now = share->threads();  // one look at the registry per step
+      if (now != threads) torch::set_num_threads(threads = now);
+    }
     const double lr = learning_rate(c.train, state.step, state.tokens);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     optimizer.zero_grad();
