@@ -67,4 +67,10 @@ PointCloud normalize_for_encoder(const PointCloud& points) {
   return out;
 }
 
+PointCloud encoder_points(const PointCloud& cloud, int count) {
+  const PointCloud normalized = normalize_for_encoder(cloud);
+  if (count <= 0 || count >= normalized.rows()) return normalized;
+  return normalized.topRows(count);
+}
+
 }  // namespace meshlm

@@ -19,4 +19,10 @@ PointCloud sample_surface(const Mesh& mesh, int count, std::uint64_t seed);
 // so that the largest |coordinate| is 0.9995, normals to unit length.
 PointCloud normalize_for_encoder(const PointCloud& points);
 
+// What the encoder sees of a stored cloud, in training and in generation
+// alike: the whole cloud normalized, then its first `count` points (0: all).
+// Normalizing only the subset would move and scale it by a percent or so,
+// which the encoder's high Fourier frequencies turn into another shape.
+PointCloud encoder_points(const PointCloud& cloud, int count);
+
 }  // namespace meshlm

@@ -196,12 +196,11 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     row.floor = sampling_floor(gt.mesh, metric_options);
     summary.metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
 
-    const PointCloud points = record.points.topRows(std::min<Eigen::Index>(o.points, record.points.rows()));
     const int faces = static_cast<int>(std::lround(o.faces_scale * static_cast<double>(row.gt_faces)));
     SamplingOptions sampling = o.sampling;
     sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(i);
     const auto t0 = std::chrono::steady_clock::now();
-    const MeshGenerationResult g = generator.generate(points, config.face_count_condition ? faces : -1, sampling);
+    const MeshGenerationResult g = generator.generate(record.points, config.face_count_condition ? faces : -1, sampling, o.points);
     row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary.generation_seconds += row.seconds;
     truths.push_back(gt.mesh);

@@ -28,9 +28,10 @@ MeshGenerator::~MeshGenerator() { delete state_; }
 
 const ModelConfig& MeshGenerator::config() const { return state_->model->config(); }
 
-MeshGenerationResult MeshGenerator::generate(const PointCloud& points, int faces, const SamplingOptions& options) {
+MeshGenerationResult MeshGenerator::generate(const PointCloud& points, int faces, const SamplingOptions& options,
+                                             int encoder_points) {
   torch::NoGradGuard no_grad;
-  const PointCloud normalized = normalize_for_encoder(points);
+  const PointCloud normalized = meshlm::encoder_points(points, encoder_points);
   const torch::Tensor input =
       torch::from_blob(const_cast<float*>(normalized.data()), {1, normalized.rows(), 6}, torch::kFloat32).clone();
   torch::Tensor face_ids;

@@ -29,9 +29,11 @@ class MeshGenerator {
   MeshGenerator& operator=(const MeshGenerator&) = delete;
 
   const ModelConfig& config() const;
-  // `points` as sampled (any frame): normalized for the encoder here.
-  // `faces` < 0: no face-count condition.
-  MeshGenerationResult generate(const PointCloud& points, int faces, const SamplingOptions& options);
+  // `points` as sampled (any frame): normalized for the encoder here, then
+  // its first `encoder_points` (0: all) fed, as training feeds a stored cloud
+  // (encoder_points in point_cloud.hpp). `faces` < 0: no face-count condition.
+  MeshGenerationResult generate(const PointCloud& points, int faces, const SamplingOptions& options,
+                                int encoder_points = 0);
 
  private:
   struct State;

@@ -294,3 +294,31 @@ TEST_CASE("prepare on the dev corpus (small grid)", "[prepare][conformance]") {
   CHECK(r.kept > 200);
   CHECK(r.eval == 20);
 }
+
+TEST_CASE("loader and generation feed the encoder the same points", "[loader][points]") {
+  TempDir dir;
+  write_assets(dir);
+  PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
+  c.eval_size = 0;
+  run_prepare(c);
+  LoaderConfig lc;
+  lc.batch_size = 1;
+  lc.max_seq_ratio = 1.0;
+  lc.augment = false;
+  lc.shuffle = false;
+  Loader loader(dir.path("out/train.h5"), lc);
+  DatasetReader reader(dir.path("out/train.h5"));
+  const int count = 64;  // training's train.points: the first rows of the sample
+  for (long i = 0; i < reader.size(); ++i) {
+    Sample s;
+    REQUIRE(loader.make_sample(i, 0, &s));
+    const PointCloud stored = reader.read(i).points;
+    REQUIRE(stored.rows() > count);
+    const PointCloud fed = encoder_points(stored, count);
+    REQUIRE(fed.rows() == count);
+    CHECK((fed - s.points.topRows(count)).cwiseAbs().maxCoeff() < 1e-5f);
+    // Normalizing the cut alone (what evaluation did) moves it measurably.
+    const PointCloud cut_alone = normalize_for_encoder(stored.topRows(count));
+    CHECK((cut_alone - fed).leftCols<3>().cwiseAbs().maxCoeff() > 1e-3f);
+  }
+}
