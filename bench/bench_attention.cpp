@@ -1,11 +1,14 @@
 // Attention forward + backward, fused kernel against the plain reference, at
 // OPT-125M's heads (12 x 64), batch 1, causal: time and peak tensor memory.
+// Fused rows are medians of 5 alternating float32 / bfloat16 runs; the
+// reference is a median of 5 up to T = 2048, 3 at 4096, one run at 8192.
 //
 //   build/bench/bench_attention [--quick] [--fused-only]
 //   (--quick: T = 1024 and 2048 only; --fused-only: skip the reference, for
 //    profiling and the bfloat16 / float32 ratio)
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,25 +30,26 @@ struct Measure {
   double peak_mb;  // tensor bytes above what was live before the call
 };
 
-Measure fwd_bwd(bool fused, int64_t t, torch::ScalarType type, int reps) {
+// One timed forward + backward (fresh gradients).
+Measure fwd_bwd(bool fused, int64_t t, torch::ScalarType type) {
   const int64_t heads = 12, d = 64;
   const auto options = torch::TensorOptions().dtype(type);
   torch::Tensor q = (torch::randn({1, heads, t, d}) * 0.125).to(options).requires_grad_();
   torch::Tensor k = torch::randn({1, heads, t, d}).to(options).requires_grad_();
   torch::Tensor v = torch::randn({1, heads, t, d}).to(options).requires_grad_();
   const torch::Tensor grad = torch::randn({1, heads, t, d}).to(options);
-  double best = 1e30, peak = 0;
-  for (int r = 0; r < reps; ++r) {
-    for (torch::Tensor* t : {&q, &k, &v}) t->mutable_grad() = torch::Tensor();
-    bench::CountingAllocator::reset_peak();
-    const int64_t before = bench::CountingAllocator::live_bytes();
-    const auto t0 = Clock::now();
-    torch::Tensor out = fused ? fused_attention(q, k, v, true, {}) : reference_attention(q, k, v, {true});
-    out.backward(grad);
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
-    peak = static_cast<double>(bench::CountingAllocator::peak_bytes() - before) / (1 << 20);
-  }
-  return {best, peak};
+  bench::CountingAllocator::reset_peak();
+  const int64_t before = bench::CountingAllocator::live_bytes();
+  const auto t0 = Clock::now();
+  torch::Tensor out = fused ? fused_attention(q, k, v, true, {}) : reference_attention(q, k, v, {true});
+  out.backward(grad);
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return {seconds, static_cast<double>(bench::CountingAllocator::peak_bytes() - before) / (1 << 20)};
+}
+
+Measure median(std::vector<Measure> m) {
+  std::sort(m.begin(), m.end(), [](const Measure& a, const Measure& b) { return a.seconds < b.seconds; });
+  return m[m.size() / 2];
 }
 
 }  // namespace
@@ -69,10 +73,17 @@ int main(int argc, char** argv) {
   };
   std::vector<Row> rows;
   for (int64_t t : lengths) {
-    const int reps = t <= 2048 ? 3 : 1;
-    Row row{t, fwd_bwd(true, t, torch::kFloat32, reps), {0, 0}, {0, 0}};
-    if (!fused_only) row.reference = fwd_bwd(false, t, torch::kFloat32, reps);
-    row.fused_bf16 = fwd_bwd(true, t, torch::kBFloat16, reps);
+    // The fused float32 / bfloat16 pair alternates (medians of 5) so that a
+    // noisy moment on a shared machine cannot make or break the bf16 gain;
+    // the slow reference runs once at large T.
+    const int reference_runs = fused_only ? 0 : t <= 2048 ? 5 : t <= 4096 ? 3 : 1;
+    std::vector<Measure> fp32, bf16, reference;
+    for (int r = 0; r < 5; ++r) {
+      fp32.push_back(fwd_bwd(true, t, torch::kFloat32));
+      bf16.push_back(fwd_bwd(true, t, torch::kBFloat16));
+      if (r < reference_runs) reference.push_back(fwd_bwd(false, t, torch::kFloat32));
+    }
+    Row row{t, median(fp32), fused_only ? Measure{0, 0} : median(reference), median(bf16)};
     std::printf("T=%lld done\n", static_cast<long long>(t));
     std::fflush(stdout);
     rows.push_back(row);
