@@ -35,9 +35,9 @@ std::function<int()> add_eval_command(CLI::App& app) {
   return [o] {
     const EvalSummary s = run_evaluation(*o);
     std::printf("evaluated %ld samples (%ld decode failures): CD %.3fe-2 (floor %.3fe-2)  ECD %.3fe-2  NC %.3f  "
-                "condition accuracy %.3f  perplexity %.3f\n",
+                "condition accuracy %.3f  perplexity %.3f  exact %ld, first token wrong %ld\n",
                 s.samples, s.decode_failures, s.cd * 100, s.floor_cd * 100, s.ecd * 100, s.nc, s.condition_accuracy,
-                s.perplexity);
+                s.perplexity, s.exact, s.first_token_wrong);
     const std::filesystem::path out(o->out);
     std::printf("report: %s\n", (out / "report.html").string().c_str());
     std::printf("summary: %s, per sample: %s\n", (out / "summary.json").string().c_str(), (out / "samples.csv").string().c_str());

@@ -37,6 +37,7 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct GroundTruth {
   Mesh mesh;
   long tokens = 0;
+  std::vector<int> token_ids;  // empty when not encodable
   std::string note;
 };
 
@@ -45,7 +46,8 @@ GroundTruth ground_truth(const DatasetRecord& r, const Tokenizer& tokenizer, con
   try {
     const QuantizedMesh q = quantize_and_clean(r.mesh, config.bins, r.uid);
     gt.mesh = dequantize(q);
-    gt.tokens = static_cast<long>(tokenizer.encode(q).tokens.size());
+    gt.token_ids = tokenizer.encode(q).tokens;
+    gt.tokens = static_cast<long>(gt.token_ids.size());
     if (q.faces.rows() > config.max_faces)
       gt.note = std::to_string(q.faces.rows()) + " faces, more than the model's max_faces " + std::to_string(config.max_faces);
     else if (gt.tokens + 2 > config.max_mesh_tokens())
@@ -148,6 +150,15 @@ int training_points(const std::string& checkpoint, int fallback) {
   return fallback;
 }
 
+long first_difference(const std::vector<int>& generated, const std::vector<int>& truth) {
+  if (truth.empty()) return -2;
+  const std::size_t n = std::min(generated.size(), truth.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (generated[i] != truth[i]) return static_cast<long>(i);
+  return generated.size() == truth.size() ? -1 : static_cast<long>(n);
+}
+
+
 EvalSummary run_evaluation(const EvalOptions& options) {
   EvalOptions o = options;
   // Fewer or more points than in training change the encoder's prefix: the
@@ -207,6 +218,9 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     generations.emplace_back();
     row.status = to_string(g.generated.status);
     row.generated_tokens = static_cast<long>(g.generated.tokens.size());
+    row.first_difference = first_difference(g.generated.tokens, gt.token_ids);
+    if (row.first_difference == -1) ++summary.exact;
+    if (row.first_difference == 0) ++summary.first_token_wrong;
     const std::string stem = sample_file_stem(record.uid, static_cast<std::size_t>(i));
     write_obj((fs::path(o.out) / "meshes" / (stem + ".gt.obj")).string(), gt.mesh);
     if (!g.mesh) {

@@ -51,6 +51,12 @@ struct SampleResult {
   std::string nearest_uid;
   double nearest_distance = 0, own_distance = 0;
   bool condition_correct = false;
+  // Index of the first generated token that differs from the ground truth's
+  // tokens; -1 when the generation is token for token the ground truth, -2
+  // when the truth is not encodable. 0 means the very first token, which
+  // only the point cloud can decide: a model that recalls the wrong
+  // memorized sequence goes wrong there.
+  long first_difference = -2;
 };
 
 struct EvalSummary {
@@ -60,6 +66,8 @@ struct EvalSummary {
   // Share of samples whose generation is nearer its own target than any other
   // evaluated ground truth (a failed generation counts as not following).
   double condition_accuracy = 0;
+  long exact = 0;               // generations equal to their ground truth's tokens
+  long first_token_wrong = 0;   // first_difference == 0
   double condition_seconds = 0, generation_seconds = 0, metric_seconds = 0;
   long perplexity_tokens = 0, ecd_undefined = 0;
   // 95% bootstrap intervals over samples of every mean above, by its
@@ -68,6 +76,10 @@ struct EvalSummary {
   std::string tokenizer, checkpoint, data;
   std::vector<SampleResult> rows;
 };
+
+// SampleResult::first_difference of a generation against its ground truth's
+// tokens (empty truth: not encodable).
+long first_difference(const std::vector<int>& generated, const std::vector<int>& truth);
 
 EvalSummary run_evaluation(const EvalOptions& options);
 

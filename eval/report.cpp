@@ -46,7 +46,7 @@ std::string samples_csv(const EvalSummary& s) {
   std::ostringstream out;
   out << "uid,gt_vertices,gt_faces,gt_tokens,s_ratio,num_v,num_f,v_ratio,f_ratio,cd,ecd,nc,floor_cd,floor_ecd,floor_nc,"
          "generated_tokens,status,decoded,decode_error,gt_note,seconds,nearest_uid,own_distance,nearest_distance,"
-         "condition_correct\n";
+         "condition_correct,first_difference\n";
   for (const auto& r : s.rows) {
     out << csv_field(r.uid) << "," << r.gt_vertices << "," << r.gt_faces << "," << r.gt_tokens << "," << format_fixed(r.s_ratio, 4) << ","
         << r.num_v << "," << r.num_f << ","
@@ -57,7 +57,8 @@ std::string samples_csv(const EvalSummary& s) {
         << format_fixed(r.floor.nc, 6) << "," << r.generated_tokens << "," << r.status << "," << (r.decoded ? 1 : 0) << ","
         << csv_field(r.decode_error) << "," << csv_field(r.gt_note) << "," << format_fixed(r.seconds, 3) << ","
         << csv_field(r.nearest_uid) << "," << (r.decoded ? format_fixed(r.own_distance, 6) : "") << ","
-        << (r.decoded ? format_fixed(r.nearest_distance, 6) : "") << "," << (r.condition_correct ? 1 : 0) << "\n";
+        << (r.decoded ? format_fixed(r.nearest_distance, 6) : "") << "," << (r.condition_correct ? 1 : 0) << ","
+        << (r.first_difference >= -1 ? std::to_string(r.first_difference) : "") << "\n";
   }
   return out.str();
 }
@@ -85,6 +86,8 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
                     {"distance", "Chamfer (both ways, unsquared) to every evaluated ground truth"},
                     {"seconds", s.condition_seconds}};
   j["seconds"] = {{"generation", s.generation_seconds}, {"metrics", s.metric_seconds}, {"condition", s.condition_seconds}};
+  j["exact"] = s.exact;
+  j["first_token_wrong"] = s.first_token_wrong;
   j["decode_failures"] = s.decode_failures;
   j["samples"] = s.samples;
   j["decoded"] = s.decoded;

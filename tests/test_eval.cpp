@@ -96,6 +96,16 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   for (const auto& r : s.rows)
     if (r.decoded) CHECK(!r.nearest_uid.empty());
   CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains("nearest_uid"));
+  long exact = 0, first_wrong = 0;
+  for (const auto& r : s.rows) {
+    CHECK(r.first_difference >= -1);  // every tiny ground truth is encodable
+    CHECK(r.first_difference <= r.generated_tokens);
+    exact += r.first_difference == -1;
+    first_wrong += r.first_difference == 0;
+  }
+  CHECK(j["exact"] == exact);
+  CHECK(j["first_token_wrong"] == first_wrong);
+  CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains("condition_correct,first_difference"));
   CHECK_THAT(slurp(dir.path("eval/summary.md")), Catch::Contains("Condition accuracy"));
   CHECK(j["failures"].size() == static_cast<std::size_t>(s.decode_failures));
   CHECK(lines_of(dir.path("eval/samples.csv")) == 1 + s.samples);  // header + one per sample
@@ -113,6 +123,16 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   { std::ofstream(ckpt + "/model.safetensors", std::ios::app) << "garbage"; }
   o.checkpoint = ckpt;
   CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("model.safetensors"));
+}
+
+TEST_CASE("first_difference: where a generation leaves its ground truth", "[eval]") {
+  CHECK(first_difference({1, 2, 3}, {1, 2, 3}) == -1);
+  CHECK(first_difference({9, 2, 3}, {1, 2, 3}) == 0);
+  CHECK(first_difference({1, 2, 4}, {1, 2, 3}) == 2);
+  CHECK(first_difference({1, 2}, {1, 2, 3}) == 2);        // stopped early
+  CHECK(first_difference({1, 2, 3, 4}, {1, 2, 3}) == 3);  // went on past the end
+  CHECK(first_difference({}, {1}) == 0);
+  CHECK(first_difference({1, 2}, {}) == -2);  // not encodable
 }
 
 TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns skip", "[eval][sweep]") {
