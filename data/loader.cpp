@@ -21,6 +21,7 @@ LoaderConfig LoaderConfig::read(ConfigReader r) {
   c.scale_max = a.get("scale_max", c.scale_max);
   c.rotate = a.get("rotate", c.rotate);
   c.shift_scale = a.get("shift_scale", c.shift_scale);
+  c.resample_points = r.get("resample_points", c.resample_points);
   c.max_seq_ratio = r.get("max_seq_ratio", c.max_seq_ratio);
   c.prefetch = r.get("prefetch", c.prefetch);
   c.validate();
@@ -92,6 +93,18 @@ bool Loader::make_sample(long index, int epoch, Sample* out) const {
   if (ratio >= config_.max_seq_ratio) return false;
   if (config_.max_tokens > 0 && static_cast<long>(e.tokens.size()) > config_.max_tokens) return false;
   PointCloud p = r.points;
+  if (config_.resample_points) {
+    // Its own stream: augmentation draws stay what they were without it.
+    std::seed_seq points_seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(epoch),
+                             static_cast<std::uint64_t>(index), std::uint64_t{11}};
+    std::mt19937_64 points_rng(points_seq);
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(p.rows()));
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    std::shuffle(order.begin(), order.end(), points_rng);
+    PointCloud shuffled(p.rows(), 6);
+    for (Eigen::Index i = 0; i < p.rows(); ++i) shuffled.row(i) = p.row(order[static_cast<std::size_t>(i)]);
+    p = std::move(shuffled);
+  }
   const Eigen::Matrix3d normal_map = linear.inverse().transpose();
   for (Eigen::Index i = 0; i < p.rows(); ++i) {
     const Eigen::Vector3d x = (linear * p.row(i).leftCols<3>().transpose().cast<double>() + shift - centre.transpose()) / extent;

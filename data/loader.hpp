@@ -33,6 +33,11 @@ struct LoaderConfig {
   double scale_min = 0.75, scale_max = 1.25;  // per axis
   bool rotate = true;                           // about the vertical (y) axis
   double shift_scale = 0.1;
+  // Each sample's stored points in a fresh order every epoch (seeded by
+  // seed, epoch and index), so that the encoder's first train.points are
+  // another random subset of the cloud each time, as the reference draws its
+  // points with np.random.choice; off: always the stored first ones.
+  bool resample_points = false;
   double max_seq_ratio = 0.70;                  // drop samples whose tokens / 9F reach it
   long max_tokens = 0;                          // drop longer samples (0: no limit); the model's positions
   int prefetch = 4;                             // batches made ahead

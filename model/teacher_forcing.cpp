@@ -28,6 +28,7 @@ SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points, bool
 TeacherForcedLoss teacher_forced_loss(MeshLM& model, const std::string& data, LoaderConfig loader, long max_batches,
                                       int points, bool bfloat16) {
   loader.augment = false;
+  loader.resample_points = false;
   loader.shuffle = false;
   Loader reader(data, loader);
   reader.start_epoch(0);

@@ -322,3 +322,35 @@ TEST_CASE("loader and generation feed the encoder the same points", "[loader][po
     CHECK((cut_alone - fed).leftCols<3>().cwiseAbs().maxCoeff() > 1e-3f);
   }
 }
+
+TEST_CASE("loader: resample_points draws another subset each epoch, the same for a rerun", "[loader][points]") {
+  TempDir dir;
+  write_assets(dir);
+  PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
+  c.eval_size = 0;
+  run_prepare(c);
+  LoaderConfig lc;
+  lc.max_seq_ratio = 1.0;
+  lc.augment = false;
+  Loader fixed(dir.path("out/train.h5"), lc);
+  lc.resample_points = true;
+  Loader resampled(dir.path("out/train.h5"), lc), again(dir.path("out/train.h5"), lc);
+  Sample f, r0, r1, r0_again;
+  REQUIRE(fixed.make_sample(0, 0, &f));
+  REQUIRE(resampled.make_sample(0, 0, &r0));
+  REQUIRE(resampled.make_sample(0, 1, &r1));
+  REQUIRE(again.make_sample(0, 0, &r0_again));
+  const int count = 64;
+  CHECK(r0.points == r0_again.points);  // seeded: a rerun sees the same points
+  CHECK(r0.points.topRows(count) != r1.points.topRows(count));
+  CHECK(r0.points.topRows(count) != f.points.topRows(count));
+  CHECK(r0.encoded.tokens == f.encoded.tokens);  // the mesh side is untouched
+  // A reordering of the same cloud: same rows, once each.
+  auto sorted_rows = [](const PointCloud& p) {
+    std::vector<std::vector<float>> rows;
+    for (Eigen::Index i = 0; i < p.rows(); ++i) rows.push_back({p(i, 0), p(i, 1), p(i, 2), p(i, 3), p(i, 4), p(i, 5)});
+    std::sort(rows.begin(), rows.end());
+    return rows;
+  };
+  CHECK(sorted_rows(r0.points) == sorted_rows(f.points));
+}

@@ -84,7 +84,8 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     << c.train.eval_every << "\n  eval_batches: " << c.train.eval_batches << "\n  log_every: " << c.train.log_every
     << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
     << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision << "\n";
-  y << "loader:\n  shuffle: " << c.loader.shuffle << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
+  y << "loader:\n  shuffle: " << c.loader.shuffle << "\n  resample_points: " << c.loader.resample_points
+    << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
     << c.loader.prefetch << "\n  augment: {enabled: " << c.loader.augment << ", scale_min: " << c.loader.scale_min
     << ", scale_max: " << c.loader.scale_max << ", rotate: " << c.loader.rotate << ", shift_scale: " << c.loader.shift_scale << "}\n";
   c.resolved_yaml = y.str();
