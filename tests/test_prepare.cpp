@@ -223,16 +223,22 @@ TEST_CASE("prepare and datasets: bad input gets clear errors", "[prepare][bad-in
   CHECK_THROWS_WITH(run_prepare(bad), Catch::Contains("data.eval_max_fraction"));
 }
 
-TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint", "[loader]") {
-  TempDir dir;
+// The test assets prepared into one training split; returns its path.
+static std::string prepared_train_split(TempDir& dir) {
   write_assets(dir);
   PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
   c.eval_size = 0;
   run_prepare(c);
+  return dir.path("out/train.h5");
+}
+
+TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint", "[loader]") {
+  TempDir dir;
+  const std::string train = prepared_train_split(dir);
   LoaderConfig lc;
   lc.batch_size = 1;
   lc.max_seq_ratio = 1.0;
-  Loader a(dir.path("out/train.h5"), lc), b(dir.path("out/train.h5"), lc);
+  Loader a(train, lc), b(train, lc);
   a.start_epoch(0);
   b.start_epoch(0);
   std::vector<Sample> x, y;
@@ -257,7 +263,7 @@ TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint"
   std::set<std::string> by_rank[2];
   for (int rank = 0; rank < 2; ++rank) {
     lc.rank = rank;
-    Loader l(dir.path("out/train.h5"), lc);
+    Loader l(train, lc);
     l.start_epoch(0);
     while (l.next(&x)) by_rank[rank].insert(x[0].uid);
   }
@@ -268,7 +274,7 @@ TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint"
   lc.world_size = 1;
   lc.rank = 0;
   lc.max_seq_ratio = 0.01;
-  Loader strict(dir.path("out/train.h5"), lc);
+  Loader strict(train, lc);
   strict.start_epoch(0);
   CHECK_FALSE(strict.next(&x));
   CHECK(strict.stats().dropped == 2);
@@ -297,17 +303,12 @@ TEST_CASE("prepare on the dev corpus (small grid)", "[prepare][conformance]") {
 
 TEST_CASE("loader and generation feed the encoder the same points", "[loader][points]") {
   TempDir dir;
-  write_assets(dir);
-  PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
-  c.eval_size = 0;
-  run_prepare(c);
-  LoaderConfig lc;
-  lc.batch_size = 1;
-  lc.max_seq_ratio = 1.0;
+  const std::string train = prepared_train_split(dir);
+  LoaderConfig lc;  // samples made one by one: batch and order do not matter
   lc.augment = false;
-  lc.shuffle = false;
-  Loader loader(dir.path("out/train.h5"), lc);
-  DatasetReader reader(dir.path("out/train.h5"));
+  lc.max_seq_ratio = 1.0;
+  Loader loader(train, lc);
+  DatasetReader reader(train);
   const int count = 64;  // training's train.points: the first rows of the sample
   for (long i = 0; i < reader.size(); ++i) {
     Sample s;
@@ -325,16 +326,13 @@ TEST_CASE("loader and generation feed the encoder the same points", "[loader][po
 
 TEST_CASE("loader: resample_points draws another subset each epoch, the same for a rerun", "[loader][points]") {
   TempDir dir;
-  write_assets(dir);
-  PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
-  c.eval_size = 0;
-  run_prepare(c);
+  const std::string train = prepared_train_split(dir);
   LoaderConfig lc;
   lc.max_seq_ratio = 1.0;
   lc.augment = false;
-  Loader fixed(dir.path("out/train.h5"), lc);
+  Loader fixed(train, lc);
   lc.resample_points = true;
-  Loader resampled(dir.path("out/train.h5"), lc), again(dir.path("out/train.h5"), lc);
+  Loader resampled(train, lc), again(train, lc);
   Sample f, r0, r1, r0_again;
   REQUIRE(fixed.make_sample(0, 0, &f));
   REQUIRE(resampled.make_sample(0, 0, &r0));
