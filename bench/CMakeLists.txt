@@ -24,3 +24,7 @@ add_executable(bench_packing bench_packing.cpp)
 target_link_libraries(bench_packing PRIVATE meshlm_trainer)
 target_precompile_headers(bench_packing REUSE_FROM meshlm_model)
 target_compile_definitions(bench_packing PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(encoder_separation encoder_separation.cpp)
+target_link_libraries(encoder_separation PRIVATE meshlm_model)
+target_precompile_headers(encoder_separation REUSE_FROM meshlm_model)
