@@ -158,7 +158,6 @@ long first_difference(const std::vector<int>& generated, const std::vector<int>&
   return generated.size() == truth.size() ? -1 : static_cast<long>(n);
 }
 
-
 EvalSummary run_evaluation(const EvalOptions& options) {
   EvalOptions o = options;
   // Fewer or more points than in training change the encoder's prefix: the
