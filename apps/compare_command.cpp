@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "apps/commands.hpp"
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "eval/summary_compare.hpp"
 
 namespace meshlm::cli {

@@ -4,21 +4,21 @@
 // triangulated) and a geometry hash (the dedup key); files meshlm cannot
 // read are reported and left out.
 #include <algorithm>
-#include <atomic>
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 #include "apps/commands.hpp"
-#include "data/dedup.hpp"
-#include "data/error.hpp"
-#include "data/mesh_io.hpp"
-#include "data/quantize.hpp"
+#include "data/prepare/dedup.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/parallel_for.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/mesh/quantize.hpp"
 
 namespace meshlm::cli {
 namespace {
@@ -47,23 +47,17 @@ int run(const Options& o) {
     MESHLM_CHECK(r.fields.size() == 4, o.sources << ":" << number << ": expected file, package, license, source (tab separated)");
     rows.push_back(r);
   }
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < std::max(1u, std::thread::hardware_concurrency()); ++w)
-    pool.emplace_back([&] {
-      for (std::size_t i; (i = next++) < rows.size();) {
-        Row& r = rows[i];
-        try {
-          const Mesh m = load_mesh((std::filesystem::path(o.meshes) / r.fields[0]).string());
-          r.vertices = m.vertices.rows();
-          r.faces = m.faces.rows();
-          r.hash = geometry_key(normalize_to_unit_box(m));
-        } catch (const Error& e) {
-          r.error = e.what();
-        }
-      }
-    });
-  for (auto& t : pool) t.join();
+  parallel_for(rows.size(), 0, [&](std::size_t i) {
+    Row& r = rows[i];
+    try {
+      const Mesh m = load_mesh((std::filesystem::path(o.meshes) / r.fields[0]).string());
+      r.vertices = m.vertices.rows();
+      r.faces = m.faces.rows();
+      r.hash = geometry_key(normalize_to_unit_box(m));
+    } catch (const Error& e) {
+      r.error = e.what();
+    }
+  });
   const std::string tmp = o.out + ".tmp";
   std::ofstream out(tmp);
   MESHLM_CHECK(out.good(), o.out << ": cannot open for writing");
@@ -83,7 +77,7 @@ int run(const Options& o) {
   }
   out.close();
   MESHLM_CHECK(!out.fail(), o.out << ": write failed");
-  std::filesystem::rename(tmp, o.out);
+  move_into_place(tmp, o.out);
   std::printf("%ld meshes in %s, %ld files left out (unreadable)\n", kept, o.out.c_str(), failed);
   return kept > 0 ? 0 : 1;
 }

@@ -5,11 +5,11 @@
 #include <set>
 
 #include "apps/commands.hpp"
-#include "data/error.hpp"
-#include "data/mesh_io.hpp"
-#include "data/quantize.hpp"
-#include "data/token_jsonl.hpp"
-#include "data/tokenizer.hpp"
+#include "core/error.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/mesh/quantize.hpp"
+#include "data/io/token_jsonl.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm::cli {
 namespace {

@@ -6,10 +6,10 @@
 #include "apps/commands.hpp"
 #include "apps/torch_commands.hpp"
 #include "apps/sampling_flags.hpp"
-#include "data/error.hpp"
-#include "data/mesh_io.hpp"
-#include "data/npy.hpp"
-#include "data/quantize.hpp"
+#include "core/error.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/io/npy.hpp"
+#include "data/mesh/quantize.hpp"
 #include "model/mesh_generation.hpp"
 
 namespace meshlm::cli {

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "apps/commands.hpp"
-#include "data/error.hpp"
-#include "trainer/child_process.hpp"
+#include "core/error.hpp"
+#include "core/child_process.hpp"
 
 namespace meshlm::cli {
 namespace {

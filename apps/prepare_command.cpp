@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
-#include "data/error.hpp"
-#include "data/prepare.hpp"
+#include "core/error.hpp"
+#include "data/prepare/prepare.hpp"
 
 namespace meshlm::cli {
 namespace {

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <map>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 
 namespace meshlm::cli {
 

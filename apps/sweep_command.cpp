@@ -3,8 +3,8 @@
 
 #include "apps/commands.hpp"
 #include "apps/torch_commands.hpp"
-#include "trainer/child_process.hpp"
-#include "trainer/sweep.hpp"
+#include "core/child_process.hpp"
+#include "sweep/sweep.hpp"
 
 namespace meshlm::cli {
 

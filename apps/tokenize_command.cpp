@@ -1,21 +1,22 @@
 // meshlm tokenize: meshes -> tokens.jsonl and an S_Ratio summary per method.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <numeric>
-#include <thread>
 
 #include "apps/commands.hpp"
-#include "data/error.hpp"
-#include "data/load_quantized.hpp"
-#include "data/mesh_files.hpp"
-#include "data/token_jsonl.hpp"
-#include "data/tokenizer.hpp"
-#include "data/triangle_set.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/parallel_for.hpp"
+#include "core/statistics.hpp"
+#include "data/io/load_quantized.hpp"
+#include "data/io/mesh_files.hpp"
+#include "data/io/token_jsonl.hpp"
+#include "data/tokenizers/tokenizer.hpp"
+#include "data/mesh/triangle_set.hpp"
 
 namespace meshlm::cli {
 namespace {
@@ -35,13 +36,6 @@ struct MethodStats {
   double seconds = 0;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
@@ -55,7 +49,7 @@ int run(const Options& opt) {
   for (const auto& m : methods) tokenizers.push_back(make_tokenizer(m, topt));
 
   std::ofstream out;
-  const std::string tmp_output = opt.output + ".tmp";
+  const std::string tmp_output = temporary_path_for(opt.output).string();
   if (!opt.output.empty()) {
     out.open(tmp_output);
     MESHLM_CHECK(out.good(), opt.output << ": cannot open for writing");
@@ -104,18 +98,11 @@ int run(const Options& opt) {
       mr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   };
-  const std::size_t workers = std::max(1u, std::thread::hardware_concurrency());
   constexpr std::size_t kChunk = 256;
   for (std::size_t first = 0; first < files.size(); first += kChunk) {
     const std::size_t count = std::min(kChunk, files.size() - first);
     std::vector<FileResult> results(count);
-    std::atomic<std::size_t> next{0};
-    std::vector<std::thread> pool;
-    for (std::size_t w = 0; w < std::min(workers, count); ++w)
-      pool.emplace_back([&] {
-        for (std::size_t i; (i = next++) < count;) tokenize_file(files[first + i], &results[i]);
-      });
-    for (auto& t : pool) t.join();
+    parallel_for(count, 0, [&](std::size_t i) { tokenize_file(files[first + i], &results[i]); });
     for (std::size_t i = 0; i < count; ++i) {
       const std::string& file = files[first + i];
       FileResult& r = results[i];
@@ -154,7 +141,7 @@ int run(const Options& opt) {
   if (out.is_open()) {
     out.close();
     MESHLM_CHECK(!out.fail(), opt.output << ": write failed");
-    std::filesystem::rename(tmp_output, opt.output);
+    move_into_place(tmp_output, opt.output);
   }
 
   std::printf("\nmeshes read: %zu   tokenized: %d   failed: %zu   time: %.2f s   (%.1f meshes/s)\n", files.size(),

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_tokenizers bench_tokenizers.cpp)
-target_link_libraries(bench_tokenizers PRIVATE meshlm_data benchmark::benchmark)
+target_link_libraries(bench_tokenizers PRIVATE meshlm_io meshlm_tokenizers benchmark::benchmark)
 target_include_directories(bench_tokenizers PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_executable(bench_model bench_model.cpp)
@@ -9,7 +9,7 @@ target_precompile_headers(bench_model REUSE_FROM meshlm_model)
 target_compile_definitions(bench_model PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_data bench_data.cpp)
-target_link_libraries(bench_data PRIVATE meshlm_data)
+target_link_libraries(bench_data PRIVATE meshlm_prepare)
 target_compile_definitions(bench_data PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_attention bench_attention.cpp)
@@ -18,7 +18,7 @@ target_include_directories(bench_attention PRIVATE ${PROJECT_SOURCE_DIR})
 target_precompile_headers(bench_attention REUSE_FROM meshlm_model)
 
 add_executable(bench_metrics bench_metrics.cpp)
-target_link_libraries(bench_metrics PRIVATE meshlm_metrics)
+target_link_libraries(bench_metrics PRIVATE meshlm_metrics meshlm_io)
 
 add_executable(bench_packing bench_packing.cpp)
 target_link_libraries(bench_packing PRIVATE meshlm_trainer)

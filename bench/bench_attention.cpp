@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "bench/counting_allocator.hpp"
+#include "core/statistics.hpp"
 #include "model/attention.hpp"
 #include "model/fused_attention.hpp"
 
@@ -47,9 +48,10 @@ Measure fwd_bwd(bool fused, int64_t t, torch::ScalarType type) {
   return {seconds, static_cast<double>(bench::CountingAllocator::peak_bytes() - before) / (1 << 20)};
 }
 
-Measure median(std::vector<Measure> m) {
-  std::sort(m.begin(), m.end(), [](const Measure& a, const Measure& b) { return a.seconds < b.seconds; });
-  return m[m.size() / 2];
+Measure median(const std::vector<Measure>& m) {
+  std::vector<double> seconds, peaks;
+  for (const Measure& x : m) seconds.push_back(x.seconds), peaks.push_back(x.peak_mb);
+  return {meshlm::median(seconds), meshlm::median(peaks)};
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "data/loader.hpp"
-#include "data/prepare.hpp"
+#include "data/prepare/prepare.hpp"
 
 using namespace meshlm;
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "data/mesh_io.hpp"
-#include "data/quantize.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/mesh/quantize.hpp"
 #include "eval/metrics.hpp"
 
 using namespace meshlm;

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/statistics.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
 
@@ -149,12 +150,6 @@ class TrainStep {
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   torch::Tensor ids_;
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
 
 // The same step in PyTorch eager (bench/eager_step.py, Debian's python3-torch),
 // or seconds = 0 when it could not run (no python3-torch, out of memory).

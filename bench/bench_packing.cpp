@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/statistics.hpp"
 #include "data/loader.hpp"
 #include "model/mesh_lm.hpp"
 #include "model/teacher_forcing.hpp"
@@ -23,16 +24,6 @@
 
 using namespace meshlm;
 using Clock = std::chrono::steady_clock;
-
-namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string config = argc > 1 ? argv[1] : std::string(MESHLM_SOURCE_DIR) + "/configs/train/tokenization-cpu.yaml";

@@ -12,8 +12,8 @@
 #include <map>
 #include <random>
 
-#include "data/sort.hpp"
-#include "data/tokenizer.hpp"
+#include "data/mesh/sort.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "tests/reference_amt.hpp"
 
 using namespace meshlm;

@@ -14,8 +14,8 @@
 #include <cstdlib>
 
 #include "data/dataset.hpp"
-#include "data/error.hpp"
-#include "data/point_cloud.hpp"
+#include "core/error.hpp"
+#include "data/mesh/point_cloud.hpp"
 #include "model/model_file.hpp"
 
 using namespace meshlm;

@@ -7,7 +7,8 @@
 #include <mutex>
 #include <vector>
 
-#include "data/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace meshlm {
 namespace {
@@ -91,7 +92,7 @@ struct DatasetWriter::Impl {
 DatasetWriter::DatasetWriter(const std::string& path, int points_per_mesh) : impl_(new Impl) {
   std::lock_guard<std::mutex> lock(h5_mutex());
   impl_->path = path;
-  impl_->tmp = path + ".tmp";
+  impl_->tmp = temporary_path_for(path).string();
   impl_->points = points_per_mesh;
   try {
     H5::Exception::dontPrint();
@@ -176,9 +177,7 @@ void DatasetWriter::close() {
       MESHLM_FAIL(impl_->path << ": cannot finish dataset file: " << e.getDetailMsg());
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(impl_->tmp, impl_->path, ec);
-  MESHLM_CHECK(!ec, impl_->path << ": cannot rename temporary file: " << ec.message());
+  move_into_place(impl_->tmp, impl_->path);
   impl_->closed = true;
 }
 

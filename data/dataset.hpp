@@ -16,8 +16,8 @@
 #include <memory>
 #include <string>
 
-#include "data/mesh.hpp"
-#include "data/point_cloud.hpp"
+#include "data/mesh/mesh.hpp"
+#include "data/mesh/point_cloud.hpp"
 
 namespace meshlm {
 

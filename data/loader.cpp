@@ -6,9 +6,9 @@
 #include <numeric>
 #include <random>
 
-#include "data/clean.hpp"
-#include "data/error.hpp"
-#include "data/quantize.hpp"
+#include "data/mesh/clean.hpp"
+#include "core/error.hpp"
+#include "data/mesh/quantize.hpp"
 
 namespace meshlm {
 

@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include "data/config_reader.hpp"
+#include "core/config_reader.hpp"
 #include "data/dataset.hpp"
-#include "data/tokenizer.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
 

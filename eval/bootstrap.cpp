@@ -5,7 +5,8 @@
 #include <limits>
 #include <random>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
+#include "core/statistics.hpp"
 
 namespace meshlm {
 
@@ -44,16 +45,9 @@ Interval bootstrap_mean(const std::vector<double>& values, const BootstrapOption
     m = s / static_cast<double>(n);
   }
   std::sort(means.begin(), means.end());
-  // Linear interpolation between order statistics (numpy's default quantile).
-  const auto quantile = [&](double q) {
-    const double pos = q * static_cast<double>(means.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t j = std::min(i + 1, means.size() - 1);
-    return means[i] + (pos - static_cast<double>(i)) * (means[j] - means[i]);
-  };
   const double tail = (1 - o.level) / 2;
-  out.lo = quantile(tail);
-  out.hi = quantile(1 - tail);
+  out.lo = quantile_of_sorted(means, tail);
+  out.hi = quantile_of_sorted(means, 1 - tail);
   return out;
 }
 

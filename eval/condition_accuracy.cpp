@@ -3,10 +3,10 @@
 #include <limits>
 #include <memory>
 
-#include "data/chamfer.hpp"
-#include "data/error.hpp"
-#include "data/point_cloud.hpp"
-#include "data/point_index.hpp"
+#include "data/mesh/chamfer.hpp"
+#include "core/error.hpp"
+#include "data/mesh/point_cloud.hpp"
+#include "data/mesh/point_index.hpp"
 
 namespace meshlm {
 namespace {

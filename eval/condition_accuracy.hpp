@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "data/mesh.hpp"
+#include "data/mesh/mesh.hpp"
 
 namespace meshlm {
 

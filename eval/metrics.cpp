@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 
-#include "data/chamfer.hpp"
-#include "data/error.hpp"
-#include "data/point_index.hpp"
+#include "data/mesh/chamfer.hpp"
+#include "core/error.hpp"
+#include "data/mesh/point_index.hpp"
 
 namespace meshlm {
 namespace {

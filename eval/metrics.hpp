@@ -5,8 +5,8 @@
 
 #include <cstdint>
 
-#include "data/mesh.hpp"
-#include "data/point_cloud.hpp"
+#include "data/mesh/mesh.hpp"
+#include "data/mesh/point_cloud.hpp"
 
 namespace meshlm {
 

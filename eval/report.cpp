@@ -8,8 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "data/error.hpp"
-#include "data/number_format.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/number_format.hpp"
 #include "eval/report_html.hpp"
 
 namespace meshlm {
@@ -25,21 +26,6 @@ std::string csv_field(const std::string& s) {
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
   return out + "\"";
-}
-
-// Writes `text` to `path` through a temporary file and a rename, so that a
-// reader never sees half a report.
-void write_atomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    MESHLM_CHECK(out.good(), tmp.string() << ": cannot write");
-    out << text;
-    MESHLM_CHECK(out.good(), tmp.string() << ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  MESHLM_CHECK(!ec, path.string() << ": cannot rename: " << ec.message());
 }
 
 std::string samples_csv(const EvalSummary& s) {
@@ -141,8 +127,8 @@ std::string table1_row(const std::string& name, const EvalSummary& s) {
 
 void write_eval_report(const EvalSummary& s, const EvalOptions& o) {
   const fs::path out(o.out);
-  write_atomic(out / "samples.csv", samples_csv(s));
-  write_atomic(out / "summary.json", summary_json(s, o).dump(2) + "\n");
+  write_file_atomically(out / "samples.csv", samples_csv(s));
+  write_file_atomically(out / "summary.json", summary_json(s, o).dump(2) + "\n");
   std::string md = "# meshlm evaluation\n\n" + table1_header() + table1_row(s.tokenizer, s);
   md += "| sampling floor | " + summary_cell(s, "floor_cd", s.floor_cd, 100, 3) + " | " +
         summary_cell(s, "floor_ecd", s.floor_ecd, 100, 3) + " | " + summary_cell(s, "floor_nc", s.floor_nc, 1, 3) +
@@ -153,8 +139,8 @@ void write_eval_report(const EvalSummary& s, const EvalOptions& o) {
         std::to_string(o.bootstrap.resamples) + " resamples, seed " + std::to_string(o.bootstrap.seed) +
         "). Condition accuracy: the share of samples whose generation is nearer its own ground truth than any other of the " +
         std::to_string(s.samples) + " (Chamfer on " + std::to_string(o.condition_samples) + " samples per mesh).\n";
-  write_atomic(out / "summary.md", md);
-  write_atomic(out / "report.html", report_html(s, o));
+  write_file_atomically(out / "summary.md", md);
+  write_file_atomically(out / "report.html", report_html(s, o));
 }
 
 }  // namespace meshlm

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "data/mesh_io.hpp"
-#include "data/number_format.hpp"
+#include "data/io/mesh_io.hpp"
+#include "core/number_format.hpp"
 #include "eval/report.hpp"
 
 namespace meshlm {

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "data/error.hpp"
-#include "data/number_format.hpp"
+#include "core/error.hpp"
+#include "core/number_format.hpp"
 
 namespace meshlm {
 

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "data/error.hpp"
-#include "data/tokenizer.hpp"
+#include "core/error.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

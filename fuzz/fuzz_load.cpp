@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "data/error.hpp"
-#include "data/load_quantized.hpp"
+#include "core/error.hpp"
+#include "data/io/load_quantized.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <string>
 
-#include "data/error.hpp"
-#include "data/safetensors_header.hpp"
+#include "core/error.hpp"
+#include "core/safetensors_header.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));

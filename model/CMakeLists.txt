@@ -15,7 +15,7 @@ add_library(meshlm_model
   mesh_generation.cpp
   teacher_forcing.cpp
 )
-target_link_libraries(meshlm_model PUBLIC meshlm_data ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_model PUBLIC meshlm_data meshlm_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})
 target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)
 # The attention's row kernels: `omp simd` reductions (no OpenMP runtime), no

@@ -7,7 +7,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "model/attention_rows.hpp"
 
 namespace meshlm {

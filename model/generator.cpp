@@ -5,7 +5,7 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "model/autocast.hpp"
 
 namespace meshlm {

@@ -1,7 +1,7 @@
 #include "model/mesh_generation.hpp"
 
-#include "data/error.hpp"
-#include "data/tokenizer.hpp"
+#include "core/error.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "model/generator.hpp"
 #include "model/model_file.hpp"
 

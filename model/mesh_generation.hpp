@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "data/mesh.hpp"
-#include "data/point_cloud.hpp"
+#include "data/mesh/mesh.hpp"
+#include "data/mesh/point_cloud.hpp"
 #include "model/model_config.hpp"
 #include "model/sampling.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "model/autocast.hpp"
 
 namespace meshlm {

@@ -7,7 +7,7 @@
 
 #include <memory>
 
-#include "data/tokenizer.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "model/model_config.hpp"
 #include "model/opt_decoder.hpp"
 #include "model/point_encoder.hpp"

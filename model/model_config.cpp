@@ -1,7 +1,7 @@
 #include "model/model_config.hpp"
 
-#include "data/error.hpp"
-#include "data/tokenizer.hpp"
+#include "core/error.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "data/config_reader.hpp"
+#include "core/config_reader.hpp"
 
 namespace meshlm {
 

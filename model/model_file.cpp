@@ -1,6 +1,6 @@
 #include "model/model_file.hpp"
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "model/weights.hpp"
 
 namespace meshlm {

@@ -1,7 +1,5 @@
 #include "model/safetensors.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -10,8 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "data/error.hpp"
-#include "data/safetensors_header.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/safetensors_header.hpp"
 
 namespace meshlm {
 namespace {
@@ -78,10 +77,7 @@ void write_safetensors(const std::string& path, const std::map<std::string, torc
   }
   std::string text = header.dump();
   while ((text.size() + 8) % 8 != 0) text.push_back(' ');  // keep tensor data 8-byte aligned
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    MESHLM_CHECK(out.good(), path << ": cannot open for writing");
+  write_file_atomically(path, [&](std::ostream& out) {
     unsigned char size_bytes[8];
     std::uint64_t n = text.size();
     for (int i = 0; i < 8; ++i, n >>= 8) size_bytes[i] = static_cast<unsigned char>(n & 0xff);
@@ -89,17 +85,7 @@ void write_safetensors(const std::string& path, const std::map<std::string, torc
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     for (const auto& c : contiguous)
       out.write(static_cast<const char*>(c.data_ptr()), static_cast<std::streamsize>(c.numel() * c.element_size()));
-    out.flush();
-    MESHLM_CHECK(out.good(), path << ": write failed");
-  }
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  MESHLM_CHECK(!ec, path << ": cannot rename temporary file: " << ec.message());
+  });
 }
 
 }  // namespace meshlm

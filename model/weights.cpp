@@ -1,6 +1,6 @@
 #include "model/weights.hpp"
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 
 namespace meshlm {
 namespace {

@@ -18,7 +18,7 @@ add_executable(meshlm_tests
   test_machine_share.cpp
   test_assimp_formats.cpp
 )
-target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_data meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_prepare meshlm_io meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_tests PRIVATE
   MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MESHLM_BINARY="$<TARGET_FILE:meshlm>")
@@ -41,7 +41,7 @@ add_executable(meshlm_model_tests
   test_run_folder.cpp
   test_packing.cpp
 )
-target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep Catch2::Catch2
+target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep meshlm_prepare Catch2::Catch2
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_model_tests PRIVATE
   MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

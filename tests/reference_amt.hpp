@@ -8,7 +8,7 @@
 #include <set>
 #include <vector>
 
-#include "data/mesh.hpp"
+#include "data/mesh/mesh.hpp"
 
 namespace meshlm::test {
 

@@ -2,9 +2,9 @@
 // and against the literal reference loop on random meshes.
 #include <catch2/catch.hpp>
 
-#include "data/sort.hpp"
-#include "data/tokenizer.hpp"
-#include "data/triangle_set.hpp"
+#include "data/mesh/sort.hpp"
+#include "data/tokenizers/tokenizer.hpp"
+#include "data/mesh/triangle_set.hpp"
 #include "tests/reference_amt.hpp"
 #include "tests/test_meshes.hpp"
 

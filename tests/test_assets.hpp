@@ -6,7 +6,7 @@
 #include <map>
 #include <vector>
 
-#include "data/mesh.hpp"
+#include "data/mesh/mesh.hpp"
 
 namespace meshlm::test {
 

@@ -12,8 +12,8 @@
 #include <set>
 #include <string>
 
-#include "data/error.hpp"
-#include "data/mesh_io.hpp"
+#include "core/error.hpp"
+#include "data/io/mesh_io.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace meshlm;

@@ -1,9 +1,9 @@
 // Cleaning and canonical sorting of quantized meshes.
 #include <catch2/catch.hpp>
 
-#include "data/clean.hpp"
-#include "data/error.hpp"
-#include "data/sort.hpp"
+#include "data/mesh/clean.hpp"
+#include "core/error.hpp"
+#include "data/mesh/sort.hpp"
 #include "tests/test_meshes.hpp"
 
 using namespace meshlm;

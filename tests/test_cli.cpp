@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
-#include "data/load_quantized.hpp"
-#include "data/mesh_io.hpp"
-#include "data/tokenizer.hpp"
-#include "data/triangle_set.hpp"
+#include "data/io/load_quantized.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/tokenizers/tokenizer.hpp"
+#include "data/mesh/triangle_set.hpp"
 #include "tests/temp_dir.hpp"
 
 using meshlm::test::TempDir;

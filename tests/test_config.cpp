@@ -1,8 +1,8 @@
 // Config files: typed values, unknown keys with suggestions, file and line.
 #include <catch2/catch.hpp>
 
-#include "data/config_reader.hpp"
-#include "data/error.hpp"
+#include "core/config_reader.hpp"
+#include "core/error.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace meshlm;

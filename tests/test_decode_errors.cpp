@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "data/error.hpp"
-#include "data/tokenizer.hpp"
+#include "core/error.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "tests/test_meshes.hpp"
 
 using namespace meshlm;

@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "data/dataset.hpp"
-#include "data/prepare.hpp"
+#include "data/prepare/prepare.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
-#include "trainer/child_process.hpp"
+#include "core/child_process.hpp"
 #include "trainer/distributed.hpp"
 #include "trainer/metrics_log.hpp"
 

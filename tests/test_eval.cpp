@@ -9,17 +9,17 @@
 
 #include <signal.h>
 
-#include "data/error.hpp"
-#include "data/checkpoint_folder.hpp"
+#include "core/error.hpp"
+#include "core/checkpoint_folder.hpp"
 #include "data/dataset.hpp"
-#include "data/number_format.hpp"
+#include "core/number_format.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/summary_compare.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
-#include "trainer/child_process.hpp"
-#include "trainer/sweep.hpp"
-#include "trainer/sweep_table.hpp"
+#include "core/child_process.hpp"
+#include "sweep/sweep.hpp"
+#include "sweep/sweep_table.hpp"
 #include "trainer/trainer.hpp"
 
 using namespace meshlm;

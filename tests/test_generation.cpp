@@ -97,7 +97,7 @@ TEST_CASE("a seed fixes the samples; without masking invalid tokens are reported
 
 #include <fstream>
 
-#include "data/npy.hpp"
+#include "data/io/npy.hpp"
 #include "model/mesh_generation.hpp"
 #include "model/model_file.hpp"
 #include "tests/temp_dir.hpp"

@@ -3,9 +3,9 @@
 
 #include <cstring>
 
-#include "data/error.hpp"
-#include "data/load_quantized.hpp"
-#include "data/mesh_io.hpp"
+#include "core/error.hpp"
+#include "data/io/load_quantized.hpp"
+#include "data/io/mesh_io.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace meshlm;

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "data/clean.hpp"
-#include "data/mesh.hpp"
+#include "data/mesh/clean.hpp"
+#include "data/mesh/mesh.hpp"
 
 namespace meshlm::test {
 

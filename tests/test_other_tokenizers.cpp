@@ -2,9 +2,9 @@
 // the registry.
 #include <catch2/catch.hpp>
 
-#include "data/error.hpp"
-#include "data/tokenizer.hpp"
-#include "data/triangle_set.hpp"
+#include "core/error.hpp"
+#include "data/tokenizers/tokenizer.hpp"
+#include "data/mesh/triangle_set.hpp"
 #include "tests/test_meshes.hpp"
 
 using namespace meshlm;

@@ -9,11 +9,12 @@
 #include <set>
 
 #include "data/dataset.hpp"
-#include "data/error.hpp"
+#include "core/config_reader.hpp"
+#include "core/error.hpp"
 #include "data/loader.hpp"
-#include "data/mesh_io.hpp"
-#include "data/prepare.hpp"
-#include "data/watertight.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/prepare/prepare.hpp"
+#include "data/mesh/watertight.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_assets.hpp"
 
@@ -205,6 +206,59 @@ TEST_CASE("prepare: a rerun reuses finished assets; shards merge to the same res
   CHECK(half.train == 1);
   CHECK_THROWS_WITH(merge_datasets({dir.path("sharded/shard-0-of-2.h5")}, dir.path("merged-bad"), 1, 0, 1e-3, 0.6),
                     Catch::Contains("eval_max_fraction"));
+}
+
+namespace {
+
+// Another valid value of the same type.
+void perturb(std::vector<std::string>& v) { v.push_back("other"); }
+void perturb(std::string& v) { v += "x"; }
+void perturb(bool& v) { v = !v; }
+void perturb(int& v) { v += 1; }
+void perturb(std::uint64_t& v) { v += 1; }
+void perturb(double& v) { v = v * 0.5 + 0.01; }
+
+}  // namespace
+
+TEST_CASE("prepare: the resume key changes with every per-asset setting and no other", "[prepare][resume]") {
+  const PrepareConfig base;
+  const std::string key = base.asset_settings_key();
+  int index = 0, per_asset_count = 0;
+  PrepareConfig::for_each_setting(base, [&](const std::string& section, const char* name, const auto&, bool per_asset) {
+    PrepareConfig changed;
+    int i = 0;
+    PrepareConfig::for_each_setting(changed, [&](const std::string&, const char*, auto& value, bool) {
+      if (i++ == index) perturb(value);
+    });
+    INFO("data." << (section.empty() ? "" : section + ".") << name);
+    if (per_asset) {
+      CHECK(changed.asset_settings_key() != key);
+      ++per_asset_count;
+    } else {
+      CHECK(changed.asset_settings_key() == key);
+    }
+    ++index;
+  });
+  CHECK(per_asset_count >= 10);
+  // The settings a user writes are the ones the key sees: read from YAML.
+  const PrepareConfig read = PrepareConfig::read(ConfigReader::from_string("sdf: {resolution: 64}\npoints: {count: 100}", "t.yaml"));
+  CHECK(read.sdf_resolution == 64);
+  CHECK(read.points == 100);
+  CHECK(read.asset_settings_key() != key);
+}
+
+TEST_CASE("prepare: a changed per-asset setting redoes the work, a changed split does not", "[prepare][resume]") {
+  TempDir dir;
+  write_assets(dir);
+  PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
+  const PrepareReport first = run_prepare(c);
+  // A broken asset file is not read again while the key holds...
+  dir.file("assets/squashed.obj", "garbage");
+  c.eval_size = 0;
+  CHECK(run_prepare(c).rejected == first.rejected);
+  // ...and is read again once a per-asset setting changes.
+  c.max_vertex_ratio += 0.001;
+  CHECK(run_prepare(c).rejected.at("unreadable") == first.rejected.at("unreadable") + 1);
 }
 
 TEST_CASE("prepare and datasets: bad input gets clear errors", "[prepare][bad-input]") {

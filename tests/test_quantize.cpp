@@ -1,8 +1,8 @@
 // Normalization and quantization against hand-computed values.
 #include <catch2/catch.hpp>
 
-#include "data/error.hpp"
-#include "data/quantize.hpp"
+#include "core/error.hpp"
+#include "data/mesh/quantize.hpp"
 
 using namespace meshlm;
 

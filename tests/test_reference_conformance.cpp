@@ -7,9 +7,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "data/load_quantized.hpp"
-#include "data/tokenizer.hpp"
-#include "data/triangle_set.hpp"
+#include "data/io/load_quantized.hpp"
+#include "data/tokenizers/tokenizer.hpp"
+#include "data/mesh/triangle_set.hpp"
 
 using namespace meshlm;
 

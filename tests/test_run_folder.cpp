@@ -16,11 +16,11 @@
 #include <sys/wait.h>
 #include <thread>
 
-#include "data/checkpoint_folder.hpp"
+#include "core/checkpoint_folder.hpp"
 #include "data/loader.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
-#include "trainer/child_process.hpp"
+#include "core/child_process.hpp"
 #include "trainer/trainer.hpp"
 
 using namespace meshlm;

@@ -3,7 +3,7 @@
 
 #include <fstream>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "model/safetensors.hpp"
 #include "tests/temp_dir.hpp"
 

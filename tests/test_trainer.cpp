@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "data/checkpoint_folder.hpp"
-#include "data/error.hpp"
-#include "data/mesh_io.hpp"
-#include "data/prepare.hpp"
+#include "core/checkpoint_folder.hpp"
+#include "core/error.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/prepare/prepare.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/metrics_log.hpp"

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "data/mesh_io.hpp"
-#include "data/prepare.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/prepare/prepare.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_assets.hpp"
 #include "trainer/metrics_log.hpp"

@@ -7,8 +7,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "data/checkpoint_folder.hpp"
-#include "data/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/checkpoint_folder.hpp"
+#include "core/error.hpp"
 #include "model/model_file.hpp"
 #include "model/weights.hpp"
 
@@ -28,21 +29,23 @@ std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch
   save_model(model, (tmp / "model.safetensors").string());
   torch::save(optimizer, (tmp / "optimizer.pt").string());
   torch::save(at::detail::getDefaultCPUGenerator().get_state(), (tmp / "rng.pt").string());
-  nlohmann::json s = {{"step", state.step}, {"epoch", state.epoch}, {"position_in_epoch", state.position_in_epoch},
+  nlohmann::json s = {{"format", kCheckpointFormat}, {"step", state.step}, {"epoch", state.epoch}, {"position_in_epoch", state.position_in_epoch},
                       {"best_val_loss", state.best_val_loss}, {"best_step", state.best_step},
                       {"tokens", state.tokens}};
-  std::ofstream(tmp / "state.json") << s.dump(2) << "\n";
+  write_file_atomically(tmp / "state.json", s.dump(2) + "\n");
   write_manifest(tmp.string(), {"model.safetensors", "optimizer.pt", "rng.pt", "state.json"});
-  fs::remove_all(final_dir, ec);
-  fs::rename(tmp, final_dir, ec);
-  MESHLM_CHECK(!ec, final_dir.string() << ": cannot rename checkpoint: " << ec.message());
-  fsync_path(root.string());
+  move_into_place(tmp, final_dir);
   return final_dir.string();
 }
 
 TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer) {
   const fs::path d(dir);
   verify_manifest(dir);
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(d / "state.json"));
+  const int format = s.value("format", 0);
+  MESHLM_CHECK(format == kCheckpointFormat, (d / "state.json").string()
+                                                << ": checkpoint format " << format << ", this meshlm reads format "
+                                                << kCheckpointFormat << " (start the run over in a new folder)");
   const SafetensorsFile weights = read_safetensors((d / "model.safetensors").string());
   load_weights(model, weights, (d / "model.safetensors").string());
   torch::load(optimizer, (d / "optimizer.pt").string());
@@ -50,18 +53,13 @@ TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::opt
   torch::load(rng, (d / "rng.pt").string());
   at::Generator gen = at::detail::getDefaultCPUGenerator();
   gen.set_state(rng);
-  const nlohmann::json s = nlohmann::json::parse(std::ifstream(d / "state.json"));
   TrainState state;
-  state.step = s["step"];
-  state.epoch = s["epoch"];
-  if (s.contains("position_in_epoch")) {
-    state.position_in_epoch = s["position_in_epoch"];
-  } else {
-    state.old_batch_in_epoch = s.value("batch_in_epoch", 0L);
-  }
-  state.best_val_loss = s["best_val_loss"];
-  state.best_step = s["best_step"];
-  state.tokens = s.value("tokens", 0L);  // checkpoints from before train.max_tokens
+  state.step = s.at("step");
+  state.epoch = s.at("epoch");
+  state.position_in_epoch = s.at("position_in_epoch");
+  state.best_val_loss = s.at("best_val_loss");
+  state.best_step = s.at("best_step");
+  state.tokens = s.at("tokens");
   return state;
 }
 

@@ -9,18 +9,19 @@
 
 #include <string>
 
-#include "data/checkpoint_folder.hpp"  // latest_checkpoint
+#include "core/checkpoint_folder.hpp"  // latest_checkpoint
 #include "model/mesh_lm.hpp"
 
 namespace meshlm {
+
+// state.json's "format": raised whenever its fields change meaning, so that a
+// checkpoint of another format is refused by name instead of misread.
+constexpr int kCheckpointFormat = 1;
 
 struct TrainState {
   long step = 0;
   int epoch = 0;
   long position_in_epoch = 0;  // samples of the epoch consumed, dropped ones included
-  // Checkpoints from before packing counted batches ("batch_in_epoch"); the
-  // trainer turns that into a position with its batch size (-1: none).
-  long old_batch_in_epoch = -1;
   double best_val_loss = -1;
   long best_step = -1;
   long tokens = 0;  // predicted training tokens so far (train.max_tokens counts these)
@@ -29,7 +30,8 @@ struct TrainState {
 std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer,
                             const TrainState& state);
 
-// Verifies the manifest, then restores weights, optimizer, RNG and state.
+// Verifies the manifest and the format, then restores weights, optimizer,
+// RNG and state.
 TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer);
 
 // Keeps the newest `keep_last` checkpoints and the one of `best_step`.

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cstdlib>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 
 namespace meshlm {
 

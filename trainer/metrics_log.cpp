@@ -6,7 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "data/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace meshlm {
 
@@ -59,9 +60,9 @@ MetricsLog::MetricsLog(const std::string& run_dir, long resume_step)
     for (const auto& m : read_metrics(path_))
       if (m.step <= resume_step) lines_.push_back(m);
   }
-  std::ofstream out(path_, std::ios::trunc);
-  MESHLM_CHECK(out.good(), path_ << ": cannot write");
-  for (const auto& m : lines_) out << to_json_line(m) << "\n";
+  write_file_atomically(path_, [&](std::ostream& out) {
+    for (const auto& m : lines_) out << to_json_line(m) << "\n";
+  });
 }
 
 void MetricsLog::append(const MetricsLine& m) {
@@ -103,7 +104,8 @@ void MetricsLog::write_curve() const {
       << "<text x='" << w - 200 << "' y='" << pad << "' fill='steelblue'>train</text>\n"
       << "<text x='" << w - 140 << "' y='" << pad << "' fill='darkorange'>validation</text>\n</svg>\n";
   out.close();
-  std::filesystem::rename(svg_ + ".tmp", svg_);
+  MESHLM_CHECK(!out.fail(), svg_ << ": write failed");
+  move_into_place(svg_ + ".tmp", svg_);
 }
 
 }  // namespace meshlm

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 
 namespace meshlm {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "data/config_reader.hpp"
+#include "core/config_reader.hpp"
 #include "data/loader.hpp"
 #include "model/model_config.hpp"
 

@@ -11,7 +11,8 @@
 #include <optional>
 
 #include "data/dataset.hpp"
-#include "data/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "data/loader.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
@@ -101,15 +102,7 @@ void write_run_config(const std::string& run_dir, const std::string& yaml) {
   std::error_code ec;
   fs::create_directories(run_dir, ec);
   MESHLM_CHECK(!ec, run_dir << ": cannot create run folder: " << ec.message());
-  const fs::path tmp = fs::path(run_dir) / "config.yaml.tmp";
-  {
-    std::ofstream out(tmp);
-    out << yaml;
-    out.close();
-    MESHLM_CHECK(out.good(), run_dir << ": run folder is not writable");
-  }
-  fs::rename(tmp, fs::path(run_dir) / "config.yaml", ec);
-  MESHLM_CHECK(!ec, run_dir << ": cannot write config.yaml: " << ec.message());
+  write_file_atomically(fs::path(run_dir) / "config.yaml", yaml);
 }
 
 }  // namespace
@@ -150,7 +143,6 @@ TrainSummary run_training(const TrainRunOptions& o) {
                                             .weight_decay(c.train.weight_decay));
   TrainState state;
   if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer);  // the model's shape checked
-  if (state.old_batch_in_epoch >= 0) state.position_in_epoch = state.old_batch_in_epoch * c.train.batch_size;
   if (main_rank) write_run_config(o.run_dir, c.resolved_yaml);
   dist.broadcast_parameters(params);
 

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "data/mesh.hpp"
+#include "data/mesh/mesh.hpp"
 
 namespace meshlm {
 

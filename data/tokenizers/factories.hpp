@@ -3,7 +3,7 @@
 
 #include <memory>
 
-#include "data/tokenizer.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
 

@@ -5,9 +5,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "data/clean.hpp"
-#include "data/mesh.hpp"
-#include "data/pack.hpp"
+#include "data/mesh/clean.hpp"
+#include "data/mesh/mesh.hpp"
+#include "data/mesh/pack.hpp"
 
 namespace meshlm {
 

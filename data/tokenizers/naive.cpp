@@ -1,6 +1,6 @@
 #include "data/tokenizers/naive.hpp"
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "data/tokenizers/factories.hpp"
 #include "data/tokenizers/mesh_builder.hpp"
 #include "data/tokenizers/vertex_order.hpp"

@@ -4,7 +4,7 @@
 // coordinate in [0, bins). Roles: 4 + position within the face (4..12).
 #pragma once
 
-#include "data/tokenizer.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
 

@@ -6,7 +6,7 @@
 // in sorted order, so a model reads them like a point list and the faces as
 // references into it. Roles: 3 '&', 4/5/6 coordinates x/y/z, 7 '#',
 // 8 a strip-start index, 9 an added index.
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "data/tokenizers/factories.hpp"
 #include "data/tokenizers/strip_codec.hpp"
 #include "data/tokenizers/vertex_order.hpp"

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "data/error.hpp"
+#include "core/error.hpp"
 #include "data/tokenizers/vertex_order.hpp"
 
 namespace meshlm {

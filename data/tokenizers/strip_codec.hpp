@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "data/tokenizer.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "data/tokenizers/adjacent_strips.hpp"
 #include "data/tokenizers/mesh_builder.hpp"
 

@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "data/sort.hpp"
+#include "data/mesh/sort.hpp"
 
 namespace meshlm {
 

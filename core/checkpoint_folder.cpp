@@ -1,0 +1,80 @@
+#include "core/checkpoint_folder.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/fnv1a.hpp"
+
+namespace meshlm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::uint64_t file_hash(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  Fnv1a h;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) h.add(buf, static_cast<std::size_t>(in.gcount()));
+  return h.value();
+}
+
+}  // namespace
+
+long checkpoint_step(const std::string& dir) {
+  static const std::regex re("step_(\\d+)");
+  std::smatch m;
+  const std::string name = fs::path(dir).filename().string();
+  return std::regex_match(name, m, re) ? std::stol(m[1]) : -1;
+}
+
+std::string latest_checkpoint(const std::string& run_dir) {
+  const fs::path root = fs::path(run_dir) / "checkpoints";
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return "";
+  long best = -1;
+  std::string path;
+  for (const auto& e : fs::directory_iterator(root, ec)) {
+    const long s = checkpoint_step(e.path().string());
+    if (s > best && fs::exists(e.path() / "manifest.json")) {
+      best = s;
+      path = e.path().string();
+    }
+  }
+  return path;
+}
+
+void write_manifest(const std::string& dir, const std::vector<std::string>& files) {
+  const fs::path d(dir);
+  nlohmann::json manifest;
+  for (const auto& f : files) {
+    fsync_path(d / f);
+    manifest[f] = {{"size", fs::file_size(d / f)}, {"fnv1a64", file_hash(d / f)}};
+  }
+  write_file_atomically(d / "manifest.json", manifest.dump(2) + "\n");
+}
+
+void verify_manifest(const std::string& dir) {
+  const fs::path d(dir);
+  MESHLM_CHECK(fs::exists(d / "manifest.json"), dir << ": not a complete checkpoint (no manifest.json)");
+  nlohmann::json manifest;
+  try {
+    manifest = nlohmann::json::parse(std::ifstream(d / "manifest.json"));
+  } catch (const nlohmann::json::exception& e) {
+    MESHLM_FAIL(dir << ": corrupt manifest.json: " << e.what());
+  }
+  for (const auto& [file, entry] : manifest.items()) {
+    const fs::path p = d / file;
+    MESHLM_CHECK(fs::exists(p), dir << ": checkpoint file " << file << " is missing");
+    MESHLM_CHECK(fs::file_size(p) == entry["size"].get<std::uintmax_t>(),
+                 dir << ": " << file << " has " << fs::file_size(p) << " bytes, the manifest says " << entry["size"] << " (truncated?)");
+    MESHLM_CHECK(file_hash(p) == entry["fnv1a64"].get<std::uint64_t>(), dir << ": " << file << " does not match its checksum (corrupt)");
+  }
+}
+
+}  // namespace meshlm

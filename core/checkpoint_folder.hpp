@@ -1,0 +1,24 @@
+// The layout of a run's checkpoints, without torch: RUN/checkpoints/step_<N>/
+// with a manifest.json (size and FNV-1a hash of every file) written last.
+// The trainer writes checkpoints; the trainer and the evaluator find and
+// verify them here.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace meshlm {
+
+// N of a folder named step_<N>, or -1.
+long checkpoint_step(const std::string& dir);
+
+// The newest complete checkpoint of a run, or "" when there is none.
+std::string latest_checkpoint(const std::string& run_dir);
+
+// Fsyncs `files` in `dir` and writes their manifest.json (atomically, last).
+void write_manifest(const std::string& dir, const std::vector<std::string>& files);
+
+// Throws Error naming the file when one is missing, truncated or corrupt.
+void verify_manifest(const std::string& dir);
+
+}  // namespace meshlm

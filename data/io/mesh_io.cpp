@@ -1,0 +1,149 @@
+#include "data/io/mesh_io.hpp"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "data/io/gltf_reader.hpp"
+#include "data/mesh/merge_vertices.hpp"
+#include "data/io/assimp_reader.hpp"
+#include "data/io/pmd_reader.hpp"
+#include "data/io/text_mesh_readers.hpp"
+
+namespace meshlm {
+namespace {
+
+struct DoubleTraits : public OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// OpenMesh reports through global streams, and its reader registry is a
+// singleton that is not safe to initialise from two threads at once.
+std::mutex& openmesh_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+void silence_openmesh() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    omerr().disable();
+    omlog().disable();
+    omout().disable();
+  });
+}
+
+Mesh read_with_openmesh(const std::string& path) {
+  silence_openmesh();
+  OmMesh om;
+  bool ok;
+  {
+    std::lock_guard<std::mutex> lock(openmesh_mutex());
+    OpenMesh::IO::Options options;
+    ok = OpenMesh::IO::read_mesh(om, path, options);
+  }
+  MESHLM_CHECK(ok, path << ": not a readable mesh (corrupt, truncated or unsupported content)");
+  Mesh raw;
+  raw.vertices.resize(static_cast<Eigen::Index>(om.n_vertices()), 3);
+  for (auto vh : om.vertices()) {
+    const auto& p = om.point(vh);
+    for (int c = 0; c < 3; ++c) raw.vertices(vh.idx(), c) = p[c];
+  }
+  raw.faces.resize(static_cast<Eigen::Index>(om.n_faces()), 3);
+  for (auto fh : om.faces()) {
+    int c = 0;
+    for (auto vh : om.fv_range(fh)) {
+      MESHLM_CHECK(c < 3, path << ": face " << fh.idx() << " is not a triangle");
+      raw.faces(fh.idx(), c++) = vh.idx();
+    }
+  }
+  return raw;
+}
+
+}  // namespace
+
+bool is_mesh_file(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  const auto& more = assimp_extensions();
+  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off" || ext == ".glb" || ext == ".gltf" ||
+         ext == ".pmd" || std::find(more.begin(), more.end(), ext) != more.end();
+}
+
+Mesh load_mesh(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  MESHLM_CHECK(fs::exists(path, ec), path << ": no such file");
+  MESHLM_CHECK(fs::is_regular_file(path, ec), path << ": not a regular file");
+  MESHLM_CHECK(is_mesh_file(path), path << ": unsupported extension '" << lower_extension(path)
+                                        << "' (expected .obj, .ply, .stl, .off, .glb, .gltf, .pmd or a format "
+                                           "Assimp reads: .fbx, .dae, .3ds, .ac, .b3d, .md3, ...)");
+  MESHLM_CHECK(fs::file_size(path, ec) > 0, path << ": file is empty");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    MESHLM_CHECK(probe.good(), path << ": cannot open for reading");
+  }
+
+  const std::string ext = lower_extension(path);
+  Mesh raw = ext == ".obj"                     ? read_obj(path)
+             : ext == ".off"                   ? read_off(path)
+             : ext == ".glb" || ext == ".gltf" ? read_gltf(path)
+             : ext == ".ply" || ext == ".stl"  ? read_with_openmesh(path)
+             : ext == ".pmd"                   ? read_pmd(path)
+                                               : read_with_assimp(path);
+  MESHLM_CHECK(raw.faces.rows() > 0, path << ": no faces");
+  for (Eigen::Index i = 0; i < raw.vertices.rows(); ++i)
+    MESHLM_CHECK(raw.vertices.row(i).allFinite(), path << ": vertex " << i + 1 << " has a non-finite coordinate");
+  // Matches trimesh's load-time merge; it also undoes OpenMesh's habit of
+  // storing faces at non-manifold ("complex") edges over duplicated vertices.
+  return drop_unreferenced_vertices(merge_close_vertices(raw, 8));
+}
+
+void write_obj(const std::string& path, const Mesh& mesh) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out.precision(9);
+    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
+      out << "v " << mesh.vertices(i, 0) << ' ' << mesh.vertices(i, 1) << ' ' << mesh.vertices(i, 2) << '\n';
+    for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
+      out << "f " << mesh.faces(f, 0) + 1 << ' ' << mesh.faces(f, 1) + 1 << ' ' << mesh.faces(f, 2) + 1 << '\n';
+  });
+}
+
+void write_ply(const std::string& path, const Mesh& mesh) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out.precision(9);
+    out << "ply\nformat ascii 1.0\nelement vertex " << mesh.vertices.rows()
+        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << mesh.faces.rows()
+        << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
+      out << mesh.vertices(i, 0) << ' ' << mesh.vertices(i, 1) << ' ' << mesh.vertices(i, 2) << '\n';
+    for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
+      out << "3 " << mesh.faces(f, 0) << ' ' << mesh.faces(f, 1) << ' ' << mesh.faces(f, 2) << '\n';
+  });
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".obj") return write_obj(path, mesh);
+  if (ext == ".ply") return write_ply(path, mesh);
+  MESHLM_FAIL(path << ": can write .obj or .ply, not '" << ext << "'");
+}
+
+}  // namespace meshlm

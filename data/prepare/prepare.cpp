@@ -1,0 +1,342 @@
+#include "data/prepare/prepare.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "data/prepare/asset_result.hpp"
+#include "data/mesh/chamfer.hpp"
+#include "data/mesh/clean.hpp"
+#include "data/dataset.hpp"
+#include "data/prepare/dedup.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/fnv1a.hpp"
+#include "core/parallel_for.hpp"
+#include "core/statistics.hpp"
+#include "data/io/mesh_files.hpp"
+#include "data/io/mesh_io.hpp"
+#include "data/mesh/point_cloud.hpp"
+#include "data/mesh/quantize.hpp"
+#include "data/mesh/watertight.hpp"
+
+namespace meshlm {
+
+namespace fs = std::filesystem;
+
+PrepareConfig PrepareConfig::read(ConfigReader r) {
+  PrepareConfig c;
+  // One reader per section: a second child() of the same key would report
+  // the first one's keys as unknown.
+  std::map<std::string, ConfigReader> sections;
+  for_each_setting(c, [&](const std::string& section, const char* key, auto& value, bool) {
+    if (section.empty()) {
+      value = r.get(key, value);
+    } else {
+      if (!sections.count(section)) sections.emplace(section, r.child(section));
+      value = sections.at(section).get(key, value);
+    }
+  });
+  c.validate();
+  return c;
+}
+
+namespace {
+
+void put_value(std::ostream& out, const std::vector<std::string>& v) {
+  for (const auto& s : v) out << s << ';';
+}
+template <typename T>
+void put_value(std::ostream& out, const T& v) {
+  out << v;
+}
+
+}  // namespace
+
+std::string PrepareConfig::asset_settings_key() const {
+  std::ostringstream out;
+  out.precision(17);
+  out << "v2";
+  for_each_setting(*this, [&](const std::string& section, const char* key, const auto& value, bool per_asset) {
+    if (!per_asset) return;
+    out << ' ' << (section.empty() ? "" : section + ".") << key << '=';
+    put_value(out, value);
+  });
+  return out.str();
+}
+
+void PrepareConfig::validate() const {
+  MESHLM_CHECK(min_faces >= 1 && max_faces >= min_faces, "data.min_faces / data.max_faces: need 1 <= min <= max, got "
+                                                             << min_faces << ", " << max_faces);
+  MESHLM_CHECK(min_vertex_ratio >= 0 && max_vertex_ratio >= min_vertex_ratio, "data.min/max_vertex_ratio out of order");
+  MESHLM_CHECK(sdf_resolution >= 8 && sdf_resolution <= 1024, "data.sdf.resolution must be in [8, 1024]");
+  MESHLM_CHECK(sdf_samples > 0 && points > 0, "data.sdf.samples and data.points.count must be positive");
+  MESHLM_CHECK(points_source == "watertight" || points_source == "mesh",
+               "data.points.source must be 'watertight' or 'mesh', got '" << points_source << "'");
+  MESHLM_CHECK(eval_size >= 0 && workers >= 0, "data.eval_size and data.workers must not be negative");
+  MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5,
+               "data.eval_max_fraction must be in [0, 0.5], got " << eval_max_fraction);
+  MESHLM_CHECK(shard_count >= 1 && shard_index >= 0 && shard_index < shard_count, "bad shard " << shard_index << "/" << shard_count);
+}
+
+namespace {
+
+std::string uid_of(const std::string& path) { return fs::path(path).stem().string(); }
+
+std::uint64_t seed_for(const std::string& uid, std::uint64_t seed) {
+  return Fnv1a(Fnv1a::kOffset ^ seed).add(uid).value();
+}
+
+Points3 surface_points(const Mesh& m, int count, std::uint64_t seed) {
+  return sample_surface(m, count, seed).leftCols<3>();
+}
+
+// One asset through every per-asset step.
+AssetResult process_asset(const std::string& path, const PrepareConfig& c) {
+  AssetResult r;
+  r.uid = uid_of(path);
+  r.source = path;
+  Mesh mesh;
+  try {
+    mesh = load_mesh(path);
+  } catch (const Error& e) {
+    return r.reject("unreadable", e.what());
+  }
+  // Counts first: a 10-million-face file is refused before any heavy work.
+  if (mesh.faces.rows() > 4L * c.max_faces) return r.reject("too_many_faces", std::to_string(mesh.faces.rows()) + " faces");
+  mesh = clean(mesh);
+  const long nf = mesh.faces.rows(), nv = mesh.vertices.rows();
+  if (nf == 0) return r.reject("empty_after_cleaning", "no face left");
+  if (nf < c.min_faces) return r.reject("too_few_faces", std::to_string(nf) + " faces");
+  if (nf > c.max_faces) return r.reject("too_many_faces", std::to_string(nf) + " faces");
+  const double ratio = static_cast<double>(nv) / static_cast<double>(nf);
+  if (ratio < c.min_vertex_ratio || ratio > c.max_vertex_ratio)
+    return r.reject("vertex_ratio", "vertices/faces = " + std::to_string(ratio));
+  try {
+    r.mesh = normalize_to_unit_box(mesh);
+  } catch (const Error& e) {
+    return r.reject("empty_after_cleaning", e.what());
+  }
+  const std::uint64_t seed = seed_for(r.uid, c.seed);
+  Mesh watertight;
+  if (c.sdf_enabled || c.points_source == "watertight") {
+    try {
+      watertight = watertight_surface(r.mesh, c.sdf_resolution);
+    } catch (const Error& e) {
+      return r.reject("sdf_failure", e.what());
+    }
+  }
+  if (c.sdf_enabled) {
+    r.sdf_chamfer = static_cast<float>(
+        chamfer_distance(surface_points(watertight, c.sdf_samples, seed), surface_points(r.mesh, c.sdf_samples, seed + 1)));
+    r.sdf_checked = true;
+    if (r.sdf_chamfer > c.sdf_threshold) return r.reject("sdf_failure", "chamfer " + std::to_string(r.sdf_chamfer));
+  }
+  r.points = sample_surface(c.points_source == "watertight" ? watertight : r.mesh, c.points, seed + 2);
+  r.kept = true;
+  return r;
+}
+
+std::set<std::string> read_uid_list(const std::string& path) {
+  std::ifstream in(path);
+  MESHLM_CHECK(in.good(), path << ": cannot open uid list");
+  std::set<std::string> uids;
+  std::string line;
+  while (std::getline(in, line)) {
+    line.erase(line.find_last_not_of(" \t\r") + 1);
+    if (!line.empty()) uids.insert(line);
+  }
+  return uids;
+}
+
+void print_progress(long done, long total, double seconds) {
+  const double rate = seconds > 0 ? done / seconds : 0;
+  const long eta = rate > 0 ? static_cast<long>((total - done) / rate) : 0;
+  std::fprintf(stderr, "\r[prepare] %ld/%ld (%.1f%%)  %.1f assets/s  ETA %ld:%02ld   ", done, total,
+               total ? 100.0 * done / total : 100.0, rate, eta / 60, eta % 60);
+  std::fflush(stderr);
+}
+
+nlohmann::json sdf_stats(std::vector<double> v) {
+  nlohmann::json j;
+  j["count"] = v.size();
+  if (v.empty()) return j;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double p) { return quantile_of_sorted(v, p); };
+  j["min"] = v.front();
+  j["median"] = q(0.5);
+  j["mean"] = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  j["p90"] = q(0.9);
+  j["p99"] = q(0.99);
+  j["max"] = v.back();
+  return j;
+}
+
+void write_report(const std::string& dir, const PrepareReport& r, const nlohmann::json& rejected_assets) {
+  nlohmann::ordered_json j;
+  j["seen"] = r.seen;
+  j["kept"] = r.kept;
+  j["train"] = r.train;
+  j["eval"] = r.eval;
+  j["rejected"] = r.rejected;
+  j["duplicates"] = r.duplicates;
+  j["sdf_chamfer"] = sdf_stats(r.sdf_chamfer);
+  j["outputs"] = r.outputs;
+  j["seconds"] = r.seconds;
+  j["rejected_assets"] = rejected_assets;
+  const std::string path = (fs::path(dir) / "report.json").string();
+  write_file_atomically(path, j.dump(2) + "\n");
+}
+
+// Dedup, split and write: shared by prepare (in memory) and merge-datasets.
+void assemble(std::vector<DatasetRecord> records, const std::string& output, int eval_size, double eval_max_fraction,
+              std::uint64_t seed, double tolerance, int points, PrepareReport* report) {
+  std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.uid < b.uid; });
+  std::vector<DedupItem> items;
+  for (const auto& r : records) items.push_back({r.uid, r.mesh});
+  const DedupResult dedup = find_duplicates(items, tolerance);
+  std::vector<int> kept;
+  for (int i = 0; i < static_cast<int>(records.size()); ++i) {
+    if (dedup.group[i] == i) kept.push_back(i);
+    else ++records[dedup.group[i]].duplicates;
+  }
+  report->duplicates.insert(report->duplicates.end(), dedup.pairs.begin(), dedup.pairs.end());
+  report->rejected["duplicate"] += static_cast<long>(dedup.pairs.size());
+  std::mt19937_64 rng(seed);
+  std::vector<int> order = kept;
+  std::shuffle(order.begin(), order.end(), rng);
+  const std::size_t n_eval = std::min<std::size_t>(
+      eval_size, static_cast<std::size_t>(std::floor(eval_max_fraction * static_cast<double>(order.size()) + 1e-9)));
+  std::set<int> eval(order.begin(), order.begin() + static_cast<long>(n_eval));
+  DatasetWriter train((fs::path(output) / "train.h5").string(), points), val((fs::path(output) / "eval.h5").string(), points);
+  for (int i : kept) (eval.count(i) ? val : train).append(records[i]);
+  report->train = train.size();
+  report->eval = val.size();
+  train.close();
+  val.close();
+  report->kept = static_cast<long>(kept.size());
+  report->outputs = {(fs::path(output) / "train.h5").string(), (fs::path(output) / "eval.h5").string()};
+}
+
+}  // namespace
+
+PrepareReport run_prepare(const PrepareConfig& c) {
+  c.validate();
+  MESHLM_CHECK(!c.inputs.empty(), "prepare: no input folder (data.inputs or --input)");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::error_code ec;
+  fs::create_directories(fs::path(c.output) / "work", ec);
+  MESHLM_CHECK(!ec, c.output << ": cannot create the output folder: " << ec.message());
+  {
+    const std::string probe = (fs::path(c.output) / ".write-test").string();
+    std::ofstream(probe) << "x";
+    MESHLM_CHECK(fs::exists(probe), c.output << ": output folder is not writable");
+    fs::remove(probe, ec);
+  }
+  // Results in work/ are reused only if made with the same per-asset settings.
+  {
+    const std::string settings = c.asset_settings_key();
+    const fs::path stamp = fs::path(c.output) / "work" / "settings.txt";
+    std::string previous;
+    std::getline(std::ifstream(stamp) >> std::ws, previous);
+    if (previous != settings) {
+      for (const auto& e : fs::directory_iterator(fs::path(c.output) / "work")) fs::remove(e.path(), ec);
+      write_file_atomically(stamp, settings + "\n");
+    }
+  }
+  std::vector<PathProblem> problems;
+  std::vector<std::string> files = collect_mesh_files(c.inputs, &problems);
+  for (const auto& p : problems) MESHLM_FAIL(p.path << ": " << p.reason);
+  if (!c.uid_list.empty()) {
+    const std::set<std::string> allowed = read_uid_list(c.uid_list);
+    files.erase(std::remove_if(files.begin(), files.end(), [&](const std::string& f) { return !allowed.count(uid_of(f)); }),
+                files.end());
+  }
+  std::vector<std::string> mine;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (static_cast<int>(i % c.shard_count) == c.shard_index) mine.push_back(files[i]);
+
+  std::vector<AssetResult> results(mine.size());
+  std::atomic<long> done{0};
+  std::mutex progress_mutex;
+  parallel_for(mine.size(), c.workers, [&](std::size_t i) {
+    const std::string work = (fs::path(c.output) / "work" / (uid_of(mine[i]) + ".result")).string();
+    // Resume: a result written by an earlier run (atomically) is reused.
+    if (!read_asset_result(work, &results[i]) || results[i].source != mine[i]) {
+      results[i] = process_asset(mine[i], c);
+      write_asset_result(work, results[i]);
+    }
+    const long d = ++done;
+    if (c.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      print_progress(d, static_cast<long>(mine.size()), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+  });
+  if (c.progress) std::fprintf(stderr, "\n");
+
+  PrepareReport report;
+  report.seen = static_cast<long>(mine.size());
+  nlohmann::json rejected_assets = nlohmann::json::array();
+  std::vector<DatasetRecord> records;
+  for (auto& r : results) {
+    if (r.sdf_checked) report.sdf_chamfer.push_back(r.sdf_chamfer);
+    if (!r.kept) {
+      ++report.rejected[r.reason];
+      rejected_assets.push_back({{"uid", r.uid}, {"source", r.source}, {"reason", r.reason}, {"detail", r.detail}});
+      continue;
+    }
+    records.push_back({r.uid, r.source, std::move(r.mesh), std::move(r.points), r.sdf_checked ? r.sdf_chamfer : -1.0f, 0});
+  }
+  if (c.shard_count > 1) {
+    const std::string name = "shard-" + std::to_string(c.shard_index) + "-of-" + std::to_string(c.shard_count) + ".h5";
+    DatasetWriter shard((fs::path(c.output) / name).string(), c.points);
+    for (const auto& r : records) shard.append(r);
+    shard.close();
+    report.kept = static_cast<long>(records.size());
+    report.outputs = {(fs::path(c.output) / name).string()};
+  } else {
+    assemble(std::move(records), c.output, c.eval_size, c.eval_max_fraction, c.seed, c.dedup_tolerance, c.points, &report);
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_report(c.output, report, rejected_assets);
+  return report;
+}
+
+PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::string& output, int eval_size,
+                             std::uint64_t seed, double dedup_tolerance, double eval_max_fraction) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MESHLM_CHECK(!inputs.empty(), "merge-datasets: no input files");
+  std::error_code ec;
+  fs::create_directories(output, ec);
+  MESHLM_CHECK(!ec, output << ": cannot create the output folder: " << ec.message());
+  std::vector<DatasetRecord> records;
+  int points = -1;
+  for (const auto& path : inputs) {
+    DatasetReader reader(path);
+    MESHLM_CHECK(points < 0 || reader.points_per_mesh() == points,
+                 path << ": " << reader.points_per_mesh() << " points per mesh, the other inputs have " << points);
+    points = reader.points_per_mesh();
+    for (long i = 0; i < reader.size(); ++i) records.push_back(reader.read(i));
+  }
+  PrepareReport report;
+  report.seen = static_cast<long>(records.size());
+  for (const auto& r : records)
+    if (r.sdf_chamfer >= 0) report.sdf_chamfer.push_back(r.sdf_chamfer);
+  MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5, "merge-datasets: eval_max_fraction must be in [0, 0.5]");
+  assemble(std::move(records), output, eval_size, eval_max_fraction, seed, dedup_tolerance, points, &report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_report(output, report, nlohmann::json::array());
+  return report;
+}
+
+}  // namespace meshlm

@@ -1,0 +1,99 @@
+#include "sweep/sweep_rows.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "trainer/metrics_log.hpp"
+#include "sweep/sweep_table.hpp"
+
+namespace meshlm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double json_double(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+}  // namespace
+
+std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, const std::vector<std::string>& run_of_variant,
+                                   std::vector<std::string>* failures) {
+  std::vector<SweepRow> rows;
+  for (std::size_t i = 0; i < c.variants.size(); ++i) {
+    SweepRow row;
+    row.name = c.variants[i].name;
+    row.run = run_of_variant[i];
+    row.eval_data = c.variants[i].eval.data;
+    row.faces_scale = c.variants[i].eval.faces_scale;
+    const fs::path run_dir = out / "runs" / row.run, eval_dir = out / "variants" / row.name;
+    // A missing file is a step not (yet) done, said without a source location:
+    // the table shows it while the sweep runs.
+    if (!fs::exists(run_dir / "done.json"))
+      row.error = "not done: training (log " + (out / "runs" / (row.run + ".train.log")).string() + ")";
+    else if (!fs::exists(eval_dir / "summary.json"))
+      row.error = "not done: evaluation (log " + (out / "variants" / (row.name + ".eval.log")).string() + ")";
+    if (!row.error.empty()) {
+      failures->push_back(row.name + ": " + row.error);
+      rows.push_back(row);
+      continue;
+    }
+    try {
+      const nlohmann::json done = nlohmann::json::parse(std::ifstream(run_dir / "done.json"));
+      const nlohmann::json s = nlohmann::json::parse(std::ifstream(eval_dir / "summary.json"));
+      row.train_seconds = json_double(done, "seconds");
+      row.train_peak_mb = json_double(done, "peak_mb");
+      if (fs::exists(eval_dir / "eval_process.json")) {
+        const nlohmann::json ep = nlohmann::json::parse(std::ifstream(eval_dir / "eval_process.json"));
+        row.eval_seconds = json_double(ep, "seconds");
+        row.eval_peak_mb = json_double(ep, "peak_mb");
+      }
+      double tps = 0;
+      long n = 0;
+      for (const auto& m : read_metrics((run_dir / "metrics.jsonl").string()))
+        if (m.tokens_per_s > 0) {
+          tps += m.tokens_per_s;
+          ++n;
+        }
+      row.tokens_per_s = n > 0 ? tps / static_cast<double>(n) : std::nan("");
+      row.cd = json_double(s, "cd");
+      row.ecd = json_double(s, "ecd");
+      row.nc = json_double(s, "nc");
+      row.num_v = json_double(s, "num_v");
+      row.num_f = json_double(s, "num_f");
+      row.v_ratio = json_double(s, "v_ratio");
+      row.f_ratio = json_double(s, "f_ratio");
+      row.s_ratio = json_double(s, "s_ratio");
+      row.perplexity = json_double(s, "perplexity");
+      row.condition_accuracy = json_double(s, "condition_accuracy");
+      if (s.contains("ci95") && s["ci95"].is_object())
+        for (const auto& [name, pair] : s["ci95"].items())
+          if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
+            row.ci[name] = {pair[0].get<double>(), pair[1].get<double>()};
+      if (s.contains("sampling_floor")) {
+        row.floor_cd = json_double(s["sampling_floor"], "cd");
+        row.floor_ecd = json_double(s["sampling_floor"], "ecd");
+        row.floor_nc = json_double(s["sampling_floor"], "nc");
+      }
+      row.decode_failures = s.value("decode_failures", 0L);
+      row.samples = s.value("samples", 0L);
+      row.ok = true;
+    } catch (const std::exception& e) {
+      row.error = std::string("failed: ") + e.what();
+      failures->push_back(row.name + ": " + row.error);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void write_tables(const SweepConfig& c, const fs::path& out, const std::vector<SweepRow>& rows, const std::string& footer) {
+  write_file_atomically(out / "results.md", sweep_table_markdown(rows, c.reference) + footer);
+  write_file_atomically(out / "results.csv", sweep_table_csv(rows));
+}
+
+}  // namespace meshlm
