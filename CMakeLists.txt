@@ -13,6 +13,18 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# CI builds with warnings as errors (.ci/run); a user's build does not stop
+# at a new compiler's new warning.
+option(MESHLM_WERROR "Treat compiler warnings as errors" OFF)
+if(MESHLM_WERROR)
+  add_compile_options(-Werror)
+endif()
+# `make test-sanitize`: the test suite under AddressSanitizer and UBSan.
+option(MESHLM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(MESHLM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 option(MESHLM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 if(MESHLM_FUZZ)
@@ -37,7 +49,7 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 # Imported targets are directory-scoped: found here so that every folder sees them.
 find_package(Torch REQUIRED)
 
-enable_testing()
+include(CTest)  # BUILD_TESTING, on by default
 
 add_subdirectory(core)
 add_subdirectory(data)
@@ -46,6 +58,8 @@ add_subdirectory(trainer)
 add_subdirectory(eval)
 add_subdirectory(sweep)
 add_subdirectory(apps)
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
 add_subdirectory(bench)
 add_subdirectory(fuzz)

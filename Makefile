@@ -7,8 +7,11 @@ DEMO_DIR ?= demo-out
 export CCACHE_BASEDIR := $(CURDIR)
 export CCACHE_NOHASHDIR := true
 FUZZ_SECONDS ?= 60
+# Extra CMake settings for a new build folder, e.g. -DMESHLM_WERROR=ON (CI).
+CMAKE_ARGS ?=
+SANITIZE_DIR ?= build-sanitize
 
-.PHONY: all deps configure build test demo bench fuzz clean sweep-cpu-data sweep-cpu corpus
+.PHONY: all deps configure build test test-sanitize check-docs demo bench fuzz clean sweep-cpu-data sweep-cpu corpus
 
 all: build
 
@@ -16,7 +19,7 @@ deps:
 	@bash scripts/install-deps.sh
 
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_ARGS)
 
 configure: deps $(BUILD_DIR)/CMakeCache.txt
 
@@ -25,6 +28,18 @@ build: configure
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The test suite built with AddressSanitizer and UBSan in its own folder
+# (about twice the build and three times the test time of `make test`).
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMESHLM_SANITIZE=ON
+	cmake --build $(SANITIZE_DIR) -j $(JOBS) --target meshlm meshlm-torch meshlm_tests meshlm_model_tests
+	cd $(SANITIZE_DIR) && ASAN_OPTIONS=$${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+# Every path and link in README.md and docs/ points at something that exists.
+check-docs:
+	@bash scripts/check_docs.sh
 
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR) $(DEMO_DIR)

@@ -20,5 +20,6 @@ std::function<int()> add_sweep_command(CLI::App& app);
 std::function<int()> add_launch_command(CLI::App& app);
 std::function<int()> add_compare_command(CLI::App& app);
 std::function<int()> add_corpus_manifest_command(CLI::App& app);
+std::function<int()> add_formats_command(CLI::App& app);
 
 }  // namespace meshlm::cli

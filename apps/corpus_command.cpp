@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "apps/commands.hpp"
-#include "data/prepare/dedup.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/parallel_for.hpp"
 #include "data/io/mesh_io.hpp"
 #include "data/mesh/quantize.hpp"
+#include "data/prepare/dedup.hpp"
 
 namespace meshlm::cli {
 namespace {

@@ -7,8 +7,8 @@
 #include "apps/commands.hpp"
 #include "core/error.hpp"
 #include "data/io/mesh_io.hpp"
-#include "data/mesh/quantize.hpp"
 #include "data/io/token_jsonl.hpp"
+#include "data/mesh/quantize.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm::cli {

@@ -3,8 +3,8 @@
 #include <filesystem>
 
 #include "apps/commands.hpp"
-#include "apps/torch_commands.hpp"
 #include "apps/sampling_flags.hpp"
+#include "apps/torch_commands.hpp"
 #include "eval/evaluator.hpp"
 
 namespace meshlm::cli {

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "apps/commands.hpp"
-#include "apps/torch_commands.hpp"
 #include "apps/sampling_flags.hpp"
+#include "apps/torch_commands.hpp"
 #include "core/error.hpp"
 #include "data/io/mesh_io.hpp"
 #include "data/io/npy.hpp"

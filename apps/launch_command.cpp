@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "apps/commands.hpp"
-#include "core/error.hpp"
 #include "core/child_process.hpp"
+#include "core/error.hpp"
 
 namespace meshlm::cli {
 namespace {

@@ -15,8 +15,8 @@
 #include "data/io/load_quantized.hpp"
 #include "data/io/mesh_files.hpp"
 #include "data/io/token_jsonl.hpp"
-#include "data/tokenizers/tokenizer.hpp"
 #include "data/mesh/triangle_set.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm::cli {
 namespace {

@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "data/dataset.hpp"
 #include "core/error.hpp"
+#include "data/dataset.hpp"
 #include "data/mesh/point_cloud.hpp"
 #include "model/model_file.hpp"
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -83,7 +84,7 @@ struct DatasetWriter::Impl {
   int points = 0;
   long count = 0;
   std::int64_t vertex_total = 0, face_total = 0;
-  H5::H5File file;
+  std::unique_ptr<H5::H5File> file;  // made in the constructor (H5File cannot be reassigned cleanly)
   H5::StrType str{H5::PredType::C_S1, H5T_VARIABLE};
   std::map<std::string, H5::DataSet> ds;
   bool closed = false;
@@ -96,8 +97,8 @@ DatasetWriter::DatasetWriter(const std::string& path, int points_per_mesh) : imp
   impl_->points = points_per_mesh;
   try {
     H5::Exception::dontPrint();
-    impl_->file = H5::H5File(impl_->tmp, H5F_ACC_TRUNC);
-    auto& f = impl_->file;
+    impl_->file = std::make_unique<H5::H5File>(impl_->tmp, H5F_ACC_TRUNC);
+    auto& f = *impl_->file;
     auto& ds = impl_->ds;
     ds["uid"] = create_extendible(f, "uid", impl_->str, {}, 1024);
     ds["source"] = create_extendible(f, "source", impl_->str, {}, 1024);
@@ -123,7 +124,7 @@ DatasetWriter::~DatasetWriter() {
     std::lock_guard<std::mutex> lock(h5_mutex());
     try {
       impl_->ds.clear();
-      impl_->file.close();
+      if (impl_->file) impl_->file->close();
     } catch (...) {
     }
     std::error_code ec;
@@ -168,11 +169,11 @@ void DatasetWriter::close() {
     try {
       H5::DataSpace scalar(H5S_SCALAR);
       const int schema = kDatasetSchema;
-      impl_->file.createAttribute("meshlm_schema", H5::PredType::STD_I32LE, scalar).write(H5::PredType::NATIVE_INT, &schema);
-      impl_->file.createAttribute("points_per_mesh", H5::PredType::STD_I32LE, scalar)
+      impl_->file->createAttribute("meshlm_schema", H5::PredType::STD_I32LE, scalar).write(H5::PredType::NATIVE_INT, &schema);
+      impl_->file->createAttribute("points_per_mesh", H5::PredType::STD_I32LE, scalar)
           .write(H5::PredType::NATIVE_INT, &impl_->points);
       impl_->ds.clear();
-      impl_->file.close();
+      impl_->file->close();
     } catch (const H5::Exception& e) {
       MESHLM_FAIL(impl_->path << ": cannot finish dataset file: " << e.getDetailMsg());
     }
@@ -195,7 +196,7 @@ DatasetReader::DatasetReader(const std::string& path) : impl_(new Impl) {
   std::lock_guard<std::mutex> lock(h5_mutex());
   try {
     H5::Exception::dontPrint();
-    impl_->file = H5::H5File(path, H5F_ACC_RDONLY);
+    impl_->file.openFile(path, H5F_ACC_RDONLY);
     MESHLM_CHECK(impl_->file.attrExists("meshlm_schema"), path << ": not a meshlm dataset (no meshlm_schema attribute)");
     int schema = 0;
     impl_->file.openAttribute("meshlm_schema").read(H5::PredType::NATIVE_INT, &schema);

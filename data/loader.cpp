@@ -6,8 +6,8 @@
 #include <numeric>
 #include <random>
 
-#include "data/mesh/clean.hpp"
 #include "core/error.hpp"
+#include "data/mesh/clean.hpp"
 #include "data/mesh/quantize.hpp"
 
 namespace meshlm {

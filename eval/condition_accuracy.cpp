@@ -3,8 +3,8 @@
 #include <limits>
 #include <memory>
 
-#include "data/mesh/chamfer.hpp"
 #include "core/error.hpp"
+#include "data/mesh/chamfer.hpp"
 #include "data/mesh/point_cloud.hpp"
 #include "data/mesh/point_index.hpp"
 

@@ -10,11 +10,11 @@
 #include <optional>
 #include <thread>
 
-#include "core/machine_share.hpp"
 #include "core/checkpoint_folder.hpp"
 #include "core/config_reader.hpp"
-#include "data/dataset.hpp"
 #include "core/error.hpp"
+#include "core/machine_share.hpp"
+#include "data/dataset.hpp"
 #include "data/io/load_quantized.hpp"
 #include "data/io/mesh_io.hpp"
 #include "data/mesh/quantize.hpp"

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "data/mesh/chamfer.hpp"
 #include "core/error.hpp"
+#include "data/mesh/chamfer.hpp"
 #include "data/mesh/point_index.hpp"
 
 namespace meshlm {

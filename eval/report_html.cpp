@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "data/io/mesh_io.hpp"
 #include "core/number_format.hpp"
+#include "data/io/mesh_io.hpp"
 #include "eval/report.hpp"
 
 namespace meshlm {

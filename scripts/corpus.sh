@@ -12,8 +12,8 @@ set -euo pipefail
 OUT=${1:-corpus}
 BIN=${MESHLM:-build/meshlm}
 LIST=${CORPUS_PACKAGES:-configs/corpus/packages.tsv}
-# The extensions meshlm reads (data/io/mesh_io.cpp and data/io/assimp_reader.cpp).
-EXT='obj|off|ply|stl|glb|gltf|pmd|fbx|dae|zae|3ds|ac|ac3d|acc|b3d|md2|md3|md5mesh|mdc|ase|x|lwo|lxo|blend|ms3d|x3d|3mf|irrmesh|cob|dxf|nff|smd|q3o|q3s|xgl|zgl|ogex|amf|3d|iqm|hmp'
+# The extensions meshlm reads, from meshlm itself (data/io/mesh_io.cpp's list).
+EXT=$("$BIN" formats --extensions | paste -sd'|')
 start=$(date +%s)
 mkdir -p "$OUT/debs" "$OUT/extract" "$OUT/meshes" "$OUT/licenses"
 declare -A LICENSE

@@ -14,15 +14,15 @@
 
 #include <signal.h>
 
-#include "core/checkpoint_folder.hpp"
-#include "core/config_reader.hpp"
 #include "core/atomic_file.hpp"
+#include "core/checkpoint_folder.hpp"
+#include "core/child_process.hpp"
+#include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "core/number_format.hpp"
-#include "core/child_process.hpp"
-#include "trainer/metrics_log.hpp"
 #include "sweep/sweep_rows.hpp"
 #include "sweep/sweep_table.hpp"
+#include "trainer/metrics_log.hpp"
 #include "trainer/train_config.hpp"
 
 namespace meshlm {

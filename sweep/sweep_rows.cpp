@@ -6,8 +6,8 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "trainer/metrics_log.hpp"
 #include "sweep/sweep_table.hpp"
+#include "trainer/metrics_log.hpp"
 
 namespace meshlm {
 

@@ -27,6 +27,13 @@ add_dependencies(meshlm_tests meshlm meshlm-torch)
 include(Catch)
 catch_discover_tests(meshlm_tests)
 
+# Hidden tests that need what a clone may lack: one ctest entry each, which
+# ctest reports as skipped (exit 77) where it is missing.
+set(MESHLM_SHARED_DEV ${PROJECT_SOURCE_DIR}/../shared/corpus/dev CACHE PATH "The dev corpus beside the repository (optional)")
+add_test(NAME shared-dev-corpus:reference-tokens,round-trips,prepare
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh dir:${MESHLM_SHARED_DEV} $<TARGET_FILE:meshlm_tests> [shared])
+set_tests_properties(shared-dev-corpus:reference-tokens,round-trips,prepare PROPERTIES SKIP_RETURN_CODE 77)
+
 # Tests of the torch layers, in their own binary so that the data tests
 # build without torch.
 add_executable(meshlm_model_tests
@@ -49,3 +56,11 @@ target_compile_definitions(meshlm_model_tests PRIVATE
 add_dependencies(meshlm_model_tests meshlm meshlm-torch)
 target_precompile_headers(meshlm_model_tests REUSE_FROM meshlm_model)
 catch_discover_tests(meshlm_model_tests)
+add_test(NAME netns-two-hosts:data-parallel-losses,dead-host-stops-the-other
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh netns $<TARGET_FILE:meshlm_model_tests> [netns])
+set_tests_properties(netns-two-hosts:data-parallel-losses,dead-host-stops-the-other
+                     PROPERTIES SKIP_RETURN_CODE 77)
+
+# README.md and docs/ point only at paths that exist.
+add_test(NAME docs:every-path-and-link-resolves
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs.sh ${PROJECT_SOURCE_DIR})

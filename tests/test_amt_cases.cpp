@@ -3,8 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include "data/mesh/sort.hpp"
-#include "data/tokenizers/tokenizer.hpp"
 #include "data/mesh/triangle_set.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "tests/reference_amt.hpp"
 #include "tests/test_meshes.hpp"
 

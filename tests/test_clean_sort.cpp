@@ -1,8 +1,8 @@
 // Cleaning and canonical sorting of quantized meshes.
 #include <catch2/catch.hpp>
 
-#include "data/mesh/clean.hpp"
 #include "core/error.hpp"
+#include "data/mesh/clean.hpp"
 #include "data/mesh/sort.hpp"
 #include "tests/test_meshes.hpp"
 

@@ -2,7 +2,9 @@
 // it, detokenize the JSONL, and the exit statuses.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -10,8 +12,8 @@
 
 #include "data/io/load_quantized.hpp"
 #include "data/io/mesh_io.hpp"
-#include "data/tokenizers/tokenizer.hpp"
 #include "data/mesh/triangle_set.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "tests/temp_dir.hpp"
 
 using meshlm::test::TempDir;
@@ -136,4 +138,25 @@ TEST_CASE("meshlm init-model and generate, and their errors", "[cli][generation]
   const Run both = run("generate --checkpoint " + weights + " --mesh " + mesh + " --points x.npy");
   CHECK(both.status == 1);
   CHECK_THAT(both.output, Catch::Contains("exactly one of --points and --mesh"));
+}
+
+TEST_CASE("meshlm formats lists exactly the extensions load_mesh reads", "[cli][formats]") {
+  const Run r = run("formats --extensions");
+  REQUIRE(r.status == 0);
+  std::vector<std::string> listed;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) listed.push_back(line);
+  REQUIRE(listed.size() == meshlm::mesh_formats().size());
+  for (const auto& e : listed) {
+    INFO(e);
+    CHECK(meshlm::is_mesh_file("a." + e));
+  }
+  CHECK(std::find(listed.begin(), listed.end(), "obj") != listed.end());
+  CHECK(std::find(listed.begin(), listed.end(), "fbx") != listed.end());
+  CHECK_FALSE(meshlm::is_mesh_file("notes.xml"));
+  // The error for an unknown extension lists the same formats.
+  TempDir dir;
+  dir.file("m.xyz", "1 2 3\n");
+  const Run bad = run("tokenize --method amt " + dir.path("m.xyz"));
+  CHECK(bad.output.find(".pmd") != std::string::npos);
 }

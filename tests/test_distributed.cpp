@@ -16,11 +16,11 @@
 #include <thread>
 #include <vector>
 
+#include "core/child_process.hpp"
 #include "data/dataset.hpp"
 #include "data/prepare/prepare.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
-#include "core/child_process.hpp"
 #include "trainer/distributed.hpp"
 #include "trainer/metrics_log.hpp"
 
@@ -140,12 +140,12 @@ TEST_CASE("launch stops with the failing process's status", "[distributed]") {
   CHECK(run("launch --nproc 2 -- train --config " + dir.path("missing.yaml") + " --run-dir " + dir.path("r")) != 0);
 }
 
-TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead host stops the other", "[distributed][two-hosts]") {
+// Hidden ([.netns]): ctest runs it through tests/run_or_skip.sh, which
+// reports a skip where network namespaces cannot be made.
+TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead host stops the other",
+          "[.netns][distributed][two-hosts]") {
   TwoHosts hosts;
-  if (!hosts.ok) {
-    WARN("skipped: cannot create network namespaces here (needs root and iproute2: ip netns add)");
-    return;
-  }
+  REQUIRE(hosts.ok);
   TempDir dir;
   prepare_even(dir);
   const std::string config = test::write_config(dir);

@@ -9,17 +9,17 @@
 
 #include <signal.h>
 
-#include "core/error.hpp"
 #include "core/checkpoint_folder.hpp"
-#include "data/dataset.hpp"
+#include "core/child_process.hpp"
+#include "core/error.hpp"
 #include "core/number_format.hpp"
+#include "data/dataset.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/summary_compare.hpp"
-#include "tests/temp_dir.hpp"
-#include "tests/tiny_run.hpp"
-#include "core/child_process.hpp"
 #include "sweep/sweep.hpp"
 #include "sweep/sweep_table.hpp"
+#include "tests/temp_dir.hpp"
+#include "tests/tiny_run.hpp"
 #include "trainer/trainer.hpp"
 
 using namespace meshlm;

@@ -31,7 +31,7 @@ Result run(bool fused, const torch::Tensor& q0, const torch::Tensor& k0, const t
   auto leaf = [&](const torch::Tensor& t) { return t.detach().clone().to(type).requires_grad_(); };
   torch::Tensor q = leaf(q0), k = leaf(k0), v = leaf(v0);
   torch::Tensor out = fused ? fused_attention(q, k, v, causal, mask)
-                            : reference_attention(q, k, v, AttentionOptions{causal, mask});
+                            : reference_attention(q, k, v, AttentionOptions{causal, mask, {}});
   (out * grad.to(type)).sum().backward();
   auto d = [](const torch::Tensor& t) {
     REQUIRE(t.defined());

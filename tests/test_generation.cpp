@@ -3,8 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include "model/generator.hpp"
-#include "tests/tiny_model_config.hpp"
 #include "model/weights.hpp"
+#include "tests/tiny_model_config.hpp"
 
 using namespace meshlm;
 

@@ -8,14 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "data/dataset.hpp"
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
-#include "data/loader.hpp"
+#include "data/dataset.hpp"
 #include "data/io/mesh_io.hpp"
-#include "data/prepare/prepare.hpp"
+#include "data/loader.hpp"
 #include "data/mesh/watertight.hpp"
+#include "data/prepare/prepare.hpp"
 #include "tests/temp_dir.hpp"
+#include "tests/test_data.hpp"
 #include "tests/test_assets.hpp"
 
 using namespace meshlm;
@@ -334,25 +335,37 @@ TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint"
   CHECK(strict.stats().dropped == 2);
 }
 
-TEST_CASE("prepare on the dev corpus (small grid)", "[prepare][conformance]") {
-  const std::filesystem::path corpus = std::filesystem::path(MESHLM_SOURCE_DIR) / ".." / "shared" / "corpus" / "dev";
-  if (!std::filesystem::exists(corpus)) {
-    WARN("skipped: " << corpus << " not found");
-    return;
-  }
+namespace {
+
+// Every input accounted for: kept, or rejected for one of prepare's reasons.
+void check_prepare_accounts_for(const std::filesystem::path& corpus, long count, long eval_size, long min_kept) {
   TempDir dir;
   PrepareConfig c = small_config(corpus.string(), dir.path("out"));
   c.sdf_threshold = 0.2;
-  c.eval_size = 20;
+  c.eval_size = static_cast<int>(eval_size);
+  c.eval_max_fraction = 0.5;
   const PrepareReport r = run_prepare(c);
-  CHECK(r.seen == 400);
-  CHECK(r.kept + r.rejected.at("vertex_ratio") + (r.rejected.count("duplicate") ? r.rejected.at("duplicate") : 0) +
-            (r.rejected.count("sdf_failure") ? r.rejected.at("sdf_failure") : 0) +
-            (r.rejected.count("too_few_faces") ? r.rejected.at("too_few_faces") : 0) +
-            (r.rejected.count("too_many_faces") ? r.rejected.at("too_many_faces") : 0) ==
-        400);
-  CHECK(r.kept > 200);
-  CHECK(r.eval == 20);
+  CHECK(r.seen == count);
+  long rejected = 0;
+  for (const auto& [reason, n] : r.rejected) {
+    INFO(reason);
+    CHECK((reason == "vertex_ratio" || reason == "duplicate" || reason == "sdf_failure" || reason == "too_few_faces" ||
+           reason == "too_many_faces"));
+    rejected += n;
+  }
+  CHECK(r.kept + rejected == count);
+  CHECK(r.kept >= min_kept);
+  CHECK(r.eval == eval_size);
+}
+
+}  // namespace
+
+TEST_CASE("prepare on the dev sample (small grid)", "[prepare][conformance]") {
+  check_prepare_accounts_for(test::dev_sample(), 20, 2, 8);
+}
+
+TEST_CASE("prepare on the whole dev corpus (small grid)", "[.shared][prepare][conformance]") {
+  check_prepare_accounts_for(test::shared_dev_corpus(), 400, 20, 200);
 }
 
 TEST_CASE("loader and generation feed the encoder the same points", "[loader][points]") {

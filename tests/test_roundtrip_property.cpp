@@ -2,8 +2,8 @@
 // random meshes (fixed seed).
 #include <catch2/catch.hpp>
 
-#include "data/tokenizers/tokenizer.hpp"
 #include "data/mesh/triangle_set.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 #include "tests/test_meshes.hpp"
 
 using namespace meshlm;

@@ -17,10 +17,10 @@
 #include <thread>
 
 #include "core/checkpoint_folder.hpp"
+#include "core/child_process.hpp"
 #include "data/loader.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
-#include "core/child_process.hpp"
 #include "trainer/trainer.hpp"
 
 using namespace meshlm;

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
@@ -107,6 +109,41 @@ TEST_CASE("training memorizes a single mesh without augmentation", "[trainer][ov
   INFO("first " << l.front() << ", last " << l.back());
   CHECK(l.front() > 3.0);
   CHECK(l.back() < 0.1);
+}
+
+// A change that alters training numerics (initialization, data order,
+// augmentation, the loss, the optimizer, the schedule) moves this curve. If
+// the change is meant, rewrite the golden file and say why in the commit:
+//   MESHLM_UPDATE_GOLDEN=1 build/tests/meshlm_model_tests "[golden]"
+TEST_CASE("a short tiny run follows the golden loss curve (tests/golden/loss_curve_tiny.txt)", "[trainer][golden]") {
+  TempDir dir;
+  prepare_data(dir);
+  TrainRunOptions o{write_config(dir), dir.path("run"), false, {}, true, 0};
+  run_training(o);
+  const auto got = losses(dir.path("run"));
+  REQUIRE(got.size() == 20);
+  const std::string golden = std::string(MESHLM_SOURCE_DIR) + "/tests/golden/loss_curve_tiny.txt";
+  if (std::getenv("MESHLM_UPDATE_GOLDEN")) {
+    std::ofstream out(golden);
+    out.precision(9);
+    out << "# step loss: tests/test_trainer.cpp's golden run (tiny_run.hpp: its data and config)\n";
+    for (std::size_t i = 0; i < got.size(); ++i) out << i + 1 << ' ' << got[i] << '\n';
+    WARN("wrote " << golden);
+  }
+  std::ifstream in(golden);
+  REQUIRE(in.good());
+  std::vector<double> want;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    long step;
+    double loss;
+    fields >> step >> loss;
+    want.push_back(loss);
+  }
+  // Bitwise on one machine; the tolerance leaves room for other vector units
+  // (the attention's row kernels differ between AVX-512 and AVX2).
+  test::check_curves_match(got, want, 20, 1e-4);
 }
 
 TEST_CASE("training: bad input fails before the first step, nothing overwritten", "[trainer][bad-input]") {

@@ -10,16 +10,16 @@
 #include <fstream>
 #include <optional>
 
-#include "data/dataset.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/machine_share.hpp"
+#include "data/dataset.hpp"
 #include "data/loader.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
 #include "model/teacher_forcing.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/distributed.hpp"
-#include "core/machine_share.hpp"
 #include "trainer/metrics_log.hpp"
 #include "trainer/schedule.hpp"
 #include "trainer/train_config.hpp"

@@ -11,4 +11,6 @@ add_library(meshlm_io
   npy.cpp
   token_jsonl.cpp
 )
+# GCC 12 warns inside OpenMesh's inlined property code, not about ours.
+set_source_files_properties(mesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(meshlm_io PUBLIC meshlm_mesh PRIVATE assimp::assimp OpenMeshCore nlohmann_json::nlohmann_json)

@@ -1,8 +1,8 @@
 #include "data/io/load_quantized.hpp"
 
-#include "data/mesh/clean.hpp"
 #include "core/error.hpp"
 #include "data/io/mesh_io.hpp"
+#include "data/mesh/clean.hpp"
 #include "data/mesh/quantize.hpp"
 
 namespace meshlm {

@@ -15,11 +15,11 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "data/io/gltf_reader.hpp"
-#include "data/mesh/merge_vertices.hpp"
 #include "data/io/assimp_reader.hpp"
+#include "data/io/gltf_reader.hpp"
 #include "data/io/pmd_reader.hpp"
 #include "data/io/text_mesh_readers.hpp"
+#include "data/mesh/merge_vertices.hpp"
 
 namespace meshlm {
 namespace {
@@ -80,11 +80,21 @@ Mesh read_with_openmesh(const std::string& path) {
 
 }  // namespace
 
+const std::vector<MeshFormat>& mesh_formats() {
+  static const std::vector<MeshFormat> formats = [] {
+    std::vector<MeshFormat> f = {{".obj", "meshlm (OBJ)"},  {".off", "meshlm (OFF)"},   {".glb", "tinygltf"},
+                                 {".gltf", "tinygltf"},     {".ply", "OpenMesh"},       {".stl", "OpenMesh"},
+                                 {".pmd", "meshlm (0 A.D. PMD)"}};
+    for (const auto& e : assimp_extensions()) f.push_back({e, "Assimp"});
+    return f;
+  }();
+  return formats;
+}
+
 bool is_mesh_file(const std::string& path) {
   const std::string ext = lower_extension(path);
-  const auto& more = assimp_extensions();
-  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off" || ext == ".glb" || ext == ".gltf" ||
-         ext == ".pmd" || std::find(more.begin(), more.end(), ext) != more.end();
+  const auto& f = mesh_formats();
+  return std::any_of(f.begin(), f.end(), [&](const MeshFormat& m) { return m.extension == ext; });
 }
 
 Mesh load_mesh(const std::string& path) {
@@ -92,9 +102,11 @@ Mesh load_mesh(const std::string& path) {
   std::error_code ec;
   MESHLM_CHECK(fs::exists(path, ec), path << ": no such file");
   MESHLM_CHECK(fs::is_regular_file(path, ec), path << ": not a regular file");
-  MESHLM_CHECK(is_mesh_file(path), path << ": unsupported extension '" << lower_extension(path)
-                                        << "' (expected .obj, .ply, .stl, .off, .glb, .gltf, .pmd or a format "
-                                           "Assimp reads: .fbx, .dae, .3ds, .ac, .b3d, .md3, ...)");
+  if (!is_mesh_file(path)) {
+    std::string known;
+    for (const auto& f : mesh_formats()) known += (known.empty() ? "" : " ") + f.extension;
+    MESHLM_FAIL(path << ": unsupported extension '" << lower_extension(path) << "' (meshlm reads " << known << ")");
+  }
   MESHLM_CHECK(fs::file_size(path, ec) > 0, path << ": file is empty");
   {
     std::ifstream probe(path, std::ios::binary);
@@ -102,6 +114,7 @@ Mesh load_mesh(const std::string& path) {
   }
 
   const std::string ext = lower_extension(path);
+  // The readers of mesh_formats(), in its order.
   Mesh raw = ext == ".obj"                     ? read_obj(path)
              : ext == ".off"                   ? read_off(path)
              : ext == ".glb" || ext == ".gltf" ? read_gltf(path)

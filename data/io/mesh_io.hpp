@@ -1,7 +1,8 @@
-// Reading meshes from disk (OBJ, PLY, STL, OFF through OpenMesh) and writing OBJ.
+// Reading meshes from disk in every format of mesh_formats(); writing OBJ and PLY.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "data/mesh/mesh.hpp"
 
@@ -13,6 +14,15 @@ namespace meshlm {
 // unreferenced vertices dropped. Throws Error naming the file on any failure
 // (missing, unreadable, non-finite coordinates, no faces).
 Mesh load_mesh(const std::string& path);
+
+struct MeshFormat {
+  std::string extension;  // lower case, with the dot
+  std::string reader;     // which library reads it
+};
+
+// Every extension load_mesh reads: the one list that folder scans, error
+// messages, `meshlm formats` and scripts/corpus.sh go by.
+const std::vector<MeshFormat>& mesh_formats();
 
 // True for file extensions load_mesh understands (case-insensitive).
 bool is_mesh_file(const std::string& path);

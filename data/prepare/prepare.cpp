@@ -14,21 +14,21 @@
 #include <set>
 #include <sstream>
 
-#include "data/prepare/asset_result.hpp"
-#include "data/mesh/chamfer.hpp"
-#include "data/mesh/clean.hpp"
-#include "data/dataset.hpp"
-#include "data/prepare/dedup.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/fnv1a.hpp"
 #include "core/parallel_for.hpp"
 #include "core/statistics.hpp"
+#include "data/dataset.hpp"
 #include "data/io/mesh_files.hpp"
 #include "data/io/mesh_io.hpp"
+#include "data/mesh/chamfer.hpp"
+#include "data/mesh/clean.hpp"
 #include "data/mesh/point_cloud.hpp"
 #include "data/mesh/quantize.hpp"
 #include "data/mesh/watertight.hpp"
+#include "data/prepare/asset_result.hpp"
+#include "data/prepare/dedup.hpp"
 
 namespace meshlm {
 

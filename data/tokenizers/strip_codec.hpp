@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "data/tokenizers/tokenizer.hpp"
 #include "data/tokenizers/adjacent_strips.hpp"
 #include "data/tokenizers/mesh_builder.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
 
