@@ -5,6 +5,7 @@
 #include "apps/commands.hpp"
 #include "apps/sampling_flags.hpp"
 #include "apps/torch_commands.hpp"
+#include "data/mesh/point_cloud.hpp"
 #include "eval/evaluator.hpp"
 
 namespace meshlm::cli {
@@ -21,7 +22,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--samples", o->samples, "metric samples per mesh (the paper: 10000; 100000 for finer edges)")
       ->capture_default_str();
   sub->add_option("--faces-scale", o->faces_scale, "face-count condition: scale x ground-truth faces")->capture_default_str();
-  sub->add_option("--points", o->points, "encoder points per sample (0: the run's train.points, else 4096)")
+  sub->add_option("--points", o->points, "encoder points per sample (0: the run's train.points, else " + std::to_string(kDefaultEncoderPoints) + ")")
       ->capture_default_str();
   sub->add_option("--perplexity-batches", o->perplexity_batches, "teacher-forced batches for perplexity (0: all)")
       ->capture_default_str();

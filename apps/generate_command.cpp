@@ -18,7 +18,7 @@ namespace {
 struct GenerateOptions {
   std::string checkpoint, model_config, points, mesh, out = "out.obj";
   int faces = -1;
-  int num_points = 8192;
+  int num_points = kDefaultStoredPoints;
   SamplingOptions sampling;
 };
 

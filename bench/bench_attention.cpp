@@ -42,7 +42,7 @@ Measure fwd_bwd(bool fused, int64_t t, torch::ScalarType type) {
   bench::CountingAllocator::reset_peak();
   const int64_t before = bench::CountingAllocator::live_bytes();
   const auto t0 = Clock::now();
-  torch::Tensor out = fused ? fused_attention(q, k, v, true, {}) : reference_attention(q, k, v, {true});
+  torch::Tensor out = fused ? fused_attention(q, k, v, true, {}) : reference_attention(q, k, v, {true, {}, {}});
   out.backward(grad);
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return {seconds, static_cast<double>(bench::CountingAllocator::peak_bytes() - before) / (1 << 20)};

@@ -21,7 +21,6 @@
 #include "data/tokenizers/tokenizer.hpp"
 #include "eval/report.hpp"
 #include "model/mesh_generation.hpp"
-#include "model/model_file.hpp"
 #include "model/teacher_forcing.hpp"
 
 namespace meshlm {
@@ -80,6 +79,8 @@ void summarize(EvalSummary* s, const BootstrapOptions& b) {
     if (r.status == "length_limit") ++s->length_limited;
     if (r.gt_note.rfind("not encodable", 0) == 0) ++s->not_encodable;
     if (r.decoded && !std::isfinite(r.metrics.ecd)) ++s->ecd_undefined;
+    if (r.first_difference == -1) ++s->exact;
+    if (r.first_difference == 0) ++s->first_token_wrong;
   }
   s->samples = static_cast<long>(s->rows.size());
   s->decoded = static_cast<long>(decoded.size());
@@ -158,14 +159,104 @@ long first_difference(const std::vector<int>& generated, const std::vector<int>&
   return generated.size() == truth.size() ? -1 : static_cast<long>(n);
 }
 
-EvalSummary run_evaluation(const EvalOptions& options) {
+namespace {
+
+// The options with their defaults filled from the run, checked before
+// anything is written.
+EvalOptions resolve_options(const EvalOptions& options) {
   EvalOptions o = options;
   // Fewer or more points than in training change the encoder's prefix: the
   // condition the model learned is the one of its training point count.
-  if (o.points <= 0) o.points = training_points(o.checkpoint, 4096);
+  if (o.points <= 0) o.points = training_points(o.checkpoint, kDefaultEncoderPoints);
   MESHLM_CHECK(!o.data.empty(), "eval: no eval dataset (--data)");
   MESHLM_CHECK(o.samples > 0, "eval: --samples must be positive");
   MESHLM_CHECK(o.faces_scale > 0, "eval: --faces-scale must be positive");
+  return o;
+}
+
+// One record: its ground truth, the generation from its point cloud, their
+// metrics and files. `truth` and `generation` are kept for the condition
+// matching over all samples.
+SampleResult evaluate_sample(long i, const DatasetRecord& record, MeshGenerator& generator, const Tokenizer& tokenizer,
+                             const EvalOptions& o, EvalSummary* summary, Mesh* truth, std::optional<Mesh>* generation) {
+  const ModelConfig& config = generator.config();
+  MetricOptions metric_options;
+  metric_options.samples = o.samples;
+  metric_options.seed = o.sampling.seed;
+  const GroundTruth gt = ground_truth(record, tokenizer, config);
+  SampleResult row;
+  row.uid = record.uid;
+  row.gt_vertices = gt.mesh.vertices.rows();
+  row.gt_faces = gt.mesh.faces.rows();
+  row.gt_tokens = gt.tokens;
+  row.s_ratio = gt.tokens > 0 ? static_cast<double>(gt.tokens) / (9.0 * static_cast<double>(row.gt_faces)) : kNaN;
+  row.gt_note = gt.note;
+  auto t_metric = std::chrono::steady_clock::now();
+  row.floor = sampling_floor(gt.mesh, metric_options);
+  summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+
+  const int faces = static_cast<int>(std::lround(o.faces_scale * static_cast<double>(row.gt_faces)));
+  SamplingOptions sampling = o.sampling;
+  sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(i);
+  const auto t0 = std::chrono::steady_clock::now();
+  const MeshGenerationResult g = generator.generate(record.points, config.face_count_condition ? faces : -1, sampling, o.points);
+  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary->generation_seconds += row.seconds;
+  *truth = gt.mesh;
+  generation->reset();
+  row.status = to_string(g.generated.status);
+  row.generated_tokens = static_cast<long>(g.generated.tokens.size());
+  row.first_difference = first_difference(g.generated.tokens, gt.token_ids);
+  const std::string stem = sample_file_stem(record.uid, static_cast<std::size_t>(i));
+  write_obj((fs::path(o.out) / "meshes" / (stem + ".gt.obj")).string(), gt.mesh);
+  if (!g.mesh) {
+    row.decode_error = g.decode_error;
+  } else if (g.mesh->faces.rows() == 0) {
+    row.decode_error = "decoded to a mesh with no faces";
+  } else {
+    const Mesh generated = dequantize(*g.mesh);
+    row.decoded = true;
+    row.num_v = generated.vertices.rows();
+    row.num_f = generated.faces.rows();
+    t_metric = std::chrono::steady_clock::now();
+    row.metrics = compare_meshes(generated, gt.mesh, metric_options);
+    summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+    *generation = generated;
+    write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);
+  }
+  return row;
+}
+
+void print_sample(long i, long count, const SampleResult& row) {
+  std::printf("[%ld/%ld] %s: %s, %ld tokens, %s%s\n", i + 1, count, row.uid.c_str(), row.status.c_str(),
+              row.generated_tokens, row.decoded ? ("CD " + std::to_string(row.metrics.cd * 100) + "e-2").c_str() : "no mesh",
+              row.decode_error.empty() ? "" : (" (" + row.decode_error + ")").c_str());
+  std::fflush(stdout);
+}
+
+// Perplexity under teacher forcing on the whole split (not only --limit),
+// with the generator's model (loaded once).
+void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const EvalOptions& o) {
+  const ModelConfig& config = generator.config();
+  MeshLM model(generator.model());
+  LoaderConfig lc;
+  lc.tokenizer = config.tokenizer;
+  lc.bins = config.bins;
+  lc.batch_size = 1;
+  // Every sample the positions hold counts; the training-time ratio filter
+  // (which uncompressed tokenizers raise above 1) does not apply here.
+  lc.max_seq_ratio = std::numeric_limits<double>::infinity();
+  lc.max_tokens = config.max_mesh_tokens() - 2;
+  lc.prefetch = 2;
+  const TeacherForcedLoss tf = teacher_forced_loss(model, o.data, lc, o.perplexity_batches, o.points, o.sampling.bfloat16);
+  summary->perplexity = std::exp(tf.mean_loss);
+  summary->perplexity_tokens = tf.tokens;
+}
+
+}  // namespace
+
+EvalSummary run_evaluation(const EvalOptions& options) {
+  const EvalOptions o = resolve_options(options);
   const std::string model_file = resolve_model_file(o.checkpoint);
   const DatasetReader dataset(o.data);  // throws naming the file
   std::error_code ec;
@@ -177,91 +268,23 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   torch::set_num_threads(o.threads > 0 ? o.threads : share->threads());
 
   MeshGenerator generator(model_file, o.model_config);
-  const ModelConfig& config = generator.config();
   TokenizerOptions topt;
-  topt.bins = config.bins;
-  const auto tokenizer = make_tokenizer(config.tokenizer, topt);
+  topt.bins = generator.config().bins;
+  const auto tokenizer = make_tokenizer(generator.config().tokenizer, topt);
 
   EvalSummary summary;
-  summary.tokenizer = config.tokenizer;
+  summary.tokenizer = generator.config().tokenizer;
   summary.checkpoint = model_file;
   summary.data = o.data;
-  MetricOptions metric_options;
-  metric_options.samples = o.samples;
-  metric_options.seed = o.sampling.seed;
   const long count = o.limit > 0 ? std::min(o.limit, dataset.size()) : dataset.size();
-  std::vector<Mesh> truths;
-  std::vector<std::optional<Mesh>> generations;
+  std::vector<Mesh> truths(static_cast<std::size_t>(count));
+  std::vector<std::optional<Mesh>> generations(static_cast<std::size_t>(count));
   for (long i = 0; i < count; ++i) {
-    const DatasetRecord record = dataset.read(i);
-    const GroundTruth gt = ground_truth(record, *tokenizer, config);
-    SampleResult row;
-    row.uid = record.uid;
-    row.gt_vertices = gt.mesh.vertices.rows();
-    row.gt_faces = gt.mesh.faces.rows();
-    row.gt_tokens = gt.tokens;
-    row.s_ratio = gt.tokens > 0 ? static_cast<double>(gt.tokens) / (9.0 * static_cast<double>(row.gt_faces)) : kNaN;
-    row.gt_note = gt.note;
-    auto t_metric = std::chrono::steady_clock::now();
-    row.floor = sampling_floor(gt.mesh, metric_options);
-    summary.metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
-
-    const int faces = static_cast<int>(std::lround(o.faces_scale * static_cast<double>(row.gt_faces)));
-    SamplingOptions sampling = o.sampling;
-    sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(i);
-    const auto t0 = std::chrono::steady_clock::now();
-    const MeshGenerationResult g = generator.generate(record.points, config.face_count_condition ? faces : -1, sampling, o.points);
-    row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    summary.generation_seconds += row.seconds;
-    truths.push_back(gt.mesh);
-    generations.emplace_back();
-    row.status = to_string(g.generated.status);
-    row.generated_tokens = static_cast<long>(g.generated.tokens.size());
-    row.first_difference = first_difference(g.generated.tokens, gt.token_ids);
-    if (row.first_difference == -1) ++summary.exact;
-    if (row.first_difference == 0) ++summary.first_token_wrong;
-    const std::string stem = sample_file_stem(record.uid, static_cast<std::size_t>(i));
-    write_obj((fs::path(o.out) / "meshes" / (stem + ".gt.obj")).string(), gt.mesh);
-    if (!g.mesh) {
-      row.decode_error = g.decode_error;
-    } else if (g.mesh->faces.rows() == 0) {
-      row.decode_error = "decoded to a mesh with no faces";
-    } else {
-      const Mesh generated = dequantize(*g.mesh);
-      row.decoded = true;
-      row.num_v = generated.vertices.rows();
-      row.num_f = generated.faces.rows();
-      t_metric = std::chrono::steady_clock::now();
-      row.metrics = compare_meshes(generated, gt.mesh, metric_options);
-      summary.metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
-      generations.back() = generated;
-      write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);
-    }
-    if (o.progress) {
-      std::printf("[%ld/%ld] %s: %s, %ld tokens, %s%s\n", i + 1, count, record.uid.c_str(), row.status.c_str(),
-                  row.generated_tokens, row.decoded ? ("CD " + std::to_string(row.metrics.cd * 100) + "e-2").c_str() : "no mesh",
-                  row.decode_error.empty() ? "" : (" (" + row.decode_error + ")").c_str());
-      std::fflush(stdout);
-    }
-    summary.rows.push_back(row);
+    const auto k = static_cast<std::size_t>(i);
+    summary.rows.push_back(evaluate_sample(i, dataset.read(i), generator, *tokenizer, o, &summary, &truths[k], &generations[k]));
+    if (o.progress) print_sample(i, count, summary.rows.back());
   }
-
-  // Perplexity under teacher forcing on the whole split (not only --limit).
-  {
-    MeshLM model = load_model(model_file, o.model_config);
-    LoaderConfig lc;
-    lc.tokenizer = config.tokenizer;
-    lc.bins = config.bins;
-    lc.batch_size = 1;
-    // Every sample the positions hold counts; the training-time ratio filter
-    // (which uncompressed tokenizers raise above 1) does not apply here.
-    lc.max_seq_ratio = std::numeric_limits<double>::infinity();
-    lc.max_tokens = config.max_mesh_tokens() - 2;
-    lc.prefetch = 2;
-    const TeacherForcedLoss tf = teacher_forced_loss(model, o.data, lc, o.perplexity_batches, o.points, o.sampling.bfloat16);
-    summary.perplexity = std::exp(tf.mean_loss);
-    summary.perplexity_tokens = tf.tokens;
-  }
+  add_perplexity(&summary, generator, o);
   match_all_conditions(&summary, truths, generations, o);
   summarize(&summary, o.bootstrap);
   write_eval_report(summary, o);

@@ -22,7 +22,7 @@ struct EvalOptions {
   long limit = 0;            // samples to generate (0: all)
   int samples = 10000;       // metric samples per mesh
   double faces_scale = 1.0;  // face-count condition: scale x ground-truth faces
-  int points = 0;            // encoder points per sample; 0: the run's train.points (4096 without a run folder)
+  int points = 0;            // encoder points per sample; 0: the run's train.points (kDefaultEncoderPoints without a run folder)
   long perplexity_batches = 0;  // 0: the whole split
   int report_samples = 6;    // shown side by side in report.html
   int threads = 0;           // 0: all cores

@@ -12,21 +12,19 @@ struct MeshGenerator::State {
   std::unique_ptr<Tokenizer> tokenizer;
 };
 
-MeshGenerator::MeshGenerator(const std::string& weights, const std::string& config_path) : state_(new State) {
-  try {
-    state_->model = load_model(weights, config_path);
-    TokenizerOptions topt;
-    topt.bins = state_->model->config().bins;
-    state_->tokenizer = make_tokenizer(state_->model->config().tokenizer, topt);
-  } catch (...) {
-    delete state_;
-    throw;
-  }
+MeshGenerator::MeshGenerator(const std::string& weights, const std::string& config_path)
+    : state_(std::make_unique<State>()) {
+  state_->model = load_model(weights, config_path);
+  TokenizerOptions topt;
+  topt.bins = state_->model->config().bins;
+  state_->tokenizer = make_tokenizer(state_->model->config().tokenizer, topt);
 }
 
-MeshGenerator::~MeshGenerator() { delete state_; }
+MeshGenerator::~MeshGenerator() = default;
 
 const ModelConfig& MeshGenerator::config() const { return state_->model->config(); }
+
+std::shared_ptr<MeshLMImpl> MeshGenerator::model() const { return state_->model.ptr(); }
 
 MeshGenerationResult MeshGenerator::generate(const PointCloud& points, int faces, const SamplingOptions& options,
                                              int encoder_points) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -12,6 +13,8 @@
 #include "model/sampling.hpp"
 
 namespace meshlm {
+
+class MeshLMImpl;  // model/mesh_lm.hpp: kept out of this header, which needs no torch
 
 struct MeshGenerationResult {
   Generated generated;
@@ -29,6 +32,9 @@ class MeshGenerator {
   MeshGenerator& operator=(const MeshGenerator&) = delete;
 
   const ModelConfig& config() const;
+  // The loaded model, for callers that also score it (the evaluator's
+  // perplexity) without loading the weights a second time.
+  std::shared_ptr<MeshLMImpl> model() const;
   // `points` as sampled (any frame): normalized for the encoder here, then
   // its first `encoder_points` (0: all) fed, as training feeds a stored cloud
   // (encoder_points in point_cloud.hpp). `faces` < 0: no face-count condition.
@@ -37,7 +43,7 @@ class MeshGenerator {
 
  private:
   struct State;
-  State* state_;
+  std::unique_ptr<State> state_;
 };
 
 // Writes a freshly initialised model (seeded) for a config: a starting

@@ -187,23 +187,24 @@ SweepConfig SweepConfig::from_file(const std::string& path) {
   return c;
 }
 
-SweepResult run_sweep(const SweepOptions& o) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const SweepConfig c = SweepConfig::from_file(o.config);
-  MESHLM_CHECK(o.parallel >= 1 && o.parallel <= kMaxChildren, "sweep: --parallel must be in 1.." << kMaxChildren);
-  const fs::path out(c.out);
-  std::error_code ec;
-  fs::create_directories(out / "runs", ec);
-  fs::create_directories(out / "variants", ec);
-  MESHLM_CHECK(!ec, c.out << ": cannot create the sweep folder: " << ec.message());
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());
-  const int threads = o.threads > 0 ? o.threads : std::max(1, cores / o.parallel);
+namespace {
 
-  // Runs keyed by their train overrides; a run is named after its first variant.
-  std::map<std::string, std::string> run_of_overrides;
-  std::vector<std::string> run_of_variant;
+// The sweep's child jobs: one training per distinct set of train overrides
+// (named after its first variant) unless finished, one evaluation per
+// variant unless its summary exists.
+struct SweepPlan {
   std::vector<Job> jobs;
-  std::map<std::string, std::size_t> train_job;
+  std::map<std::string, std::size_t> train_job;  // run -> its training job
+  std::vector<std::string> run_of_variant;
+};
+
+SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
+  const fs::path out(c.out);
+  SweepPlan plan;
+  auto& jobs = plan.jobs;
+  auto& train_job = plan.train_job;
+  auto& run_of_variant = plan.run_of_variant;
+  std::map<std::string, std::string> run_of_overrides;
   for (std::size_t i = 0; i < c.variants.size(); ++i) {
     const SweepVariant& v = c.variants[i];
     const std::string key = join(v.train);
@@ -256,8 +257,16 @@ SweepResult run_sweep(const SweepOptions& o) {
     j.log = (out / "variants" / (v.name + ".eval.log")).string();
     jobs.push_back(j);
   }
+  return plan;
+}
 
-  // Schedule: at most `parallel` children; an evaluation waits for its run.
+// Runs the plan, at most --parallel children at once; an evaluation waits
+// for its run. Returns the children's seconds.
+double run_jobs(SweepPlan& plan, const SweepConfig& c, const SweepOptions& o) {
+  const fs::path out(c.out);
+  auto& jobs = plan.jobs;
+  const auto& train_job = plan.train_job;
+  const auto& run_of_variant = plan.run_of_variant;
   std::vector<ChildProcess> running;
   std::map<pid_t, std::size_t> job_of_pid;
   auto run_ready = [&](const Job& j) {
@@ -322,6 +331,25 @@ SweepResult run_sweep(const SweepOptions& o) {
                               e.seconds, e.peak_mb);
     std::fflush(stdout);
   }
+  return child_seconds;
+}
+
+}  // namespace
+
+SweepResult run_sweep(const SweepOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const SweepConfig c = SweepConfig::from_file(o.config);
+  MESHLM_CHECK(o.parallel >= 1 && o.parallel <= kMaxChildren, "sweep: --parallel must be in 1.." << kMaxChildren);
+  const fs::path out(c.out);
+  std::error_code ec;
+  fs::create_directories(out / "runs", ec);
+  fs::create_directories(out / "variants", ec);
+  MESHLM_CHECK(!ec, c.out << ": cannot create the sweep folder: " << ec.message());
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = o.threads > 0 ? o.threads : std::max(1, cores / o.parallel);
+  SweepPlan plan = plan_jobs(c, o, threads);
+  const double child_seconds = run_jobs(plan, c, o);
+  const auto& run_of_variant = plan.run_of_variant;
 
   SweepResult result;
   std::vector<std::string> failures;

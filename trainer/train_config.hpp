@@ -28,7 +28,7 @@ struct TrainConfig {
   long tokens_per_batch = 0;
   bool packed() const { return pack || tokens_per_batch > 0; }
   int grad_accum = 1;
-  int points = 4096;    // of each sample's cloud fed to the encoder
+  int points = kDefaultEncoderPoints;  // of each sample's cloud fed to the encoder
   double lr = 1e-4, warmup_start_lr = 1e-6, min_lr = 6e-5;
   long warmup_steps = 100;
   double weight_decay = 0.1;

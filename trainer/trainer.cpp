@@ -105,6 +105,101 @@ void write_run_config(const std::string& run_dir, const std::string& yaml) {
   write_file_atomically(fs::path(run_dir) / "config.yaml", yaml);
 }
 
+// The next micro-batch, starting new epochs as needed.
+std::vector<Sample> next_batch(Loader& loader, TrainState& state, const RunConfig& c) {
+  std::vector<Sample> samples;
+  while (!loader.next(&samples)) {
+    // An epoch that yields no batch at all would loop forever.
+    MESHLM_CHECK(state.position_in_epoch > 0 || loader.stats().samples > 0,
+                 c.train.train_data << ": every sample was dropped by the loader (" << loader.stats().dropped
+                                    << " dropped: tokens / 9F reached loader.max_seq_ratio "
+                                    << c.loader.max_seq_ratio << ", or longer than the model's positions); "
+                                    << "for tokenizers without compression (naive, unsort) set "
+                                    << "loader.max_seq_ratio above 1 and model.max_seq_ratio to 1");
+    ++state.epoch;
+    state.position_in_epoch = 0;
+    loader.start_epoch(state.epoch);
+  }
+  state.position_in_epoch = loader.position();  // dropped samples count: resume continues after them
+  return samples;
+}
+
+struct StepResult {
+  double loss = 0, lr = 0;
+  long tokens = 0;
+};
+
+// One optimizer step over train.grad_accum micro-batches, gradients summed
+// over the ranks.
+StepResult train_step(MeshLM& model, torch::optim::AdamW& optimizer, std::vector<torch::Tensor>& params, Loader& loader,
+                      TrainState& state, const RunConfig& c, Distributed& dist, const std::string& run_dir) {
+  StepResult r;
+  r.lr = learning_rate(c.train, state.step, state.tokens);
+  for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(r.lr);
+  optimizer.zero_grad();
+  double loss_sum = 0;
+  for (int micro = 0; micro < c.train.grad_accum; ++micro) {
+    const MicroStep m = micro_step(model, next_batch(loader, state, c), c, dist);
+    loss_sum += m.loss;
+    r.tokens += m.tokens;
+  }
+  if (dist.world_size() > 1) dist.all_reduce_gradients(params);
+  r.loss = loss_sum / c.train.grad_accum;
+  MESHLM_CHECK(std::isfinite(r.loss), "step " << state.step + 1 << ": loss is " << r.loss << "; stopping (the last good checkpoint is "
+                                              << (latest_checkpoint(run_dir).empty() ? "none" : latest_checkpoint(run_dir)) << ")");
+  if (c.train.grad_clip > 0) torch::nn::utils::clip_grad_norm_(params, c.train.grad_clip);
+  optimizer.step();
+  ++state.step;
+  state.tokens += r.tokens;
+  return r;
+}
+
+// Rank 0's record of the steps since its last log line: metrics.jsonl, the
+// console, validation, loss.svg.
+struct StepLog {
+  std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now();
+  long tokens = 0, steps = 0;
+};
+
+void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM& model, const RunConfig& c, bool quiet,
+                 MetricsLog& metrics, StepLog& log) {
+  log.tokens += r.tokens;
+  ++log.steps;
+  const bool log_now = state.step % c.train.log_every == 0 || last_step;
+  const bool eval_now = !c.train.eval_data.empty() && (state.step % c.train.eval_every == 0 || last_step);
+  MetricsLine line;
+  line.step = state.step;
+  line.loss = r.loss;
+  line.lr = r.lr;
+  line.train_tokens = state.tokens;
+  if (log_now || eval_now) {
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - log.since).count();
+    line.tokens_per_s = log.tokens / dt;
+    line.seconds_per_step = dt / log.steps;
+  }
+  if (eval_now) {
+    line.has_val = true;
+    line.val_loss = teacher_forced_loss(model, c.train.eval_data, c.loader, c.train.eval_batches, c.train.points,
+                                        c.train.bfloat16()).mean_loss;
+    line.val_perplexity = std::exp(line.val_loss);
+    if (state.best_val_loss < 0 || line.val_loss < state.best_val_loss) {
+      state.best_val_loss = line.val_loss;
+      state.best_step = state.step;
+    }
+  }
+  metrics.append(line);
+  if (log_now || eval_now) {
+    const double eta = line.seconds_per_step * static_cast<double>(c.train.steps - state.step);
+    if (!quiet)
+      std::printf("step %6ld  loss %.4f  lr %.2e  %.0f tok/s  %.2f s/step  ETA %.0f s%s\n", state.step, r.loss, r.lr,
+                  line.tokens_per_s, line.seconds_per_step, eta,
+                  line.has_val ? ("  val_loss " + std::to_string(line.val_loss)).c_str() : "");
+    std::fflush(stdout);
+    metrics.write_curve();
+    log = StepLog{};
+  }
+}
+
 }  // namespace
 
 TrainSummary run_training(const TrainRunOptions& o) {
@@ -154,15 +249,13 @@ TrainSummary run_training(const TrainRunOptions& o) {
   loader.start_epoch(state.epoch, state.position_in_epoch);
   std::optional<MetricsLog> metrics;
   if (main_rank) metrics.emplace(o.run_dir, state.step);
-  const bool quiet = o.quiet || !main_rank;
   g_stop = 0;
   auto old_int = std::signal(SIGINT, on_signal);
   auto old_term = std::signal(SIGTERM, on_signal);
 
   TrainSummary summary;
   summary.run_dir = o.run_dir;
-  auto t_log = std::chrono::steady_clock::now();
-  long tokens_since_log = 0, steps_since_log = 0;
+  StepLog log;
   const long start_step = state.step;
   bool stop = false;
   while (!c.train.budget_spent(state.step, state.tokens) && !stop) {
@@ -170,81 +263,14 @@ TrainSummary run_training(const TrainRunOptions& o) {
       const int now = share->threads();  // one look at the registry per step
       if (now != threads) torch::set_num_threads(threads = now);
     }
-    const double lr = learning_rate(c.train, state.step, state.tokens);
-    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-    optimizer.zero_grad();
-    double loss_sum = 0;
-    long tokens = 0;
-    for (int micro = 0; micro < c.train.grad_accum; ++micro) {
-      std::vector<Sample> samples;
-      while (!loader.next(&samples)) {
-        // An epoch that yields no batch at all would loop forever.
-        MESHLM_CHECK(state.position_in_epoch > 0 || loader.stats().samples > 0,
-                     c.train.train_data << ": every sample was dropped by the loader (" << loader.stats().dropped
-                                        << " dropped: tokens / 9F reached loader.max_seq_ratio "
-                                        << c.loader.max_seq_ratio << ", or longer than the model's positions); "
-                                        << "for tokenizers without compression (naive, unsort) set "
-                                        << "loader.max_seq_ratio above 1 and model.max_seq_ratio to 1");
-        ++state.epoch;
-        state.position_in_epoch = 0;
-        loader.start_epoch(state.epoch);
-      }
-      state.position_in_epoch = loader.position();  // dropped samples count: resume continues after them
-      const MicroStep m = micro_step(model, samples, c, dist);
-      loss_sum += m.loss;
-      tokens += m.tokens;
-    }
-    if (dist.world_size() > 1) dist.all_reduce_gradients(params);
-    const double loss = loss_sum / c.train.grad_accum;
-    MESHLM_CHECK(std::isfinite(loss), "step " << state.step + 1 << ": loss is " << loss << "; stopping (the last good checkpoint is "
-                                              << (latest_checkpoint(o.run_dir).empty() ? "none" : latest_checkpoint(o.run_dir)) << ")");
-    if (c.train.grad_clip > 0) torch::nn::utils::clip_grad_norm_(params, c.train.grad_clip);
-    optimizer.step();
-    ++state.step;
-    state.tokens += tokens;
+    const StepResult r = train_step(model, optimizer, params, loader, state, c, dist, o.run_dir);
     const bool last_step = c.train.budget_spent(state.step, state.tokens);
-    tokens_since_log += tokens;
-    ++steps_since_log;
-    summary.last_loss = loss;
+    summary.last_loss = r.loss;
     // Summed over the ranks so that every rank stops after the same step.
     const bool local_stop = g_stop || (o.stop_after > 0 && state.step - start_step >= o.stop_after);
     stop = dist.all_reduce_sum({local_stop ? 1.0 : 0.0})[0] > 0;
-
-    const bool log_now = state.step % c.train.log_every == 0 || last_step;
-    const bool eval_now = !c.train.eval_data.empty() && (state.step % c.train.eval_every == 0 || last_step);
     if (!main_rank) continue;
-    MetricsLine line;
-    line.step = state.step;
-    line.loss = loss;
-    line.lr = lr;
-    line.train_tokens = state.tokens;
-    if (log_now || eval_now) {
-      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_log).count();
-      line.tokens_per_s = tokens_since_log / dt;
-      line.seconds_per_step = dt / steps_since_log;
-    }
-    if (eval_now) {
-      line.has_val = true;
-      line.val_loss = teacher_forced_loss(model, c.train.eval_data, c.loader, c.train.eval_batches, c.train.points,
-                                          c.train.bfloat16()).mean_loss;
-      line.val_perplexity = std::exp(line.val_loss);
-      if (state.best_val_loss < 0 || line.val_loss < state.best_val_loss) {
-        state.best_val_loss = line.val_loss;
-        state.best_step = state.step;
-      }
-    }
-    metrics->append(line);
-    if (log_now || eval_now) {
-      const double eta = line.seconds_per_step * static_cast<double>(c.train.steps - state.step);
-      if (!quiet)
-        std::printf("step %6ld  loss %.4f  lr %.2e  %.0f tok/s  %.2f s/step  ETA %.0f s%s\n", state.step, loss, lr,
-                    line.tokens_per_s, line.seconds_per_step, eta,
-                    line.has_val ? ("  val_loss " + std::to_string(line.val_loss)).c_str() : "");
-      std::fflush(stdout);
-      metrics->write_curve();
-      t_log = std::chrono::steady_clock::now();
-      tokens_since_log = steps_since_log = 0;
-    }
+    record_step(r, state, last_step, model, c, o.quiet, *metrics, log);
     if (state.step % c.train.checkpoint_every == 0 || last_step || stop) {
       summary.last_checkpoint = save_checkpoint(o.run_dir, *model, optimizer, state);
       prune_checkpoints(o.run_dir, c.train.keep_last, state.best_step);

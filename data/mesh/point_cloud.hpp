@@ -11,6 +11,12 @@ namespace meshlm {
 // P x 6 rows: x y z nx ny nz.
 using PointCloud = Eigen::Matrix<float, Eigen::Dynamic, 6, Eigen::RowMajor>;
 
+// Points sampled and stored per mesh (prepare's data.points.count, generate's
+// --num-points), and the first of them fed to the encoder (train.points; eval
+// without a run folder): the defaults, said here once.
+constexpr int kDefaultStoredPoints = 8192;
+constexpr int kDefaultEncoderPoints = 4096;
+
 // `count` points uniformly by area, each with its face's unit normal
 // (trimesh's mesh.sample + face_normals, as the reference samples).
 PointCloud sample_surface(const Mesh& mesh, int count, std::uint64_t seed);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/config_reader.hpp"
+#include "data/mesh/point_cloud.hpp"
 
 namespace meshlm {
 
@@ -21,7 +22,7 @@ struct PrepareConfig {
   int sdf_resolution = 128;  // the reference's octree_depth 7
   int sdf_samples = 4096;    // points per surface for the Chamfer check
   double sdf_threshold = 0.05;  // dev corpus: Chamfer 0.016 .. 0.045 (median 0.026) at 128^3
-  int points = 8192;
+  int points = kDefaultStoredPoints;
   std::string points_source = "watertight";  // or "mesh"
   double dedup_tolerance = 1e-3;
   int eval_size = 4000;  // capped at eval_max_fraction of the kept meshes
