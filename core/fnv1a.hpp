@@ -1,5 +1,5 @@
-// FNV-1a, 64 bits: the hash of checkpoint manifests, dedup's geometry keys
-// and prepare's per-asset seeds. Small and stable across platforms, which is
+// FNV-1a, 64 bits (with meshlm's own offset basis, below): the hash of
+// checkpoint manifests, dedup's geometry keys and prepare's per-asset seeds. Small and stable across platforms, which is
 // what those need (not resistance to attack).
 #pragma once
 
@@ -11,7 +11,14 @@ namespace meshlm {
 
 class Fnv1a {
  public:
+  // FNV-1a's published offset basis is 14695981039346656037; meshlm has
+  // always started from 1469598103934665603 (a digit short), and its
+  // checkpoint manifests, dedup keys and prepare's per-asset seeds are made
+  // with it, so it stays the default: changing it would refuse every
+  // existing checkpoint and resample every prepared dataset. The algorithm
+  // is FNV-1a's (tests check it against the published vectors).
   static constexpr std::uint64_t kOffset = 1469598103934665603ull;
+  static constexpr std::uint64_t kStandardOffset = 14695981039346656037ull;
   static constexpr std::uint64_t kPrime = 1099511628211ull;
 
   explicit Fnv1a(std::uint64_t start = kOffset) : h_(start) {}

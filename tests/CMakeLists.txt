@@ -17,6 +17,7 @@ add_executable(meshlm_tests
   test_condition_and_intervals.cpp
   test_machine_share.cpp
   test_assimp_formats.cpp
+  test_core_helpers.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_prepare meshlm_io meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(meshlm_tests PRIVATE
