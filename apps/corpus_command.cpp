@@ -58,26 +58,22 @@ int run(const Options& o) {
       r.error = e.what();
     }
   });
-  const std::string tmp = o.out + ".tmp";
-  std::ofstream out(tmp);
-  MESHLM_CHECK(out.good(), o.out << ": cannot open for writing");
-  out << "file\tpackage\tlicense\tvertices\tfaces\tsource\tgeom_hash\n";
   long kept = 0, failed = 0;
-  for (const Row& r : rows) {
-    if (!r.error.empty()) {
-      ++failed;
-      std::cerr << "meshlm corpus-manifest: left out " << r.error << "\n";
-      continue;
+  write_file_atomically(o.out, [&](std::ostream& out) {
+    out << "file\tpackage\tlicense\tvertices\tfaces\tsource\tgeom_hash\n";
+    for (const Row& r : rows) {
+      if (!r.error.empty()) {
+        ++failed;
+        std::cerr << "meshlm corpus-manifest: left out " << r.error << "\n";
+        continue;
+      }
+      char hash[17];
+      std::snprintf(hash, sizeof(hash), "%016" PRIx64, r.hash);
+      out << r.fields[0] << '\t' << r.fields[1] << '\t' << r.fields[2] << '\t' << r.vertices << '\t' << r.faces << '\t'
+          << r.fields[3] << '\t' << hash << '\n';
+      ++kept;
     }
-    char hash[17];
-    std::snprintf(hash, sizeof(hash), "%016" PRIx64, r.hash);
-    out << r.fields[0] << '\t' << r.fields[1] << '\t' << r.fields[2] << '\t' << r.vertices << '\t' << r.faces << '\t'
-        << r.fields[3] << '\t' << hash << '\n';
-    ++kept;
-  }
-  out.close();
-  MESHLM_CHECK(!out.fail(), o.out << ": write failed");
-  move_into_place(tmp, o.out);
+  });
   std::printf("%ld meshes in %s, %ld files left out (unreadable)\n", kept, o.out.c_str(), failed);
   return kept > 0 ? 0 : 1;
 }

@@ -92,20 +92,18 @@ void MetricsLog::write_curve() const {
     train << x(m.step) << ',' << y(m.loss) << ' ';
     if (m.has_val) val << x(m.step) << ',' << y(m.val_loss) << ' ';
   }
-  std::ofstream out(svg_ + ".tmp");
-  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif' font-size='12'>\n"
-      << "<rect width='100%' height='100%' fill='white'/>\n"
-      << "<line x1='" << pad << "' y1='" << h - pad << "' x2='" << w - pad << "' y2='" << h - pad << "' stroke='black'/>\n"
-      << "<line x1='" << pad << "' y1='" << pad << "' x2='" << pad << "' y2='" << h - pad << "' stroke='black'/>\n"
-      << "<text x='" << pad << "' y='" << pad - 10 << "'>loss (" << hi << " top, " << lo << " bottom)</text>\n"
-      << "<text x='" << w - pad - 80 << "' y='" << h - pad + 30 << "'>step " << max_step << "</text>\n"
-      << "<polyline fill='none' stroke='steelblue' stroke-width='1.5' points='" << train.str() << "'/>\n"
-      << "<polyline fill='none' stroke='darkorange' stroke-width='2' points='" << val.str() << "'/>\n"
-      << "<text x='" << w - 200 << "' y='" << pad << "' fill='steelblue'>train</text>\n"
-      << "<text x='" << w - 140 << "' y='" << pad << "' fill='darkorange'>validation</text>\n</svg>\n";
-  out.close();
-  MESHLM_CHECK(!out.fail(), svg_ << ": write failed");
-  move_into_place(svg_ + ".tmp", svg_);
+  write_file_atomically(svg_, [&](std::ostream& out) {
+    out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif' font-size='12'>\n"
+        << "<rect width='100%' height='100%' fill='white'/>\n"
+        << "<line x1='" << pad << "' y1='" << h - pad << "' x2='" << w - pad << "' y2='" << h - pad << "' stroke='black'/>\n"
+        << "<line x1='" << pad << "' y1='" << pad << "' x2='" << pad << "' y2='" << h - pad << "' stroke='black'/>\n"
+        << "<text x='" << pad << "' y='" << pad - 10 << "'>loss (" << hi << " top, " << lo << " bottom)</text>\n"
+        << "<text x='" << w - pad - 80 << "' y='" << h - pad + 30 << "'>step " << max_step << "</text>\n"
+        << "<polyline fill='none' stroke='steelblue' stroke-width='1.5' points='" << train.str() << "'/>\n"
+        << "<polyline fill='none' stroke='darkorange' stroke-width='2' points='" << val.str() << "'/>\n"
+        << "<text x='" << w - 200 << "' y='" << pad << "' fill='steelblue'>train</text>\n"
+        << "<text x='" << w - 140 << "' y='" << pad << "' fill='darkorange'>validation</text>\n</svg>\n";
+  });
 }
 
 }  // namespace meshlm

@@ -82,27 +82,36 @@ Mesh read_with_openmesh(const std::string& path) {
 
 const std::vector<MeshFormat>& mesh_formats() {
   static const std::vector<MeshFormat> formats = [] {
-    std::vector<MeshFormat> f = {{".obj", "meshlm (OBJ)"},  {".off", "meshlm (OFF)"},   {".glb", "tinygltf"},
-                                 {".gltf", "tinygltf"},     {".ply", "OpenMesh"},       {".stl", "OpenMesh"},
-                                 {".pmd", "meshlm (0 A.D. PMD)"}};
-    for (const auto& e : assimp_extensions()) f.push_back({e, "Assimp"});
+    std::vector<MeshFormat> f = {{".obj", "meshlm (OBJ)", read_obj},     {".off", "meshlm (OFF)", read_off},
+                                 {".glb", "tinygltf", read_gltf},        {".gltf", "tinygltf", read_gltf},
+                                 {".ply", "OpenMesh", read_with_openmesh}, {".stl", "OpenMesh", read_with_openmesh},
+                                 {".pmd", "meshlm (0 A.D. PMD)", read_pmd}};
+    for (const auto& e : assimp_extensions()) f.push_back({e, "Assimp", read_with_assimp});
     return f;
   }();
   return formats;
 }
 
-bool is_mesh_file(const std::string& path) {
+namespace {
+
+const MeshFormat* format_of(const std::string& path) {
   const std::string ext = lower_extension(path);
   const auto& f = mesh_formats();
-  return std::any_of(f.begin(), f.end(), [&](const MeshFormat& m) { return m.extension == ext; });
+  const auto it = std::find_if(f.begin(), f.end(), [&](const MeshFormat& m) { return m.extension == ext; });
+  return it == f.end() ? nullptr : &*it;
 }
+
+}  // namespace
+
+bool is_mesh_file(const std::string& path) { return format_of(path) != nullptr; }
 
 Mesh load_mesh(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   MESHLM_CHECK(fs::exists(path, ec), path << ": no such file");
   MESHLM_CHECK(fs::is_regular_file(path, ec), path << ": not a regular file");
-  if (!is_mesh_file(path)) {
+  const MeshFormat* format = format_of(path);
+  if (!format) {
     std::string known;
     for (const auto& f : mesh_formats()) known += (known.empty() ? "" : " ") + f.extension;
     MESHLM_FAIL(path << ": unsupported extension '" << lower_extension(path) << "' (meshlm reads " << known << ")");
@@ -113,14 +122,7 @@ Mesh load_mesh(const std::string& path) {
     MESHLM_CHECK(probe.good(), path << ": cannot open for reading");
   }
 
-  const std::string ext = lower_extension(path);
-  // The readers of mesh_formats(), in its order.
-  Mesh raw = ext == ".obj"                     ? read_obj(path)
-             : ext == ".off"                   ? read_off(path)
-             : ext == ".glb" || ext == ".gltf" ? read_gltf(path)
-             : ext == ".ply" || ext == ".stl"  ? read_with_openmesh(path)
-             : ext == ".pmd"                   ? read_pmd(path)
-                                               : read_with_assimp(path);
+  Mesh raw = format->read(path);
   MESHLM_CHECK(raw.faces.rows() > 0, path << ": no faces");
   for (Eigen::Index i = 0; i < raw.vertices.rows(); ++i)
     MESHLM_CHECK(raw.vertices.row(i).allFinite(), path << ": vertex " << i + 1 << " has a non-finite coordinate");

@@ -18,6 +18,7 @@ Mesh load_mesh(const std::string& path);
 struct MeshFormat {
   std::string extension;  // lower case, with the dot
   std::string reader;     // which library reads it
+  Mesh (*read)(const std::string& path);  // the raw mesh, before load_mesh's checks and merge
 };
 
 // Every extension load_mesh reads: the one list that folder scans, error
