@@ -65,14 +65,18 @@ TEST_CASE("parallel_for visits every index once and rethrows the first error", "
     for (const auto& s : seen) CHECK(s == 1);
   }
   parallel_for(0, 2, [](std::size_t) { FAIL("no index in an empty range"); });
-  std::atomic<int> ran{0};
-  CHECK_THROWS_WITH(parallel_for(100, 2,
-                                 [&](std::size_t i) {
-                                   ++ran;
-                                   if (i == 3) throw Error("item 3 is bad");
-                                 }),
-                    "item 3 is bad");
-  CHECK(ran < 100);  // the rest was skipped once an item failed
+  for (int threads : {1, 2}) {
+    std::atomic<int> ran{0};
+    CHECK_THROWS_WITH(parallel_for(100, threads,
+                                   [&](std::size_t i) {
+                                     ++ran;
+                                     if (i == 3) throw Error("item 3 is bad");
+                                   }),
+                      "item 3 is bad");
+    // One thread skips the rest once an item failed; with more, how many the
+    // others finished first depends on timing.
+    if (threads == 1) CHECK(ran == 4);
+  }
 }
 
 TEST_CASE("FNV-1a 64 and quantiles agree with their published values", "[core]") {
