@@ -43,8 +43,11 @@ find_package(assimp REQUIRED)
 # not use; its library and TBB are all it needs here.
 find_library(OPENVDB_LIBRARY openvdb REQUIRED)
 find_package(TBB REQUIRED)
+# Reading grid values instantiates OpenVDB's half-float tables, from Imath
+# (libimath-dev, a dependency of libopenvdb-dev).
+find_package(Imath REQUIRED)
 add_library(meshlm_openvdb INTERFACE)
-target_link_libraries(meshlm_openvdb INTERFACE ${OPENVDB_LIBRARY} TBB::tbb)
+target_link_libraries(meshlm_openvdb INTERFACE ${OPENVDB_LIBRARY} TBB::tbb Imath::Imath)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 # Imported targets are directory-scoped: found here so that every folder sees them.
 find_package(Torch REQUIRED)

@@ -11,7 +11,7 @@ FUZZ_SECONDS ?= 60
 CMAKE_ARGS ?=
 SANITIZE_DIR ?= build-sanitize
 
-.PHONY: all deps configure build test test-sanitize check-docs demo bench fuzz clean sweep-cpu-data sweep-cpu corpus
+.PHONY: all deps configure build test test-sanitize check-docs demo bench fuzz clean sweep-cpu-data sweep-cpu corpus pretrain-data pretrain
 
 all: build
 
@@ -56,6 +56,18 @@ sweep-cpu-data: build
 	@if [ "$(CORPUS)" = corpus/meshes ] && [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
 	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input $(CORPUS) \
 	  --output sweep-data/tokenization-cpu data.eval_size=32 data.eval_max_fraction=0.5 data.max_faces=100
+
+# Encoder pretraining data: make corpus's meshes (built when missing) with
+# occupancy samples, 20% held out; then the pretraining run.
+PRETRAIN_DIR ?= runs/pretrain-occupancy
+pretrain-data: build
+	@if [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
+	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input corpus/meshes --output pretrain-data/corpus
+
+pretrain: pretrain-data
+	$(BUILD_DIR)/meshlm train --config configs/train/pretrain-occupancy.yaml --run-dir $(PRETRAIN_DIR) \
+	  $$([ -d $(PRETRAIN_DIR)/checkpoints ] && echo --resume)
+	$(BUILD_DIR)/meshlm eval-occupancy --checkpoint $(PRETRAIN_DIR) --data pretrain-data/corpus/eval.h5 --out $(PRETRAIN_DIR)-eval
 
 sweep-cpu: sweep-cpu-data
 	$(BUILD_DIR)/meshlm sweep --config configs/sweeps/tokenization-cpu.yaml

@@ -16,6 +16,7 @@ std::function<int()> add_prepare_command(CLI::App& app);
 std::function<int()> add_merge_datasets_command(CLI::App& app);
 std::function<int()> add_train_command(CLI::App& app);
 std::function<int()> add_eval_command(CLI::App& app);
+std::function<int()> add_eval_occupancy_command(CLI::App& app);
 std::function<int()> add_sweep_command(CLI::App& app);
 std::function<int()> add_launch_command(CLI::App& app);
 std::function<int()> add_compare_command(CLI::App& app);

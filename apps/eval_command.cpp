@@ -1,4 +1,5 @@
 // meshlm eval: a checkpoint -> generations for an eval split -> metrics and a report.
+// meshlm eval-occupancy: a pretrained encoder -> occupancy IoU and reconstructions.
 #include <cstdio>
 #include <filesystem>
 
@@ -7,6 +8,7 @@
 #include "apps/torch_commands.hpp"
 #include "data/mesh/point_cloud.hpp"
 #include "eval/evaluator.hpp"
+#include "eval/occupancy_eval.hpp"
 
 namespace meshlm::cli {
 
@@ -18,6 +20,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--model-config", o->model_config, "model config, for weights without meshlm metadata");
   sub->add_option("--data", o->data, "prepared eval split (.h5)")->required();
   sub->add_option("--out", o->out, "report folder")->capture_default_str();
+  sub->add_option("--retrieval", o->retrieval,
+                  "training split (.h5): the retrieval baseline beside the generations, and each generation's nearest training mesh");
   sub->add_option("--limit", o->limit, "samples to generate (0: all)")->capture_default_str();
   sub->add_option("--samples", o->samples, "metric samples per mesh (the paper: 10000; 100000 for finer edges)")
       ->capture_default_str();
@@ -39,9 +43,32 @@ std::function<int()> add_eval_command(CLI::App& app) {
                 "condition accuracy %.3f  perplexity %.3f  exact %ld, first token wrong %ld\n",
                 s.samples, s.decode_failures, s.cd * 100, s.floor_cd * 100, s.ecd * 100, s.nc, s.condition_accuracy,
                 s.perplexity, s.exact, s.first_token_wrong);
+    if (s.has_retrieval)
+      std::printf("retrieval baseline: CD %.3fe-2  ECD %.3fe-2  NC %.3f; generations' nearest training mesh: CD %.3fe-2\n",
+                  s.retrieval_cd * 100, s.retrieval_ecd * 100, s.retrieval_nc, s.nearest_train_cd * 100);
     const std::filesystem::path out(o->out);
     std::printf("report: %s\n", (out / "report.html").string().c_str());
     std::printf("summary: %s, per sample: %s\n", (out / "summary.json").string().c_str(), (out / "samples.csv").string().c_str());
+    return 0;
+  };
+}
+
+std::function<int()> add_eval_occupancy_command(CLI::App& app) {
+  auto o = std::make_shared<OccupancyEvalOptions>();
+  CLI::App* sub = app.add_subcommand("eval-occupancy", torch_command_description("eval-occupancy"));
+  sub->add_option("--checkpoint", o->checkpoint, "pretraining run folder, checkpoint folder or model file")->required();
+  sub->add_option("--data", o->data, "prepared split with occupancy samples (.h5)")->required();
+  sub->add_option("--out", o->out, "report folder")->capture_default_str();
+  sub->add_option("--points", o->points, "encoder points per shape (0: the run's train.points)")->capture_default_str();
+  sub->add_option("--limit", o->limit, "shapes scored (0: all)")->capture_default_str();
+  sub->add_option("--grid", o->grid, "reconstruction grid per axis")->capture_default_str();
+  sub->add_option("--report-samples", o->report_samples, "reconstructions shown in report.html")->capture_default_str();
+  sub->add_option("--threads", o->threads, "threads (0: all cores)")->capture_default_str();
+  return [o] {
+    const OccupancyEvalSummary s = run_occupancy_evaluation(*o);
+    std::printf("scored %ld shapes: IoU %.3f [%.3f, %.3f] (uniform queries %.3f), accuracy %.3f\n", s.shapes, s.iou.mean,
+                s.iou.lo, s.iou.hi, s.iou_volume.mean, s.accuracy);
+    std::printf("report: %s\n", (std::filesystem::path(o->out) / "report.html").string().c_str());
     return 0;
   };
 }

@@ -17,6 +17,7 @@ inline constexpr TorchCommand kTorchCommands[] = {
     {"init-model", "Write a freshly initialised model for a config"},
     {"train", "Train a MeshLM from a run config"},
     {"eval", "Evaluate a checkpoint: generate, measure, report"},
+    {"eval-occupancy", "Evaluate a pretrained encoder: occupancy IoU and reconstructions"},
     {"sweep", "Train and evaluate the variants of a sweep (configs/sweeps/*.yaml)"},
 };
 

@@ -77,4 +77,18 @@ void verify_manifest(const std::string& dir) {
   }
 }
 
+std::string resolve_model_file(const std::string& checkpoint) {
+  const fs::path p(checkpoint);
+  MESHLM_CHECK(fs::exists(p), checkpoint << ": no such checkpoint");
+  if (fs::is_regular_file(p)) return checkpoint;
+  if (fs::exists(p / "model.safetensors")) {
+    if (fs::exists(p / "manifest.json")) verify_manifest(checkpoint);
+    return (p / "model.safetensors").string();
+  }
+  const std::string latest = latest_checkpoint(checkpoint);
+  MESHLM_CHECK(!latest.empty(), checkpoint << ": neither a model file, a checkpoint folder nor a run folder with checkpoints");
+  verify_manifest(latest);
+  return (fs::path(latest) / "model.safetensors").string();
+}
+
 }  // namespace meshlm

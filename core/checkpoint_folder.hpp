@@ -21,4 +21,8 @@ void write_manifest(const std::string& dir, const std::vector<std::string>& file
 // Throws Error naming the file when one is missing, truncated or corrupt.
 void verify_manifest(const std::string& dir);
 
+// The model file a --checkpoint path names: a model file, a checkpoint
+// folder (manifest verified) or a run folder (its newest checkpoint).
+std::string resolve_model_file(const std::string& checkpoint);
+
 }  // namespace meshlm

@@ -76,12 +76,29 @@ void read_rows(const H5::DataSet& ds, const H5::DataType& mem_type, void* data, 
 
 const char* kColumns[] = {"uid", "source", "vertex_offset", "face_offset", "vertices", "faces", "points",
                           "num_vertices", "num_faces", "sdf_chamfer", "duplicates"};
+const char* kOccupancyColumns[] = {"occupancy_points", "occupancy_labels"};
+
+using HalfRows = Eigen::Matrix<Eigen::half, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+template <typename T>
+void write_scalar(H5::H5File& file, const char* name, const H5::PredType& file_type, const H5::PredType& mem_type, T value) {
+  file.createAttribute(name, file_type, H5::DataSpace(H5S_SCALAR)).write(mem_type, &value);
+}
+
+template <typename T>
+T read_scalar(const H5::H5File& file, const std::string& path, const char* name, const H5::PredType& mem_type) {
+  MESHLM_CHECK(file.attrExists(name), path << ": attribute '" << name << "' is missing");
+  T value{};
+  file.openAttribute(name).read(mem_type, &value);
+  return value;
+}
 
 }  // namespace
 
 struct DatasetWriter::Impl {
   std::string path, tmp;
-  int points = 0;
+  DatasetLayout layout;
+  int points = 0, queries = 0;
   long count = 0;
   std::int64_t vertex_total = 0, face_total = 0;
   std::unique_ptr<H5::H5File> file;  // made in the constructor (H5File cannot be reassigned cleanly)
@@ -90,11 +107,15 @@ struct DatasetWriter::Impl {
   bool closed = false;
 };
 
-DatasetWriter::DatasetWriter(const std::string& path, int points_per_mesh) : impl_(new Impl) {
+DatasetWriter::DatasetWriter(const std::string& path, const DatasetLayout& layout) : impl_(new Impl) {
+  MESHLM_CHECK(layout.sampling.points > 0, path << ": points per mesh must be positive");
   std::lock_guard<std::mutex> lock(h5_mutex());
   impl_->path = path;
   impl_->tmp = temporary_path_for(path).string();
-  impl_->points = points_per_mesh;
+  impl_->layout = layout;
+  impl_->points = layout.sampling.points;
+  impl_->queries = layout.occupancy_per_mesh();
+  const int points_per_mesh = impl_->points;
   try {
     H5::Exception::dontPrint();
     impl_->file = std::make_unique<H5::H5File>(impl_->tmp, H5F_ACC_TRUNC);
@@ -111,6 +132,11 @@ DatasetWriter::DatasetWriter(const std::string& path, int points_per_mesh) : imp
     ds["num_faces"] = create_extendible(f, "num_faces", H5::PredType::STD_I32LE, {}, 4096);
     ds["sdf_chamfer"] = create_extendible(f, "sdf_chamfer", H5::PredType::IEEE_F32LE, {}, 4096);
     ds["duplicates"] = create_extendible(f, "duplicates", H5::PredType::STD_I32LE, {}, 4096);
+    if (impl_->queries > 0) {
+      const auto q = static_cast<hsize_t>(impl_->queries);
+      ds["occupancy_points"] = create_extendible(f, "occupancy_points", half_type(), {q, 3}, 1);
+      ds["occupancy_labels"] = create_extendible(f, "occupancy_labels", H5::PredType::STD_U8LE, {q}, 1);
+    }
     const std::int64_t zero = 0;
     append_rows(ds["vertex_offset"], H5::PredType::NATIVE_INT64, &zero, 1);
     append_rows(ds["face_offset"], H5::PredType::NATIVE_INT64, &zero, 1);
@@ -137,6 +163,13 @@ long DatasetWriter::size() const { return impl_->count; }
 void DatasetWriter::append(const DatasetRecord& r) {
   MESHLM_CHECK(r.points.rows() == impl_->points, r.uid << ": " << r.points.rows() << " points, the dataset stores "
                                                        << impl_->points);
+  const auto q = static_cast<Eigen::Index>(impl_->queries);
+  MESHLM_CHECK(r.occupancy.points.rows() == q && static_cast<Eigen::Index>(r.occupancy.labels.size()) == q,
+               r.uid << ": " << r.occupancy.points.rows() << " occupancy queries, the dataset stores " << q);
+  // Rounded to half here (Eigen's round-to-nearest-even), not by HDF5's
+  // conversion, so that what is stored is exactly round_to_half's values.
+  const HalfRows points_half = r.points.cast<Eigen::half>();
+  const HalfRows queries_half = r.occupancy.points.cast<Eigen::half>();
   std::lock_guard<std::mutex> lock(h5_mutex());
   auto& ds = impl_->ds;
   try {
@@ -147,7 +180,11 @@ void DatasetWriter::append(const DatasetRecord& r) {
     const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> v = r.mesh.vertices.cast<float>();
     append_rows(ds["vertices"], H5::PredType::NATIVE_FLOAT, v.data(), static_cast<hsize_t>(v.rows()));
     append_rows(ds["faces"], H5::PredType::NATIVE_INT, r.mesh.faces.data(), static_cast<hsize_t>(r.mesh.faces.rows()));
-    append_rows(ds["points"], H5::PredType::NATIVE_FLOAT, r.points.data(), 1);
+    append_rows(ds["points"], half_type(), points_half.data(), 1);
+    if (q > 0) {
+      append_rows(ds["occupancy_points"], half_type(), queries_half.data(), 1);
+      append_rows(ds["occupancy_labels"], H5::PredType::NATIVE_UINT8, r.occupancy.labels.data(), 1);
+    }
     impl_->vertex_total += r.mesh.vertices.rows();
     impl_->face_total += r.mesh.faces.rows();
     append_rows(ds["vertex_offset"], H5::PredType::NATIVE_INT64, &impl_->vertex_total, 1);
@@ -167,11 +204,21 @@ void DatasetWriter::close() {
   {
     std::lock_guard<std::mutex> lock(h5_mutex());
     try {
-      H5::DataSpace scalar(H5S_SCALAR);
-      const int schema = kDatasetSchema;
-      impl_->file->createAttribute("meshlm_schema", H5::PredType::STD_I32LE, scalar).write(H5::PredType::NATIVE_INT, &schema);
-      impl_->file->createAttribute("points_per_mesh", H5::PredType::STD_I32LE, scalar)
-          .write(H5::PredType::NATIVE_INT, &impl_->points);
+      H5::H5File& f = *impl_->file;
+      const DatasetLayout& l = impl_->layout;
+      const auto& I32 = H5::PredType::STD_I32LE;
+      const auto& F64 = H5::PredType::IEEE_F64LE;
+      write_scalar(f, "meshlm_schema", I32, H5::PredType::NATIVE_INT, kDatasetSchema);
+      write_scalar(f, "points_per_mesh", I32, H5::PredType::NATIVE_INT, impl_->points);
+      write_scalar(f, "occupancy_per_mesh", I32, H5::PredType::NATIVE_INT, impl_->queries);
+      write_scalar(f, "surface_resolution", I32, H5::PredType::NATIVE_INT, l.sampling.resolution);
+      write_scalar(f, "sampling_seed", H5::PredType::STD_U64LE, H5::PredType::NATIVE_UINT64, l.sampling.seed);
+      write_scalar(f, "occupancy_uniform", I32, H5::PredType::NATIVE_INT, l.occupancy.uniform);
+      write_scalar(f, "occupancy_near", I32, H5::PredType::NATIVE_INT, l.occupancy.near);
+      write_scalar(f, "occupancy_near_sigma", F64, H5::PredType::NATIVE_DOUBLE, l.occupancy.near_sigma);
+      write_scalar(f, "occupancy_box", F64, H5::PredType::NATIVE_DOUBLE, l.occupancy.box);
+      H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+      f.createAttribute("points_source", str, H5::DataSpace(H5S_SCALAR)).write(str, l.sampling.source);
       impl_->ds.clear();
       impl_->file->close();
     } catch (const H5::Exception& e) {
@@ -186,7 +233,8 @@ struct DatasetReader::Impl {
   std::string path;
   H5::H5File file;
   long count = 0;
-  int points = 0;
+  int points = 0, queries = 0;
+  DatasetLayout layout;
   std::vector<std::int64_t> vertex_offset, face_offset;
 };
 
@@ -200,10 +248,30 @@ DatasetReader::DatasetReader(const std::string& path) : impl_(new Impl) {
     MESHLM_CHECK(impl_->file.attrExists("meshlm_schema"), path << ": not a meshlm dataset (no meshlm_schema attribute)");
     int schema = 0;
     impl_->file.openAttribute("meshlm_schema").read(H5::PredType::NATIVE_INT, &schema);
-    MESHLM_CHECK(schema == kDatasetSchema, path << ": dataset schema version " << schema << ", this meshlm reads version "
-                                                << kDatasetSchema << " (prepare the data again)");
-    impl_->file.openAttribute("points_per_mesh").read(H5::PredType::NATIVE_INT, &impl_->points);
+    MESHLM_CHECK(schema == kDatasetSchema,
+                 path << ": dataset schema version " << schema << ", this meshlm reads version " << kDatasetSchema
+                      << (schema < kDatasetSchema ? " (version 2 added occupancy samples and the sampling settings)" : "")
+                      << ": prepare it again with `meshlm prepare --input MESHES --output FOLDER` (the demo's: `make demo`)");
+    const H5::H5File& f = impl_->file;
+    DatasetLayout& l = impl_->layout;
+    impl_->points = read_scalar<int>(f, path, "points_per_mesh", H5::PredType::NATIVE_INT);
+    impl_->queries = read_scalar<int>(f, path, "occupancy_per_mesh", H5::PredType::NATIVE_INT);
+    l.sampling.points = impl_->points;
+    l.sampling.resolution = read_scalar<int>(f, path, "surface_resolution", H5::PredType::NATIVE_INT);
+    l.sampling.seed = read_scalar<std::uint64_t>(f, path, "sampling_seed", H5::PredType::NATIVE_UINT64);
+    l.occupancy.uniform = read_scalar<int>(f, path, "occupancy_uniform", H5::PredType::NATIVE_INT);
+    l.occupancy.near = read_scalar<int>(f, path, "occupancy_near", H5::PredType::NATIVE_INT);
+    l.occupancy.near_sigma = read_scalar<double>(f, path, "occupancy_near_sigma", H5::PredType::NATIVE_DOUBLE);
+    l.occupancy.box = read_scalar<double>(f, path, "occupancy_box", H5::PredType::NATIVE_DOUBLE);
+    l.has_occupancy = impl_->queries > 0;
+    MESHLM_CHECK(!l.has_occupancy || impl_->queries == l.occupancy.count(),
+                 path << ": occupancy_per_mesh " << impl_->queries << " is not occupancy_uniform + occupancy_near");
+    MESHLM_CHECK(f.attrExists("points_source"), path << ": attribute 'points_source' is missing");
+    H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+    f.openAttribute("points_source").read(str, l.sampling.source);
     for (const char* c : kColumns) MESHLM_CHECK(impl_->file.nameExists(c), path << ": column '" << c << "' is missing");
+    if (l.has_occupancy)
+      for (const char* c : kOccupancyColumns) MESHLM_CHECK(impl_->file.nameExists(c), path << ": column '" << c << "' is missing");
     H5::DataSet vo = impl_->file.openDataSet("vertex_offset"), fo = impl_->file.openDataSet("face_offset");
     hsize_t n = 0;
     vo.getSpace().getSimpleExtentDims(&n);
@@ -221,6 +289,14 @@ DatasetReader::DatasetReader(const std::string& path) : impl_(new Impl) {
 DatasetReader::~DatasetReader() = default;
 long DatasetReader::size() const { return impl_->count; }
 int DatasetReader::points_per_mesh() const { return impl_->points; }
+const DatasetLayout& DatasetReader::layout() const { return impl_->layout; }
+
+bool DatasetLayout::operator==(const DatasetLayout& o) const {
+  return sampling.source == o.sampling.source && sampling.resolution == o.sampling.resolution &&
+         sampling.points == o.sampling.points && sampling.seed == o.sampling.seed && has_occupancy == o.has_occupancy &&
+         (!has_occupancy || (occupancy.uniform == o.occupancy.uniform && occupancy.near == o.occupancy.near &&
+                             occupancy.near_sigma == o.occupancy.near_sigma && occupancy.box == o.occupancy.box));
+}
 const std::string& DatasetReader::path() const { return impl_->path; }
 
 DatasetRecord DatasetReader::read(long i) const {
@@ -251,6 +327,12 @@ DatasetRecord DatasetReader::read(long i) const {
     read_rows(impl_->file.openDataSet("points"), H5::PredType::NATIVE_FLOAT, r.points.data(), i, 1);
     read_rows(impl_->file.openDataSet("sdf_chamfer"), H5::PredType::NATIVE_FLOAT, &r.sdf_chamfer, i, 1);
     read_rows(impl_->file.openDataSet("duplicates"), H5::PredType::NATIVE_INT, &r.duplicates, i, 1);
+    if (impl_->queries > 0) {
+      r.occupancy.points.resize(impl_->queries, 3);
+      r.occupancy.labels.resize(static_cast<std::size_t>(impl_->queries));
+      read_rows(impl_->file.openDataSet("occupancy_points"), H5::PredType::NATIVE_FLOAT, r.occupancy.points.data(), i, 1);
+      read_rows(impl_->file.openDataSet("occupancy_labels"), H5::PredType::NATIVE_UINT8, r.occupancy.labels.data(), i, 1);
+    }
   } catch (const H5::Exception& e) {
     MESHLM_FAIL(impl_->path << ": cannot read record " << i << ": " << e.getDetailMsg());
   }
@@ -267,10 +349,12 @@ void DatasetReader::verify() const {
       {"num_vertices", n},  {"num_faces", n},   {"sdf_chamfer", n},
       {"duplicates", n},    {"vertices", static_cast<hsize_t>(impl_->vertex_offset[n])},
       {"faces", static_cast<hsize_t>(impl_->face_offset[n])}};
+  std::map<std::string, hsize_t> all = rows;
+  if (impl_->queries > 0) all.insert({{"occupancy_points", n}, {"occupancy_labels", n}});
   {
     std::lock_guard<std::mutex> lock(h5_mutex());
     try {
-      for (const auto& [column, want] : rows) {
+      for (const auto& [column, want] : all) {
         H5::DataSpace space = impl_->file.openDataSet(column).getSpace();
         std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
         space.getSimpleExtentDims(dims.data());

@@ -85,13 +85,20 @@ bool Loader::make_sample(long index, int epoch, Sample* out) const {
   const Eigen::RowVector3d centre = (lo + hi) / 2;
   const double extent = (hi - lo).maxCoeff();
   if (!(extent > 0)) return false;
-  m = normalize_to_unit_box(m);
-  const QuantizedMesh q = clean(quantize(m, config_.bins));
-  if (q.faces.rows() == 0) return false;
-  Encoded e = tokenizer_->encode(q);
-  const double ratio = static_cast<double>(e.tokens.size()) / (9.0 * static_cast<double>(q.faces.rows()));
-  if (ratio >= config_.max_seq_ratio) return false;
-  if (config_.max_tokens > 0 && static_cast<long>(e.tokens.size()) > config_.max_tokens) return false;
+  Encoded e;
+  if (!config_.occupancy) {
+    m = normalize_to_unit_box(m);
+    const QuantizedMesh q = clean(quantize(m, config_.bins));
+    if (q.faces.rows() == 0) return false;
+    e = tokenizer_->encode(q);
+    const double ratio = static_cast<double>(e.tokens.size()) / (9.0 * static_cast<double>(q.faces.rows()));
+    if (ratio >= config_.max_seq_ratio) return false;
+    if (config_.max_tokens > 0 && static_cast<long>(e.tokens.size()) > config_.max_tokens) return false;
+    out->faces = static_cast<int>(q.faces.rows());
+  } else {
+    MESHLM_CHECK(!r.occupancy.labels.empty(), reader_->path() << ": no occupancy samples (prepared with "
+                                                              << "data.occupancy.enabled: false); prepare it again");
+  }
   PointCloud p = r.points;
   if (config_.resample_points) {
     // Its own stream: augmentation draws stay what they were without it.
@@ -115,8 +122,18 @@ bool Loader::make_sample(long index, int epoch, Sample* out) const {
   }
   out->uid = r.uid;
   out->encoded = std::move(e);
+  const EncoderFrame frame = encoder_frame(p);
   out->points = normalize_for_encoder(p);
-  out->faces = static_cast<int>(q.faces.rows());
+  if (config_.occupancy) {
+    const QueryPoints& qs = r.occupancy.points;
+    out->queries.resize(qs.rows(), 3);
+    for (Eigen::Index i = 0; i < qs.rows(); ++i) {
+      const Eigen::Vector3d x = (linear * qs.row(i).transpose().cast<double>() + shift - centre.transpose()) / extent;
+      out->queries.row(i) = (x.transpose().cast<float>() - frame.centre) * frame.scale;
+    }
+    out->labels = r.occupancy.labels;
+    out->uniform_queries = reader_->layout().occupancy.uniform;
+  }
   return true;
 }
 

@@ -43,6 +43,10 @@ struct LoaderConfig {
   int prefetch = 4;                             // batches made ahead
   std::uint64_t seed = 0;
   int rank = 0, world_size = 1;
+  // Occupancy samples (pretraining): the cloud and the occupancy queries with
+  // their labels, the mesh neither tokenized nor filtered. Set from
+  // train.objective, not read from `loader:`.
+  bool occupancy = false;
 
   static LoaderConfig read(ConfigReader section);
   void validate() const;
@@ -53,6 +57,11 @@ struct Sample {
   Encoded encoded;   // raw tokenizer tokens and roles
   PointCloud points; // augmented with the mesh, normalized for the encoder
   int faces = 0;     // after quantization and cleaning
+  // With LoaderConfig::occupancy: the queries moved with the cloud (the same
+  // augmentation, then the cloud's encoder frame), uniform ones first.
+  QueryPoints queries;
+  std::vector<std::uint8_t> labels;
+  int uniform_queries = 0;
 };
 
 struct LoaderStats {

@@ -20,6 +20,7 @@
 #include "data/mesh/quantize.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 #include "eval/report.hpp"
+#include "eval/retrieval.hpp"
 #include "model/mesh_generation.hpp"
 #include "model/teacher_forcing.hpp"
 
@@ -99,6 +100,15 @@ void summarize(EvalSummary* s, const BootstrapOptions& b) {
   s->floor_cd = mean_with_interval(s, "floor_cd", s->rows, [](R r) { return r.floor.cd; }, b);
   s->floor_ecd = mean_with_interval(s, "floor_ecd", s->rows, [](R r) { return r.floor.ecd; }, b);
   s->floor_nc = mean_with_interval(s, "floor_nc", s->rows, [](R r) { return r.floor.nc; }, b);
+  if (s->has_retrieval) {
+    s->retrieval_cd = mean_with_interval(s, "retrieval_cd", s->rows, [](R r) { return r.retrieval.cd; }, b);
+    s->retrieval_ecd = mean_with_interval(s, "retrieval_ecd", s->rows, [](R r) { return r.retrieval.ecd; }, b);
+    s->retrieval_nc = mean_with_interval(s, "retrieval_nc", s->rows, [](R r) { return r.retrieval.nc; }, b);
+    s->retrieval_num_f = mean_with_interval(s, "retrieval_num_f", s->rows, [](R r) { return static_cast<double>(r.retrieved_faces); }, b);
+    s->retrieval_f_ratio = mean_with_interval(
+        s, "retrieval_f_ratio", s->rows, [](R r) { return static_cast<double>(r.retrieved_faces) / r.gt_faces; }, b);
+    s->nearest_train_cd = mean_with_interval(s, "nearest_train_cd", decoded, [](R r) { return r.nearest_train_cd; }, b);
+  }
 }
 
 // Every generation against every evaluated ground truth.
@@ -125,30 +135,41 @@ void match_all_conditions(EvalSummary* s, const std::vector<Mesh>& truths, const
 
 }  // namespace
 
-std::string resolve_model_file(const std::string& checkpoint) {
-  const fs::path p(checkpoint);
-  MESHLM_CHECK(fs::exists(p), checkpoint << ": no such checkpoint");
-  if (fs::is_regular_file(p)) return checkpoint;
-  if (fs::exists(p / "model.safetensors")) {
-    if (fs::exists(p / "manifest.json")) verify_manifest(checkpoint);
-    return (p / "model.safetensors").string();
-  }
-  const std::string latest = latest_checkpoint(checkpoint);
-  MESHLM_CHECK(!latest.empty(), checkpoint << ": neither a model file, a checkpoint folder nor a run folder with checkpoints");
-  verify_manifest(latest);
-  return (fs::path(latest) / "model.safetensors").string();
-}
+namespace {
 
-int training_points(const std::string& checkpoint, int fallback) {
-  // A run folder, a step folder (RUN/checkpoints/step_N) or a model file in one.
+// The run folder a checkpoint path belongs to (a run folder, a step folder
+// RUN/checkpoints/step_N, or a model file in one), or "" outside any.
+fs::path run_folder_of(const std::string& checkpoint) {
   fs::path p = fs::absolute(checkpoint);
   if (fs::is_regular_file(p)) p = p.parent_path();
-  for (int up = 0; up < 3 && !p.empty(); ++up, p = p.parent_path()) {
-    if (!fs::exists(p / "config.yaml")) continue;
-    ConfigReader train = ConfigReader::from_file((p / "config.yaml").string()).child("train");
-    return train.get("points", fallback);
+  for (int up = 0; up < 3 && !p.empty(); ++up, p = p.parent_path())
+    if (fs::exists(p / "config.yaml")) return p;
+  return {};
+}
+
+}  // namespace
+
+int training_points(const std::string& checkpoint, int fallback) {
+  const fs::path run = run_folder_of(checkpoint);
+  if (run.empty()) return fallback;
+  return ConfigReader::from_file((run / "config.yaml").string()).child("train").get("points", fallback);
+}
+
+TrainingSampling training_sampling(const std::string& checkpoint) {
+  TrainingSampling t;
+  const fs::path run = run_folder_of(checkpoint);
+  if (run.empty()) {
+    t.note = checkpoint + " is not in a run folder: sampling with prepare's defaults";
+    return t;
   }
-  return fallback;
+  const std::string data = ConfigReader::from_file((run / "config.yaml").string()).child("train").get("train_data", std::string());
+  if (data.empty() || !fs::exists(data)) {
+    t.note = "the run's training data (" + data + ") is not here: sampling with prepare's defaults";
+    return t;
+  }
+  t.sampling = DatasetReader(data).layout().sampling;
+  t.from_dataset = data;
+  return t;
 }
 
 long first_difference(const std::vector<int>& generated, const std::vector<int>& truth) {
@@ -169,6 +190,7 @@ EvalOptions resolve_options(const EvalOptions& options) {
   // condition the model learned is the one of its training point count.
   if (o.points <= 0) o.points = training_points(o.checkpoint, kDefaultEncoderPoints);
   MESHLM_CHECK(!o.data.empty(), "eval: no eval dataset (--data)");
+  if (!o.retrieval.empty()) DatasetReader check(o.retrieval);  // throws naming the file, before anything is written
   MESHLM_CHECK(o.samples > 0, "eval: --samples must be positive");
   MESHLM_CHECK(o.faces_scale > 0, "eval: --faces-scale must be positive");
   return o;
@@ -177,8 +199,28 @@ EvalOptions resolve_options(const EvalOptions& options) {
 // One record: its ground truth, the generation from its point cloud, their
 // metrics and files. `truth` and `generation` are kept for the condition
 // matching over all samples.
+// The retrieval baseline for one record: the training mesh nearest its
+// cloud, as the model would emit it (quantized, cleaned), against the target.
+void add_retrieval(SampleResult* row, const DatasetRecord& record, const Mesh& truth, const RetrievalIndex& index,
+                   const ModelConfig& config, const MetricOptions& metric_options, const std::string& mesh_path) {
+  const RetrievalMatch m = index.nearest_cloud(record.points);
+  Mesh retrieved = index.mesh(m.index);
+  try {
+    retrieved = dequantize(quantize_and_clean(retrieved, config.bins, m.uid));
+  } catch (const Error&) {
+    // kept as stored: it still is the lookup's answer
+  }
+  row->has_retrieval = true;
+  row->retrieved_uid = m.uid;
+  row->retrieval_distance = m.distance;
+  row->retrieved_faces = retrieved.faces.rows();
+  row->retrieval = compare_meshes(retrieved, truth, metric_options);
+  write_obj(mesh_path, retrieved);
+}
+
 SampleResult evaluate_sample(long i, const DatasetRecord& record, MeshGenerator& generator, const Tokenizer& tokenizer,
-                             const EvalOptions& o, EvalSummary* summary, Mesh* truth, std::optional<Mesh>* generation) {
+                             const EvalOptions& o, const RetrievalIndex* retrieval, EvalSummary* summary, Mesh* truth,
+                             std::optional<Mesh>* generation) {
   const ModelConfig& config = generator.config();
   MetricOptions metric_options;
   metric_options.samples = o.samples;
@@ -209,6 +251,12 @@ SampleResult evaluate_sample(long i, const DatasetRecord& record, MeshGenerator&
   row.first_difference = first_difference(g.generated.tokens, gt.token_ids);
   const std::string stem = sample_file_stem(record.uid, static_cast<std::size_t>(i));
   write_obj((fs::path(o.out) / "meshes" / (stem + ".gt.obj")).string(), gt.mesh);
+  if (retrieval) {
+    t_metric = std::chrono::steady_clock::now();
+    add_retrieval(&row, record, gt.mesh, *retrieval, config, metric_options,
+                  (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string());
+    summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+  }
   if (!g.mesh) {
     row.decode_error = g.decode_error;
   } else if (g.mesh->faces.rows() == 0) {
@@ -221,6 +269,11 @@ SampleResult evaluate_sample(long i, const DatasetRecord& record, MeshGenerator&
     t_metric = std::chrono::steady_clock::now();
     row.metrics = compare_meshes(generated, gt.mesh, metric_options);
     summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+    if (retrieval) {
+      const RetrievalMatch copy = retrieval->nearest_mesh(generated);
+      row.nearest_train_uid = copy.uid;
+      row.nearest_train_cd = copy.distance;
+    }
     *generation = generated;
     write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);
   }
@@ -272,7 +325,17 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   topt.bins = generator.config().bins;
   const auto tokenizer = make_tokenizer(generator.config().tokenizer, topt);
 
+  std::unique_ptr<RetrievalIndex> retrieval;
+  if (!o.retrieval.empty()) {
+    RetrievalOptions ro;
+    ro.points = o.retrieval_points;
+    ro.seed = o.sampling.seed;
+    ro.threads = o.threads;
+    retrieval = std::make_unique<RetrievalIndex>(o.retrieval, ro);
+  }
   EvalSummary summary;
+  summary.has_retrieval = retrieval != nullptr;
+  summary.retrieval_data = o.retrieval;
   summary.tokenizer = generator.config().tokenizer;
   summary.checkpoint = model_file;
   summary.data = o.data;
@@ -281,7 +344,8 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   std::vector<std::optional<Mesh>> generations(static_cast<std::size_t>(count));
   for (long i = 0; i < count; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    summary.rows.push_back(evaluate_sample(i, dataset.read(i), generator, *tokenizer, o, &summary, &truths[k], &generations[k]));
+    summary.rows.push_back(evaluate_sample(i, dataset.read(i), generator, *tokenizer, o, retrieval.get(), &summary, &truths[k],
+                                               &generations[k]));
     if (o.progress) print_sample(i, count, summary.rows.back());
   }
   add_perplexity(&summary, generator, o);

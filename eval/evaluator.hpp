@@ -3,12 +3,15 @@
 // report folder (per-sample CSV, summary.json and .md, report.html).
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "core/checkpoint_folder.hpp"  // resolve_model_file
 #include "eval/bootstrap.hpp"
 #include "eval/condition_accuracy.hpp"
+#include "data/mesh/surface_sampling.hpp"
 #include "eval/metrics.hpp"
 #include "model/sampling.hpp"
 
@@ -19,6 +22,11 @@ struct EvalOptions {
   std::string model_config;  // for weights without meshlm metadata (the official checkpoint)
   std::string data;          // prepared eval .h5
   std::string out = "eval-out";
+  // A training .h5: the retrieval baseline beside the generations (the
+  // training mesh whose cloud is nearest each evaluated cloud), and each
+  // generation's nearest training mesh. "" : neither.
+  std::string retrieval;
+  int retrieval_points = 1024;  // per cloud / surface compared
   long limit = 0;            // samples to generate (0: all)
   int samples = 10000;       // metric samples per mesh
   double faces_scale = 1.0;  // face-count condition: scale x ground-truth faces
@@ -57,12 +65,28 @@ struct SampleResult {
   // only the point cloud can decide: a model that recalls the wrong
   // memorized sequence goes wrong there.
   long first_difference = -2;
+  // With EvalOptions::retrieval: the training mesh retrieved for this cloud
+  // and its metrics against the target; and the training mesh nearest to the
+  // generation (a copy when that distance is near the sampling floor).
+  bool has_retrieval = false;
+  std::string retrieved_uid;
+  double retrieval_distance = 0;
+  long retrieved_faces = 0;
+  MeshMetrics retrieval;
+  std::string nearest_train_uid;
+  double nearest_train_cd = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct EvalSummary {
   long samples = 0, decoded = 0, decode_failures = 0, length_limited = 0, not_encodable = 0;
   double cd = 0, ecd = 0, nc = 0, num_v = 0, num_f = 0, v_ratio = 0, f_ratio = 0, s_ratio = 0, perplexity = 0;
   double floor_cd = 0, floor_ecd = 0, floor_nc = 0;
+  // The retrieval row (has_retrieval): the retrieved training meshes against
+  // the targets; nearest_train_cd: generations against their nearest training mesh.
+  bool has_retrieval = false;
+  double retrieval_cd = 0, retrieval_ecd = 0, retrieval_nc = 0, retrieval_f_ratio = 0, retrieval_num_f = 0;
+  double nearest_train_cd = 0;
+  std::string retrieval_data;
   // Share of samples whose generation is nearer its own target than any other
   // evaluated ground truth (a failed generation counts as not following).
   double condition_accuracy = 0;
@@ -83,11 +107,18 @@ long first_difference(const std::vector<int>& generated, const std::vector<int>&
 
 EvalSummary run_evaluation(const EvalOptions& options);
 
-// The model file a --checkpoint path names (file, step folder, run folder).
-std::string resolve_model_file(const std::string& checkpoint);
-
 // The point count the run behind `checkpoint` trained with (its run folder's
 // config.yaml), or `fallback` when the checkpoint is not in a run folder.
 int training_points(const std::string& checkpoint, int fallback);
+
+// How the run behind `checkpoint` sampled its training clouds (its dataset's
+// attributes), so that a mesh file is sampled the same way; prepare's
+// defaults, with a note saying why, when the run or its data is not here.
+struct TrainingSampling {
+  SurfaceSampling sampling;
+  std::string from_dataset;  // the dataset it was read from ("" for the defaults)
+  std::string note;
+};
+TrainingSampling training_sampling(const std::string& checkpoint);
 
 }  // namespace meshlm

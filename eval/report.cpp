@@ -32,7 +32,8 @@ std::string samples_csv(const EvalSummary& s) {
   std::ostringstream out;
   out << "uid,gt_vertices,gt_faces,gt_tokens,s_ratio,num_v,num_f,v_ratio,f_ratio,cd,ecd,nc,floor_cd,floor_ecd,floor_nc,"
          "generated_tokens,status,decoded,decode_error,gt_note,seconds,nearest_uid,own_distance,nearest_distance,"
-         "condition_correct,first_difference\n";
+         "condition_correct,first_difference,retrieved_uid,retrieved_faces,retrieval_cd,retrieval_ecd,retrieval_nc,"
+         "nearest_train_uid,nearest_train_cd\n";
   for (const auto& r : s.rows) {
     out << csv_field(r.uid) << "," << r.gt_vertices << "," << r.gt_faces << "," << r.gt_tokens << "," << format_fixed(r.s_ratio, 4) << ","
         << r.num_v << "," << r.num_f << ","
@@ -44,7 +45,11 @@ std::string samples_csv(const EvalSummary& s) {
         << csv_field(r.decode_error) << "," << csv_field(r.gt_note) << "," << format_fixed(r.seconds, 3) << ","
         << csv_field(r.nearest_uid) << "," << (r.decoded ? format_fixed(r.own_distance, 6) : "") << ","
         << (r.decoded ? format_fixed(r.nearest_distance, 6) : "") << "," << (r.condition_correct ? 1 : 0) << ","
-        << (r.first_difference >= -1 ? std::to_string(r.first_difference) : "") << "\n";
+        << (r.first_difference >= -1 ? std::to_string(r.first_difference) : "") << "," << csv_field(r.retrieved_uid) << ","
+        << (r.has_retrieval ? std::to_string(r.retrieved_faces) : "") << ","
+        << (r.has_retrieval ? format_fixed(r.retrieval.cd, 6) : "") << "," << (r.has_retrieval ? format_fixed(r.retrieval.ecd, 6) : "")
+        << "," << (r.has_retrieval ? format_fixed(r.retrieval.nc, 6) : "") << "," << csv_field(r.nearest_train_uid) << ","
+        << (std::isfinite(r.nearest_train_cd) ? format_fixed(r.nearest_train_cd, 6) : "") << "\n";
   }
   return out.str();
 }
@@ -82,6 +87,16 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
   j["ecd_undefined"] = s.ecd_undefined;
   j["perplexity_tokens"] = s.perplexity_tokens;
   j["sampling_floor"] = {{"cd", json_number(s.floor_cd)}, {"ecd", json_number(s.floor_ecd)}, {"nc", json_number(s.floor_nc)}};
+  if (s.has_retrieval)
+    j["retrieval"] = {{"cd", json_number(s.retrieval_cd)},
+                      {"ecd", json_number(s.retrieval_ecd)},
+                      {"nc", json_number(s.retrieval_nc)},
+                      {"num_f", json_number(s.retrieval_num_f)},
+                      {"f_ratio", json_number(s.retrieval_f_ratio)},
+                      {"nearest_train_cd", json_number(s.nearest_train_cd)},
+                      {"train_data", s.retrieval_data},
+                      {"method", "the training mesh whose stored cloud is nearest the evaluated cloud (Chamfer on " +
+                                     std::to_string(o.retrieval_points) + " points), quantized and cleaned as a generation"}};
   j["units"] = "cd and ecd are plain distances in the [-0.5, 0.5] frame; tables show them x 10^-2";
   j["tokenizer"] = s.tokenizer;
   j["checkpoint"] = s.checkpoint;
@@ -132,7 +147,16 @@ void write_eval_report(const EvalSummary& s, const EvalOptions& o) {
   std::string md = "# meshlm evaluation\n\n" + table1_header() + table1_row(s.tokenizer, s);
   md += "| sampling floor | " + summary_cell(s, "floor_cd", s.floor_cd, 100, 3) + " | " +
         summary_cell(s, "floor_ecd", s.floor_ecd, 100, 3) + " | " + summary_cell(s, "floor_nc", s.floor_nc, 1, 3) +
-        " | | | | | | | |\n\n";
+        " | | | | | | | |\n";
+  if (s.has_retrieval)
+    md += "| retrieval (nearest training cloud) | " + summary_cell(s, "retrieval_cd", s.retrieval_cd, 100, 3) + " | " +
+          summary_cell(s, "retrieval_ecd", s.retrieval_ecd, 100, 3) + " | " + summary_cell(s, "retrieval_nc", s.retrieval_nc, 1, 3) +
+          " | | " + summary_cell(s, "retrieval_num_f", s.retrieval_num_f, 1, 1) + " | | " +
+          summary_cell(s, "retrieval_f_ratio", s.retrieval_f_ratio, 1, 3) + " | | | |\n";
+  md += "\n";
+  if (s.has_retrieval)
+    md += "Generations against their nearest training mesh: CD " + summary_cell(s, "nearest_train_cd", s.nearest_train_cd, 100, 3) +
+          " x10^-2 (near the sampling floor: a copy of a training mesh).\n\n";
   md += std::to_string(s.samples) + " samples, " + std::to_string(s.decode_failures) + " decode failures, " +
         std::to_string(s.length_limited) + " without eos before the limit, " + std::to_string(s.not_encodable) +
         " ground truths not encodable. Brackets: 95% bootstrap intervals over samples (" +

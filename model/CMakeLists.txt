@@ -14,6 +14,7 @@ add_library(meshlm_model
   model_file.cpp
   mesh_generation.cpp
   teacher_forcing.cpp
+  occupancy.cpp
 )
 target_link_libraries(meshlm_model PUBLIC meshlm_data meshlm_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -28,8 +28,12 @@ std::shared_ptr<MeshLMImpl> MeshGenerator::model() const { return state_->model.
 
 MeshGenerationResult MeshGenerator::generate(const PointCloud& points, int faces, const SamplingOptions& options,
                                              int encoder_points) {
+  return generate_from_encoder_input(meshlm::encoder_points(points, encoder_points), faces, options);
+}
+
+MeshGenerationResult MeshGenerator::generate_from_encoder_input(const PointCloud& normalized, int faces,
+                                                                const SamplingOptions& options) {
   torch::NoGradGuard no_grad;
-  const PointCloud normalized = meshlm::encoder_points(points, encoder_points);
   const torch::Tensor input =
       torch::from_blob(const_cast<float*>(normalized.data()), {1, normalized.rows(), 6}, torch::kFloat32).clone();
   torch::Tensor face_ids;

@@ -40,6 +40,9 @@ class MeshGenerator {
   // (encoder_points in point_cloud.hpp). `faces` < 0: no face-count condition.
   MeshGenerationResult generate(const PointCloud& points, int faces, const SamplingOptions& options,
                                 int encoder_points = 0);
+  // The same from what the encoder sees, as made by encoder_points or
+  // encoder_input_from_mesh (surface_sampling.hpp).
+  MeshGenerationResult generate_from_encoder_input(const PointCloud& encoder_input, int faces, const SamplingOptions& options);
 
  private:
   struct State;

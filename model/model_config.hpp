@@ -33,6 +33,13 @@ struct EncoderConfig {
   bool include_pi = false;
   bool qkv_bias = false;
   bool trainable = false;  // the released training code freezes it
+  // Builds geo_decoder, the occupancy head of pretraining (train.objective:
+  // occupancy); mesh training does not run it.
+  bool occupancy_decoder = false;
+  // A model file whose encoder weights a mesh-training run starts from (a
+  // pretraining run's checkpoint, or official weights converted with
+  // scripts/convert_shapevae.py); "" starts from random weights.
+  std::string init;
 };
 
 struct ModelConfig {

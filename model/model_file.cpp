@@ -1,5 +1,6 @@
 #include "model/model_file.hpp"
 
+#include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
 #include "model/weights.hpp"
 
@@ -29,6 +30,31 @@ MeshLM load_model(const std::string& path, const std::string& config_path) {
   load_weights(*model, file, path, {"face_count_embed."});
   model->eval();
   return model;
+}
+
+void load_encoder_weights(MeshLMImpl& model, const std::string& path) {
+  MESHLM_CHECK(!path.empty(), "model.encoder.init: empty path");
+  std::string file_path;
+  try {
+    file_path = resolve_model_file(path);
+  } catch (const Error& e) {
+    MESHLM_FAIL("model.encoder.init: " << e.what());
+  }
+  const SafetensorsFile file = read_safetensors(file_path);
+  const std::string prefix = "point_encoder.";
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> copies;  // (target, source)
+  for (const auto& [name, target] : module_tensors(*model.point_encoder)) {
+    const std::string full = prefix + name;
+    auto it = file.tensors.find(full);
+    MESHLM_CHECK(it != file.tensors.end(), "model.encoder.init: " << file_path << ": tensor '" << full
+                                                                  << "' is missing (an encoder of another config?)");
+    MESHLM_CHECK(it->second.sizes() == target.sizes(), "model.encoder.init: " << file_path << ": tensor '" << full << "' has shape "
+                                                                              << it->second.sizes() << ", the model expects "
+                                                                              << target.sizes());
+    copies.emplace_back(target, it->second);
+  }
+  torch::NoGradGuard no_grad;
+  for (auto& [target, source] : copies) target.copy_(source.to(target.scalar_type()));
 }
 
 }  // namespace meshlm

@@ -14,4 +14,12 @@ void save_model(MeshLMImpl& model, const std::string& path);
 // official MeshAnything V2 checkpoint converted to safetensors).
 MeshLM load_model(const std::string& path, const std::string& config_path = "");
 
+// model.encoder.init: copies the point encoder's weights (point_encoder.*)
+// from `path` (a model file, checkpoint folder or run folder) into `model`.
+// Every encoder tensor of the model must be in the file with its shape; the
+// file's others (the decoder, a geo_decoder the model lacks) are left.
+// Throws naming the file and the first missing or mismatched tensor, before
+// any weight is changed.
+void load_encoder_weights(MeshLMImpl& model, const std::string& path);
+
 }  // namespace meshlm

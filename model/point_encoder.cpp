@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
+
 namespace meshlm {
 
 namespace nn = torch::nn;
@@ -96,19 +98,43 @@ CrossAttentionEncoderImpl::CrossAttentionEncoderImpl(const EncoderConfig& c)
   ln_post = register_module("ln_post", nn::LayerNorm(nn::LayerNormOptions({c.width})));
 }
 
+torch::Tensor fourier_features(const torch::Tensor& xyz, int num_freqs, bool include_pi) {
+  torch::Tensor freqs = torch::pow(2.0, torch::arange(num_freqs, xyz.options()));
+  if (include_pi) freqs = freqs * M_PI;
+  const torch::Tensor scaled = (xyz.unsqueeze(-1) * freqs).flatten(-2);
+  return torch::cat({xyz, scaled.sin(), scaled.cos()}, -1);
+}
+
 torch::Tensor CrossAttentionEncoderImpl::forward(const torch::Tensor& points) {
   using torch::indexing::Slice;
   const torch::Tensor xyz = points.index({"...", Slice(0, 3)});
   const torch::Tensor normals = points.index({"...", Slice(3, 6)});
-  // Fourier features: per coordinate, frequencies 2^0..2^(F-1) (times pi when
-  // configured); laid out as [xyz, sin(all), cos(all)] like Michelangelo.
-  torch::Tensor freqs = torch::pow(2.0, torch::arange(num_freqs_, points.options()));
-  if (include_pi_) freqs = freqs * M_PI;
-  const torch::Tensor scaled = (xyz.unsqueeze(-1) * freqs).flatten(-2);
-  const torch::Tensor data = input_proj(torch::cat({xyz, scaled.sin(), scaled.cos(), normals}, -1));
+  const torch::Tensor data = input_proj(torch::cat({fourier_features(xyz, num_freqs_, include_pi_), normals}, -1));
   torch::Tensor latents = query.unsqueeze(0).expand({points.size(0), query.size(0), query.size(1)});
   latents = self_attn(cross_attn(latents, data));
   return ln_post(latents);
+}
+
+CrossAttentionDecoderImpl::CrossAttentionDecoderImpl(const EncoderConfig& c)
+    : num_freqs_(c.num_freqs), include_pi_(c.include_pi) {
+  const int fourier_dim = 3 * (2 * c.num_freqs + 1);
+  query_proj = register_module("query_proj", nn::Linear(fourier_dim, c.width));
+  cross_attn_decoder = register_module("cross_attn_decoder", ResidualCrossAttentionBlock(c.width, c.heads, c.qkv_bias));
+  ln_post = register_module("ln_post", nn::LayerNorm(nn::LayerNormOptions({c.width})));
+  output_proj = register_module("output_proj", nn::Linear(c.width, 1));
+}
+
+torch::Tensor CrossAttentionDecoderImpl::forward(const torch::Tensor& queries, const torch::Tensor& latents) {
+  const torch::Tensor x = cross_attn_decoder(query_proj(fourier_features(queries, num_freqs_, include_pi_)), latents);
+  return output_proj(ln_post(x)).squeeze(-1);
+}
+
+torch::Tensor ShapePosterior::sample(torch::Generator gen) const {
+  return mean + torch::exp(0.5 * logvar) * torch::randn(mean.sizes(), gen, mean.options());
+}
+
+torch::Tensor ShapePosterior::kl() const {
+  return 0.5 * (mean.pow(2) + logvar.exp() - 1.0 - logvar).sum({1, 2});
 }
 
 ShapePerceiverImpl::ShapePerceiverImpl(const EncoderConfig& c) : embed_dim_(c.embed_dim) {
@@ -116,14 +142,29 @@ ShapePerceiverImpl::ShapePerceiverImpl(const EncoderConfig& c) : embed_dim_(c.em
   pre_kl = register_module("pre_kl", nn::Linear(c.width, 2 * c.embed_dim));
   post_kl = register_module("post_kl", nn::Linear(c.embed_dim, c.width));
   transformer = register_module("transformer", PerceiverTransformer(c.width, c.heads, c.decoder_layers, c.qkv_bias));
+  if (c.occupancy_decoder) geo_decoder = register_module("geo_decoder", CrossAttentionDecoder(c));
 }
 
 torch::Tensor ShapePerceiverImpl::encode_latents(const torch::Tensor& points) { return encoder(points); }
 
+ShapePosterior ShapePerceiverImpl::posterior(const torch::Tensor& latents) {
+  using torch::indexing::Slice;
+  const torch::Tensor moments = pre_kl(latents);
+  return {moments.index({"...", Slice(0, embed_dim_)}),
+          moments.index({"...", Slice(embed_dim_, 2 * embed_dim_)}).clamp(-30.0, 20.0)};
+}
+
+torch::Tensor ShapePerceiverImpl::decode(const torch::Tensor& z) { return transformer(post_kl(z)); }
+
 torch::Tensor ShapePerceiverImpl::to_shape_latents(const torch::Tensor& latents) {
   using torch::indexing::Slice;
   const torch::Tensor mean = pre_kl(latents).index({"...", Slice(0, embed_dim_)});
-  return transformer(post_kl(mean));
+  return decode(mean);
+}
+
+torch::Tensor ShapePerceiverImpl::query_occupancy(const torch::Tensor& queries, const torch::Tensor& decoded) {
+  MESHLM_CHECK(has_occupancy_decoder(), "this model has no occupancy decoder (model.encoder.occupancy_decoder: false)");
+  return geo_decoder(queries, decoded);
 }
 
 }  // namespace meshlm

@@ -1,7 +1,8 @@
 // Michelangelo's shape encoder (AlignedShapeLatentPerceiver, shapevae-256) as
 // MeshAnything V2 uses it, with the official parameter names under
-// point_encoder.model.shape_model.*. Only the parts MeshAnything runs:
-// encode_latents and to_shape_latents (the geometry decoder is not built).
+// point_encoder.model.shape_model.*: encode_latents and to_shape_latents,
+// which MeshAnything runs, and with model.encoder.occupancy_decoder the
+// geometry decoder (geo_decoder.*) it is pretrained with.
 #pragma once
 
 #include <torch/torch.h>
@@ -83,6 +84,11 @@ class ResidualCrossAttentionBlockImpl : public torch::nn::Module {
 };
 TORCH_MODULE(ResidualCrossAttentionBlock);
 
+// Michelangelo's FourierEmbedder with include_input: per coordinate,
+// frequencies 2^0..2^(F-1) (times pi when configured), laid out as
+// [xyz, sin(all), cos(all)]: (..., 3) -> (..., 3 (2F + 1)).
+torch::Tensor fourier_features(const torch::Tensor& xyz, int num_freqs, bool include_pi);
+
 // Queries attend to the embedded point cloud once, then self-attention.
 class CrossAttentionEncoderImpl : public torch::nn::Module {
  public:
@@ -101,20 +107,55 @@ class CrossAttentionEncoderImpl : public torch::nn::Module {
 };
 TORCH_MODULE(CrossAttentionEncoder);
 
+// Occupancy logits of query points from decoded shape latents: the queries'
+// Fourier features cross-attend to the latents, then one logit each.
+class CrossAttentionDecoderImpl : public torch::nn::Module {
+ public:
+  explicit CrossAttentionDecoderImpl(const EncoderConfig& c);
+  // queries (B, Q, 3), latents (B, num_latents, width) -> (B, Q)
+  torch::Tensor forward(const torch::Tensor& queries, const torch::Tensor& latents);
+
+ private:
+  int num_freqs_;
+  bool include_pi_;
+  torch::nn::Linear query_proj{nullptr};
+  ResidualCrossAttentionBlock cross_attn_decoder{nullptr};
+  torch::nn::LayerNorm ln_post{nullptr};
+  torch::nn::Linear output_proj{nullptr};
+};
+TORCH_MODULE(CrossAttentionDecoder);
+
+// The KL bottleneck's posterior per latent (B, num_latents, embed_dim).
+struct ShapePosterior {
+  torch::Tensor mean, logvar;  // logvar clamped to [-30, 20] as Michelangelo's
+  torch::Tensor sample(torch::Generator gen = {}) const;
+  // KL to N(0, I), summed over latents and channels, per shape: (B).
+  torch::Tensor kl() const;
+};
+
 class ShapePerceiverImpl : public torch::nn::Module {
  public:
   explicit ShapePerceiverImpl(const EncoderConfig& c);
   // (B, P, 6) -> (B, 1 + num_latents, width): shape embedding, then latents.
   torch::Tensor encode_latents(const torch::Tensor& points);
-  // (B, num_latents, width) -> (B, num_latents, width): the KL bottleneck's
-  // mean (no sampling) through post_kl and the latent transformer.
+  // (B, num_latents, width) -> the posterior of pre_kl.
+  ShapePosterior posterior(const torch::Tensor& latents);
+  // (B, num_latents, embed_dim) -> (B, num_latents, width): post_kl and the
+  // latent transformer.
+  torch::Tensor decode(const torch::Tensor& z);
+  // (B, num_latents, width) -> (B, num_latents, width): the posterior's mean
+  // (no sampling), decoded.
   torch::Tensor to_shape_latents(const torch::Tensor& latents);
+  bool has_occupancy_decoder() const { return !geo_decoder.is_empty(); }
+  // queries (B, Q, 3) in the encoder's frame, decoded latents -> logits (B, Q).
+  torch::Tensor query_occupancy(const torch::Tensor& queries, const torch::Tensor& decoded);
 
  private:
   int embed_dim_;
   CrossAttentionEncoder encoder{nullptr};
   torch::nn::Linear pre_kl{nullptr}, post_kl{nullptr};
   PerceiverTransformer transformer{nullptr};
+  CrossAttentionDecoder geo_decoder{nullptr};
 };
 TORCH_MODULE(ShapePerceiver);
 

@@ -38,8 +38,9 @@ for split in seen unseen; do
   data="$OUT/prepared/train.h5"
   [ "$split" = unseen ] && data="$OUT/prepared/eval.h5"
   rm -rf "$OUT/eval-$split"
+  # Beside every generation the lookup table: the training mesh nearest its cloud.
   "$BUILD_DIR/meshlm" eval --checkpoint "$OUT/run" --data "$data" --out "$OUT/eval-$split" --samples 10000 --greedy \
-    --report-samples 12 --quiet
+    --report-samples 12 --quiet --retrieval "$OUT/prepared/train.h5"
 done
 echo
 echo "demo: the trained model on its own training shapes (seen) and on held-out shapes (unseen):"

@@ -40,6 +40,7 @@ SweepEval read_eval(ConfigReader r, const SweepEval& defaults) {
   e.seed = r.get("seed", e.seed);
   e.greedy = r.get("greedy", e.greedy);
   e.points = r.get("points", e.points);
+  e.retrieval = r.get("retrieval", e.retrieval);
   MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0 && e.points >= 0,
                r.where("eval") << ": limit, samples, faces_scale, points out of range");
   return e;
@@ -175,6 +176,7 @@ SweepConfig SweepConfig::from_file(const std::string& path) {
     try {
       const RunConfig run = RunConfig::from_file(c.base, overrides);
       if (v.eval.data.empty()) v.eval.data = run.train.eval_data;
+      if (v.eval.retrieval == "train") v.eval.retrieval = run.train.train_data;
       // The encoder sees as many points as in training unless told otherwise.
       if (v.eval.points == 0) v.eval.points = run.train.points;
       v.train_steps = run.train.steps;
@@ -254,6 +256,7 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
               "--faces-scale", format_fixed(v.eval.faces_scale, 4), "--seed", std::to_string(v.eval.seed), "--threads",
               std::to_string(threads), "--points", std::to_string(v.eval.points)};
     if (v.eval.greedy) j.args.push_back("--greedy");
+    if (!v.eval.retrieval.empty()) j.args.insert(j.args.end(), {"--retrieval", v.eval.retrieval});
     j.log = (out / "variants" / (v.name + ".eval.log")).string();
     jobs.push_back(j);
   }

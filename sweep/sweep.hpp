@@ -39,6 +39,9 @@ struct SweepEval {
   unsigned long seed = 0;
   bool greedy = false;
   int points = 0;    // encoder points per sample; 0: the run's train.points
+  // A training split for the retrieval baseline beside the variant's row
+  // ("train": the run's own train.train_data; "": none).
+  std::string retrieval;
 };
 
 struct SweepVariant {
@@ -93,6 +96,8 @@ struct SweepRow {
   std::map<std::string, std::pair<double, double>> ci;
   // The ground truth against a resampling of itself, on this variant's eval set.
   double floor_cd = 0, floor_ecd = 0, floor_nc = 0;
+  bool has_retrieval = false;  // the evaluation's retrieval row (summary.json "retrieval")
+  double retrieval_cd = 0, retrieval_ecd = 0, retrieval_nc = 0, retrieval_num_f = 0, retrieval_f_ratio = 0;
   long decode_failures = 0, samples = 0;
   double train_seconds = 0, tokens_per_s = 0, train_peak_mb = 0, eval_seconds = 0, eval_peak_mb = 0;
 };

@@ -79,6 +79,15 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
         row.floor_ecd = json_double(s["sampling_floor"], "ecd");
         row.floor_nc = json_double(s["sampling_floor"], "nc");
       }
+      if (s.contains("retrieval") && s["retrieval"].is_object()) {
+        const nlohmann::json& r = s["retrieval"];
+        row.has_retrieval = true;
+        row.retrieval_cd = json_double(r, "cd");
+        row.retrieval_ecd = json_double(r, "ecd");
+        row.retrieval_nc = json_double(r, "nc");
+        row.retrieval_num_f = json_double(r, "num_f");
+        row.retrieval_f_ratio = json_double(r, "f_ratio");
+      }
       row.decode_failures = s.value("decode_failures", 0L);
       row.samples = s.value("samples", 0L);
       row.ok = true;

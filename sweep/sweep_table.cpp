@@ -111,6 +111,21 @@ std::string sweep_table_markdown(const std::vector<SweepRow>& rows, const SweepR
   for (const auto& f : floors)
     md << "| sampling floor (ground truth vs itself" << (floors.size() > 1 ? ": " + f.second : "") << ") | " << f.first
        << " | | | | | | | | | | | |\n";
+  // The lookup table beside the models: one row per distinct retrieval result.
+  std::vector<std::pair<std::string, std::string>> lookups;
+  for (const auto& r : rows) {
+    if (!r.ok || !r.has_retrieval) continue;
+    const std::string cells = with_ci(r, "retrieval_cd", r.retrieval_cd, 100) + " | " +
+                              with_ci(r, "retrieval_ecd", r.retrieval_ecd, 100) + " | " + with_ci(r, "retrieval_nc", r.retrieval_nc) +
+                              " | | " + with_ci(r, "retrieval_num_f", r.retrieval_num_f, 1, 1) + " | | " +
+                              with_ci(r, "retrieval_f_ratio", r.retrieval_f_ratio);
+    auto it = std::find_if(lookups.begin(), lookups.end(), [&](const auto& f) { return f.first == cells; });
+    if (it == lookups.end()) lookups.push_back({cells, r.name});
+    else it->second += ", " + r.name;
+  }
+  for (const auto& l : lookups)
+    md << "| retrieval (nearest training cloud" << (lookups.size() > 1 ? ": " + l.second : "") << ") | " << l.first
+       << " | | | | | | | |\n";
   for (const auto& r : reference.rows)
     md << "| *reference:* " << r.name << " | " << cell(r.cd) << " | " << cell(r.ecd) << " | " << cell(r.nc) << " | "
        << cell(r.num_v, 1) << " | " << cell(r.num_f, 1) << " | " << cell(r.v_ratio) << " | " << cell(r.f_ratio) << " | "
@@ -124,7 +139,7 @@ std::string sweep_table_csv(const std::vector<SweepRow>& rows) {
   std::ostringstream csv;
   csv << "variant,run,cd,ecd,nc,num_v,num_f,v_ratio,f_ratio,s_ratio,perplexity,decode_failures,samples,train_seconds,"
          "tokens_per_s,train_peak_mb,eval_seconds,eval_peak_mb,floor_cd,floor_ecd,floor_nc,condition_accuracy,cd_lo,cd_hi,"
-         "condition_accuracy_lo,condition_accuracy_hi,error\n";
+         "condition_accuracy_lo,condition_accuracy_hi,retrieval_cd,retrieval_f_ratio,error\n";
   for (const auto& r : rows) {
     csv << r.name << "," << r.run << "," << format_fixed(r.cd, 6) << "," << format_fixed(r.ecd, 6) << ","
         << format_fixed(r.nc, 6) << "," << format_fixed(r.num_v, 2) << "," << format_fixed(r.num_f, 2) << ","
@@ -135,7 +150,8 @@ std::string sweep_table_csv(const std::vector<SweepRow>& rows) {
         << format_fixed(r.eval_peak_mb, 0) << "," << format_fixed(r.floor_cd, 6) << "," << format_fixed(r.floor_ecd, 6)
         << "," << format_fixed(r.floor_nc, 6) << "," << format_fixed(r.condition_accuracy, 4) << ","
         << bound(r, "cd", 0) << "," << bound(r, "cd", 1) << "," << bound(r, "condition_accuracy", 0) << ","
-        << bound(r, "condition_accuracy", 1) << ",\"" << r.error << "\"\n";
+        << bound(r, "condition_accuracy", 1) << "," << (r.has_retrieval ? format_fixed(r.retrieval_cd, 6) : "") << ","
+        << (r.has_retrieval ? format_fixed(r.retrieval_f_ratio, 4) : "") << ",\"" << r.error << "\"\n";
   }
   return csv.str();
 }

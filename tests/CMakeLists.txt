@@ -18,8 +18,12 @@ add_executable(meshlm_tests
   test_machine_share.cpp
   test_assimp_formats.cpp
   test_core_helpers.cpp
+  test_occupancy_data.cpp
+  test_retrieval.cpp
 )
-target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_prepare meshlm_io meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_prepare meshlm_io meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json
+                      ${HDF5_LIBRARIES})
+target_include_directories(meshlm_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(meshlm_tests PRIVATE
   MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MESHLM_BINARY="$<TARGET_FILE:meshlm>")
@@ -48,6 +52,7 @@ add_executable(meshlm_model_tests
   test_distributed.cpp
   test_run_folder.cpp
   test_packing.cpp
+  test_pretraining.cpp
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep meshlm_prepare Catch2::Catch2
                       nlohmann_json::nlohmann_json)

@@ -42,6 +42,56 @@ SweepOptions quiet_sweep(const std::string& config) {
 
 }  // namespace
 
+TEST_CASE("meshlm eval --retrieval: the lookup row beside the generations, in every output", "[eval][retrieval]") {
+  TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir);
+  run_training({config, dir.path("run"), false, {"train.steps=4"}, true, 0});
+  EvalOptions o;
+  o.checkpoint = dir.path("run");
+  o.data = dir.path("data/train.h5");  // seen shapes: each one's own mesh is in the index
+  o.out = dir.path("eval");
+  o.samples = 500;
+  o.limit = 3;
+  o.progress = false;
+  o.sampling.max_tokens = 60;
+  o.retrieval = dir.path("data/train.h5");
+  o.retrieval_points = 128;
+  const EvalSummary s = run_evaluation(o);
+  REQUIRE(s.has_retrieval);
+  for (const auto& r : s.rows) {
+    INFO(r.uid);
+    CHECK(r.has_retrieval);
+    CHECK(r.retrieved_uid == r.uid);  // the lookup finds the shape itself
+    CHECK(r.retrieval.cd < 3 * r.floor.cd);
+    if (r.decoded) CHECK(!r.nearest_train_uid.empty());
+  }
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir.path("eval/summary.json")));
+  REQUIRE(j.contains("retrieval"));
+  CHECK(j["retrieval"]["cd"].get<double>() == Approx(s.retrieval_cd));
+  CHECK(j["ci95"].contains("retrieval_cd"));
+  CHECK_THAT(slurp(dir.path("eval/summary.md")), Catch::Contains("| retrieval"));
+  CHECK_THAT(slurp(dir.path("eval/report.html")), Catch::Contains("data-mesh='ret0'"));
+  CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains("retrieved_uid"));
+  CHECK_THAT(compare_evaluations({{"tiny", dir.path("eval")}}), Catch::Contains("| tiny: retrieval | "));
+  // generate takes the run folder, and a training mesh file feeds its training points.
+  {
+    std::vector<ChildProcess> child{spawn_child({MESHLM_BINARY, "generate", "--checkpoint", dir.path("run"), "--mesh",
+                                                 dir.path("assets/s0.obj"), "--max-tokens", "40", "--out", dir.path("g.obj")},
+                                                dir.path("generate.log"))};
+    wait_any(&child);
+    const std::string log = slurp(dir.path("generate.log"));
+    INFO(log);
+    // Past loading and sampling (an untrained model may emit tokens that do not decode).
+    CHECK_THAT(log, Catch::Contains("generated ") && !Catch::Contains("Is a directory"));
+  }
+  // A missing training split fails before the output folder is made.
+  o.retrieval = dir.path("missing.h5");
+  o.out = dir.path("eval2");
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("missing.h5"));
+  CHECK_FALSE(fs::exists(dir.path("eval2")));
+}
+
 TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eval]") {
   TempDir dir;
   test::prepare_data(dir);

@@ -16,8 +16,9 @@
 
 namespace meshlm::test {
 
-// `count` distinct squashed spheres, prepared into train/eval.
-inline void prepare_data(const TempDir& dir, int count = 8) {
+// `count` distinct squashed spheres, prepared into train/eval; occupancy
+// samples (on a coarse grid) only for the pretraining tests that need them.
+inline void prepare_data(const TempDir& dir, int count = 8, bool occupancy = false) {
   dir.file("assets/.keep", "");
   for (int i = 0; i < count; ++i) {
     Mesh m = test::icosphere();
@@ -30,6 +31,10 @@ inline void prepare_data(const TempDir& dir, int count = 8) {
   c.sdf_enabled = false;
   c.points_source = "mesh";
   c.points = 128;
+  c.occupancy_enabled = occupancy;
+  c.sdf_resolution = 32;
+  c.occupancy.uniform = 256;
+  c.occupancy.near = 256;
   c.eval_size = 2;
   c.progress = false;
   run_prepare(c);

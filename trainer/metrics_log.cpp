@@ -21,7 +21,8 @@ std::string to_json_line(const MetricsLine& m) {
   }
   if (m.has_val) {
     j["val_loss"] = m.val_loss;
-    j["val_perplexity"] = m.val_perplexity;
+    if (m.has_iou) j["val_iou"] = m.val_iou;
+    else j["val_perplexity"] = m.val_perplexity;
   }
   return j.dump();
 }
@@ -47,6 +48,8 @@ std::vector<MetricsLine> read_metrics(const std::string& path) {
       m.has_val = true;
       m.val_loss = j["val_loss"];
       m.val_perplexity = j.value("val_perplexity", 0.0);
+      m.has_iou = j.contains("val_iou");
+      m.val_iou = j.value("val_iou", 0.0);
     }
     out.push_back(m);
   }

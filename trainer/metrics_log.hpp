@@ -16,6 +16,8 @@ struct MetricsLine {
   long train_tokens = 0;  // predicted training tokens so far, over all ranks
   bool has_val = false;
   double val_loss = 0, val_perplexity = 0;
+  bool has_iou = false;  // occupancy pretraining's validation
+  double val_iou = 0;
 };
 
 class MetricsLog {

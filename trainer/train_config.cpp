@@ -34,6 +34,10 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.seed = r.get("seed", c.seed);
   c.threads = r.get("threads", c.threads);
   c.precision = r.get("precision", c.precision);
+  c.objective = r.get("objective", c.objective);
+  ConfigReader occupancy = r.child("occupancy");
+  c.occupancy_near_weight = occupancy.get("near_weight", c.occupancy_near_weight);
+  c.occupancy_kl_weight = occupancy.get("kl_weight", c.occupancy_kl_weight);
   c.validate();
   return c;
 }
@@ -51,6 +55,10 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(tokens_per_batch >= 0, "train.tokens_per_batch must not be negative (0: batch_size samples)");
   MESHLM_CHECK(precision == "float32" || precision == "bfloat16",
                "train.precision must be float32 or bfloat16, got '" << precision << "'");
+  MESHLM_CHECK(objective == "mesh" || objective == "occupancy",
+               "train.objective must be mesh or occupancy, got '" << objective << "'");
+  MESHLM_CHECK(occupancy_near_weight >= 0 && occupancy_kl_weight >= 0, "train.occupancy weights must not be negative");
+  MESHLM_CHECK(!occupancy() || !packed(), "train.objective occupancy does not pack (train.pack, train.tokens_per_batch)");
 }
 
 RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::string>& overrides) {
@@ -61,6 +69,12 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   c.train = TrainConfig::read(r.child("train"));
   c.loader = LoaderConfig::read(r.child("loader"));
   r.finish();
+  if (c.train.occupancy()) {
+    MESHLM_CHECK(c.model.encoder.occupancy_decoder,
+                 path << ": train.objective occupancy needs model.encoder.occupancy_decoder: true");
+    MESHLM_CHECK(c.model.encoder.trainable, path << ": train.objective occupancy needs model.encoder.trainable: true");
+  }
+  c.loader.occupancy = c.train.occupancy();
   c.loader.tokenizer = c.model.tokenizer;
   c.loader.bins = c.model.bins;
   c.loader.batch_size = c.train.batch_size;
@@ -83,7 +97,9 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  eval_every: "
     << c.train.eval_every << "\n  eval_batches: " << c.train.eval_batches << "\n  log_every: " << c.train.log_every
     << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
-    << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision << "\n";
+    << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision
+    << "\n  objective: " << c.train.objective << "\n  occupancy: {near_weight: " << c.train.occupancy_near_weight
+    << ", kl_weight: " << c.train.occupancy_kl_weight << "}\n";
   y << "loader:\n  shuffle: " << c.loader.shuffle << "\n  resample_points: " << c.loader.resample_points
     << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
     << c.loader.prefetch << "\n  augment: {enabled: " << c.loader.augment << ", scale_min: " << c.loader.scale_min

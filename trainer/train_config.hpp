@@ -43,6 +43,11 @@ struct TrainConfig {
   // "float32", or "bfloat16": autocast, bf16 matrix products with float32
   // weights, gradients and optimizer state.
   std::string precision = "float32";
+  // "mesh": next-token loss on mesh tokens; "occupancy": encoder pretraining
+  // (model/occupancy.hpp), the decoder unused, the encoder alone optimized.
+  std::string objective = "mesh";
+  bool occupancy() const { return objective == "occupancy"; }
+  double occupancy_near_weight = 0.1, occupancy_kl_weight = 1e-3;  // train.occupancy.{near_weight, kl_weight}
   bool bfloat16() const { return precision == "bfloat16"; }
   bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 

@@ -17,6 +17,8 @@
 #include "data/loader.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
+#include "model/model_file.hpp"
+#include "model/occupancy.hpp"
 #include "model/teacher_forcing.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/distributed.hpp"
@@ -41,15 +43,31 @@ struct MicroStep {
 // Forward and backward of one micro-batch. Across ranks the loss is the
 // token-weighted mean over the ranks' batches together, so that summed
 // gradients equal one process's gradient on the concatenated batch.
+OccupancyWeights occupancy_weights(const TrainConfig& t) { return {t.occupancy_near_weight, t.occupancy_kl_weight}; }
+
+// The micro-batch's loss and the count it averages over (predicted tokens;
+// occupancy queries for pretraining).
+LossOutput batch_loss(MeshLM& model, const std::vector<Sample>& samples, const RunConfig& c) {
+  if (c.train.occupancy()) {
+    const OccupancyBatch b = to_occupancy_batch(samples, c.train.points);
+    const OccupancyLoss l = occupancy_loss(model->point_encoder->shape(), b, occupancy_weights(c.train), true);
+    LossOutput out;
+    out.loss = l.loss;
+    out.tokens = l.queries;
+    return out;
+  }
+  const SampleBatch b = to_sample_batch(samples, c.train.points, c.train.packed());
+  torch::Tensor face_ids;
+  if (c.model.face_count_condition) face_ids = model->face_count_ids(b.faces, true);
+  AutocastScope autocast(c.train.bfloat16());
+  return c.train.packed() ? model->forward_packed(b.points, b.packed, face_ids) : model->forward(b.points, b.tokens, face_ids);
+}
+
 MicroStep micro_step(MeshLM& model, const std::vector<Sample>& samples, const RunConfig& c, Distributed& dist) {
   MicroStep m;
   LossOutput out;
   if (!samples.empty()) {
-    const SampleBatch b = to_sample_batch(samples, c.train.points, c.train.packed());
-    torch::Tensor face_ids;
-    if (c.model.face_count_condition) face_ids = model->face_count_ids(b.faces, true);
-    AutocastScope autocast(c.train.bfloat16());
-    out = c.train.packed() ? model->forward_packed(b.points, b.packed, face_ids) : model->forward(b.points, b.tokens, face_ids);
+    out = batch_loss(model, samples, c);
     m.tokens = out.tokens;
   }
   if (dist.world_size() == 1) {
@@ -179,9 +197,17 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
   }
   if (eval_now) {
     line.has_val = true;
-    line.val_loss = teacher_forced_loss(model, c.train.eval_data, c.loader, c.train.eval_batches, c.train.points,
-                                        c.train.bfloat16()).mean_loss;
-    line.val_perplexity = std::exp(line.val_loss);
+    if (c.train.occupancy()) {
+      const OccupancyScores scores = score_occupancy(model, c.train.eval_data, c.loader, c.train.eval_batches, c.train.points,
+                                                     occupancy_weights(c.train));
+      line.val_loss = scores.loss;
+      line.val_iou = scores.iou;
+      line.has_iou = true;
+    } else {
+      line.val_loss = teacher_forced_loss(model, c.train.eval_data, c.loader, c.train.eval_batches, c.train.points,
+                                          c.train.bfloat16()).mean_loss;
+      line.val_perplexity = std::exp(line.val_loss);
+    }
     if (state.best_val_loss < 0 || line.val_loss < state.best_val_loss) {
       state.best_val_loss = line.val_loss;
       state.best_step = state.step;
@@ -193,7 +219,10 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
     if (!quiet)
       std::printf("step %6ld  loss %.4f  lr %.2e  %.0f tok/s  %.2f s/step  ETA %.0f s%s\n", state.step, r.loss, r.lr,
                   line.tokens_per_s, line.seconds_per_step, eta,
-                  line.has_val ? ("  val_loss " + std::to_string(line.val_loss)).c_str() : "");
+                  line.has_val ? ("  val_loss " + std::to_string(line.val_loss) +
+                                  (line.has_iou ? "  val_iou " + std::to_string(line.val_iou) : std::string()))
+                                     .c_str()
+                               : "");
     std::fflush(stdout);
     metrics.write_curve();
     log = StepLog{};
@@ -230,8 +259,11 @@ TrainSummary run_training(const TrainRunOptions& o) {
   torch::manual_seed(c.train.seed);
   MeshLM model(c.model);
   model->train();
+  // A pretrained encoder (before the run folder is touched: a wrong file fails here).
+  if (resume_from.empty() && !c.model.encoder.init.empty()) load_encoder_weights(*model, c.model.encoder.init);
+  // Pretraining optimizes the encoder alone; the decoder is not run.
   std::vector<torch::Tensor> params;
-  for (auto& p : model->parameters())
+  for (auto& p : c.train.occupancy() ? model->point_encoder->parameters() : model->parameters())
     if (p.requires_grad()) params.push_back(p);
   torch::optim::AdamW optimizer(params, torch::optim::AdamWOptions(c.train.lr)
                                             .betas({c.train.betas[0], c.train.betas[1]})

@@ -10,5 +10,7 @@ add_library(meshlm_mesh
   point_index.cpp
   chamfer.cpp
   watertight.cpp
+  surface_sampling.cpp
+  iso_surface.cpp
 )
 target_link_libraries(meshlm_mesh PUBLIC meshlm_core Eigen3::Eigen PRIVATE meshlm_openvdb)

@@ -49,17 +49,24 @@ PointCloud sample_surface(const Mesh& mesh, int count, std::uint64_t seed) {
   return out;
 }
 
-PointCloud normalize_for_encoder(const PointCloud& points) {
+EncoderFrame encoder_frame(const PointCloud& points) {
   MESHLM_CHECK(points.rows() > 0, "empty point cloud");
   MESHLM_CHECK(points.allFinite(), "point cloud has non-finite values");
-  PointCloud out = points;
   const Eigen::RowVector3f lo = points.leftCols<3>().colwise().minCoeff();
   const Eigen::RowVector3f hi = points.leftCols<3>().colwise().maxCoeff();
-  const Eigen::RowVector3f centre = (lo + hi) / 2.0f;
-  out.leftCols<3>().rowwise() -= centre;
-  const float extent = out.leftCols<3>().cwiseAbs().maxCoeff();
+  EncoderFrame frame;
+  frame.centre = (lo + hi) / 2.0f;
+  const float extent = (points.leftCols<3>().rowwise() - frame.centre).cwiseAbs().maxCoeff();
   MESHLM_CHECK(extent > 0, "point cloud collapses to a single point");
-  out.leftCols<3>() *= 0.9995f / extent;
+  frame.scale = 0.9995f / extent;
+  return frame;
+}
+
+PointCloud normalize_for_encoder(const PointCloud& points) {
+  const EncoderFrame frame = encoder_frame(points);
+  PointCloud out = points;
+  out.leftCols<3>().rowwise() -= frame.centre;
+  out.leftCols<3>() *= frame.scale;
   for (Eigen::Index i = 0; i < out.rows(); ++i) {
     const float n = out.row(i).rightCols<3>().norm();
     if (n > 0) out.row(i).rightCols<3>() /= n;

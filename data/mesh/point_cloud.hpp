@@ -25,6 +25,14 @@ PointCloud sample_surface(const Mesh& mesh, int count, std::uint64_t seed);
 // so that the largest |coordinate| is 0.9995, normals to unit length.
 PointCloud normalize_for_encoder(const PointCloud& points);
 
+// The map normalize_for_encoder applies to coordinates, x -> (x - centre) *
+// scale, so that other points (occupancy queries) move with the cloud.
+struct EncoderFrame {
+  Eigen::RowVector3f centre;
+  float scale = 1;
+};
+EncoderFrame encoder_frame(const PointCloud& points);
+
 // What the encoder sees of a stored cloud, in training and in generation
 // alike: the whole cloud normalized, then its first `count` points (0: all).
 // Normalizing only the subset would move and scale it by a percent or so,

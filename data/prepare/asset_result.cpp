@@ -11,7 +11,7 @@
 namespace meshlm {
 namespace {
 
-constexpr char kMagic[8] = {'M', 'L', 'W', 'O', 'R', 'K', '0', '1'};
+constexpr char kMagic[8] = {'M', 'L', 'W', 'O', 'R', 'K', '0', '2'};
 
 template <typename T>
 void put(std::ostream& out, const T& v) {
@@ -61,6 +61,10 @@ void write_asset_result(const std::string& path, const AssetResult& r) {
       out.write(reinterpret_cast<const char*>(r.mesh.vertices.data()), static_cast<std::streamsize>(r.mesh.vertices.size() * sizeof(double)));
       out.write(reinterpret_cast<const char*>(r.mesh.faces.data()), static_cast<std::streamsize>(r.mesh.faces.size() * sizeof(int)));
       out.write(reinterpret_cast<const char*>(r.points.data()), static_cast<std::streamsize>(r.points.size() * sizeof(float)));
+      const OccupancySamples& o = r.occupancy;
+      put<std::uint32_t>(out, static_cast<std::uint32_t>(o.points.rows()));
+      out.write(reinterpret_cast<const char*>(o.points.data()), static_cast<std::streamsize>(o.points.size() * sizeof(float)));
+      out.write(reinterpret_cast<const char*>(o.labels.data()), static_cast<std::streamsize>(o.labels.size()));
     }
   });
 }
@@ -86,6 +90,13 @@ bool read_asset_result(const std::string& path, AssetResult* r) {
     if (!in.get_bytes(out.mesh.vertices.data(), out.mesh.vertices.size() * sizeof(double)) ||
         !in.get_bytes(out.mesh.faces.data(), out.mesh.faces.size() * sizeof(int)) ||
         !in.get_bytes(out.points.data(), out.points.size() * sizeof(float)))
+      return false;
+    std::uint32_t nq = 0;
+    if (!in.get(&nq) || nq > (1u << 24)) return false;
+    out.occupancy.points.resize(nq, 3);
+    out.occupancy.labels.resize(nq);
+    if (!in.get_bytes(out.occupancy.points.data(), out.occupancy.points.size() * sizeof(float)) ||
+        !in.get_bytes(out.occupancy.labels.data(), nq))
       return false;
     if (nf > 0 && (out.mesh.faces.minCoeff() < 0 || out.mesh.faces.maxCoeff() >= static_cast<int>(nv))) return false;
   }

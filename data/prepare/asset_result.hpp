@@ -6,6 +6,7 @@
 
 #include "data/mesh/mesh.hpp"
 #include "data/mesh/point_cloud.hpp"
+#include "data/mesh/surface_sampling.hpp"
 
 namespace meshlm {
 
@@ -15,6 +16,7 @@ struct AssetResult {
   std::string reason, detail;  // why it was rejected
   Mesh mesh;                   // normalized, when kept
   PointCloud points;
+  OccupancySamples occupancy;  // empty when data.occupancy is off
   float sdf_chamfer = -1;
   bool sdf_checked = false;
 

@@ -10,13 +10,13 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/fnv1a.hpp"
 #include "core/parallel_for.hpp"
 #include "core/statistics.hpp"
 #include "data/dataset.hpp"
@@ -26,6 +26,7 @@
 #include "data/mesh/clean.hpp"
 #include "data/mesh/point_cloud.hpp"
 #include "data/mesh/quantize.hpp"
+#include "data/mesh/surface_sampling.hpp"
 #include "data/mesh/watertight.hpp"
 #include "data/prepare/asset_result.hpp"
 #include "data/prepare/dedup.hpp"
@@ -51,6 +52,17 @@ PrepareConfig PrepareConfig::read(ConfigReader r) {
   return c;
 }
 
+DatasetLayout PrepareConfig::layout() const {
+  DatasetLayout l;
+  l.sampling.source = points_source;
+  l.sampling.resolution = sdf_resolution;
+  l.sampling.points = points;
+  l.sampling.seed = seed;
+  l.has_occupancy = occupancy_enabled;
+  l.occupancy = occupancy;
+  return l;
+}
+
 namespace {
 
 void put_value(std::ostream& out, const std::vector<std::string>& v) {
@@ -66,7 +78,7 @@ void put_value(std::ostream& out, const T& v) {
 std::string PrepareConfig::asset_settings_key() const {
   std::ostringstream out;
   out.precision(17);
-  out << "v2";
+  out << "v3";
   for_each_setting(*this, [&](const std::string& section, const char* key, const auto& value, bool per_asset) {
     if (!per_asset) return;
     out << ' ' << (section.empty() ? "" : section + ".") << key << '=';
@@ -83,6 +95,10 @@ void PrepareConfig::validate() const {
   MESHLM_CHECK(sdf_samples > 0 && points > 0, "data.sdf.samples and data.points.count must be positive");
   MESHLM_CHECK(points_source == "watertight" || points_source == "mesh",
                "data.points.source must be 'watertight' or 'mesh', got '" << points_source << "'");
+  MESHLM_CHECK(!occupancy_enabled || (occupancy.uniform >= 0 && occupancy.near >= 0 && occupancy.count() > 0),
+               "data.occupancy.uniform and .near must be non-negative and not both 0 (or data.occupancy.enabled: false)");
+  MESHLM_CHECK(!occupancy_enabled || (occupancy.near_sigma >= 0 && occupancy.box > 0.5),
+               "data.occupancy.near_sigma must be >= 0 and data.occupancy.box > 0.5 (the mesh fills [-0.5, 0.5])");
   MESHLM_CHECK(eval_size >= 0 && workers >= 0, "data.eval_size and data.workers must not be negative");
   MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5,
                "data.eval_max_fraction must be in [0, 0.5], got " << eval_max_fraction);
@@ -92,10 +108,6 @@ void PrepareConfig::validate() const {
 namespace {
 
 std::string uid_of(const std::string& path) { return fs::path(path).stem().string(); }
-
-std::uint64_t seed_for(const std::string& uid, std::uint64_t seed) {
-  return Fnv1a(Fnv1a::kOffset ^ seed).add(uid).value();
-}
 
 Points3 surface_points(const Mesh& m, int count, std::uint64_t seed) {
   return sample_surface(m, count, seed).leftCols<3>();
@@ -127,11 +139,13 @@ AssetResult process_asset(const std::string& path, const PrepareConfig& c) {
   } catch (const Error& e) {
     return r.reject("empty_after_cleaning", e.what());
   }
-  const std::uint64_t seed = seed_for(r.uid, c.seed);
+  const std::uint64_t seed = asset_seed(r.uid, c.seed);
+  std::optional<WatertightVolume> volume;
   Mesh watertight;
-  if (c.sdf_enabled || c.points_source == "watertight") {
+  if (c.sdf_enabled || c.points_source == "watertight" || c.occupancy_enabled) {
     try {
-      watertight = watertight_surface(r.mesh, c.sdf_resolution);
+      volume.emplace(r.mesh, c.sdf_resolution);
+      watertight = volume->surface();
     } catch (const Error& e) {
       return r.reject("sdf_failure", e.what());
     }
@@ -142,7 +156,9 @@ AssetResult process_asset(const std::string& path, const PrepareConfig& c) {
     r.sdf_checked = true;
     if (r.sdf_chamfer > c.sdf_threshold) return r.reject("sdf_failure", "chamfer " + std::to_string(r.sdf_chamfer));
   }
-  r.points = sample_surface(c.points_source == "watertight" ? watertight : r.mesh, c.points, seed + 2);
+  const DatasetLayout layout = c.layout();
+  r.points = stored_cloud(r.mesh, r.uid, layout.sampling, &watertight);
+  if (c.occupancy_enabled) r.occupancy = sample_occupancy(*volume, watertight, r.uid, c.occupancy, c.seed);
   r.kept = true;
   return r;
 }
@@ -200,7 +216,7 @@ void write_report(const std::string& dir, const PrepareReport& r, const nlohmann
 
 // Dedup, split and write: shared by prepare (in memory) and merge-datasets.
 void assemble(std::vector<DatasetRecord> records, const std::string& output, int eval_size, double eval_max_fraction,
-              std::uint64_t seed, double tolerance, int points, PrepareReport* report) {
+              std::uint64_t seed, double tolerance, const DatasetLayout& layout, PrepareReport* report) {
   std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.uid < b.uid; });
   std::vector<DedupItem> items;
   for (const auto& r : records) items.push_back({r.uid, r.mesh});
@@ -218,7 +234,7 @@ void assemble(std::vector<DatasetRecord> records, const std::string& output, int
   const std::size_t n_eval = std::min<std::size_t>(
       eval_size, static_cast<std::size_t>(std::floor(eval_max_fraction * static_cast<double>(order.size()) + 1e-9)));
   std::set<int> eval(order.begin(), order.begin() + static_cast<long>(n_eval));
-  DatasetWriter train((fs::path(output) / "train.h5").string(), points), val((fs::path(output) / "eval.h5").string(), points);
+  DatasetWriter train((fs::path(output) / "train.h5").string(), layout), val((fs::path(output) / "eval.h5").string(), layout);
   for (int i : kept) (eval.count(i) ? val : train).append(records[i]);
   report->train = train.size();
   report->eval = val.size();
@@ -295,17 +311,18 @@ PrepareReport run_prepare(const PrepareConfig& c) {
       rejected_assets.push_back({{"uid", r.uid}, {"source", r.source}, {"reason", r.reason}, {"detail", r.detail}});
       continue;
     }
-    records.push_back({r.uid, r.source, std::move(r.mesh), std::move(r.points), r.sdf_checked ? r.sdf_chamfer : -1.0f, 0});
+    records.push_back({r.uid, r.source, std::move(r.mesh), std::move(r.points), r.sdf_checked ? r.sdf_chamfer : -1.0f, 0,
+                       std::move(r.occupancy)});
   }
   if (c.shard_count > 1) {
     const std::string name = "shard-" + std::to_string(c.shard_index) + "-of-" + std::to_string(c.shard_count) + ".h5";
-    DatasetWriter shard((fs::path(c.output) / name).string(), c.points);
+    DatasetWriter shard((fs::path(c.output) / name).string(), c.layout());
     for (const auto& r : records) shard.append(r);
     shard.close();
     report.kept = static_cast<long>(records.size());
     report.outputs = {(fs::path(c.output) / name).string()};
   } else {
-    assemble(std::move(records), c.output, c.eval_size, c.eval_max_fraction, c.seed, c.dedup_tolerance, c.points, &report);
+    assemble(std::move(records), c.output, c.eval_size, c.eval_max_fraction, c.seed, c.dedup_tolerance, c.layout(), &report);
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report(c.output, report, rejected_assets);
@@ -320,12 +337,14 @@ PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::
   fs::create_directories(output, ec);
   MESHLM_CHECK(!ec, output << ": cannot create the output folder: " << ec.message());
   std::vector<DatasetRecord> records;
-  int points = -1;
+  std::optional<DatasetLayout> layout;
   for (const auto& path : inputs) {
     DatasetReader reader(path);
-    MESHLM_CHECK(points < 0 || reader.points_per_mesh() == points,
-                 path << ": " << reader.points_per_mesh() << " points per mesh, the other inputs have " << points);
-    points = reader.points_per_mesh();
+    MESHLM_CHECK(!layout || reader.layout() == *layout,
+                 path << ": made with other sampling settings than " << inputs.front() << " (points "
+                      << reader.points_per_mesh() << " vs " << layout->sampling.points << ", occupancy queries "
+                      << reader.layout().occupancy_per_mesh() << " vs " << layout->occupancy_per_mesh() << ")");
+    layout = reader.layout();
     for (long i = 0; i < reader.size(); ++i) records.push_back(reader.read(i));
   }
   PrepareReport report;
@@ -333,7 +352,7 @@ PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::
   for (const auto& r : records)
     if (r.sdf_chamfer >= 0) report.sdf_chamfer.push_back(r.sdf_chamfer);
   MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5, "merge-datasets: eval_max_fraction must be in [0, 0.5]");
-  assemble(std::move(records), output, eval_size, eval_max_fraction, seed, dedup_tolerance, points, &report);
+  assemble(std::move(records), output, eval_size, eval_max_fraction, seed, dedup_tolerance, *layout, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report(output, report, nlohmann::json::array());
   return report;

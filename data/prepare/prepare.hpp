@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/config_reader.hpp"
+#include "data/dataset.hpp"
 #include "data/mesh/point_cloud.hpp"
 
 namespace meshlm {
@@ -24,6 +25,8 @@ struct PrepareConfig {
   double sdf_threshold = 0.05;  // dev corpus: Chamfer 0.016 .. 0.045 (median 0.026) at 128^3
   int points = kDefaultStoredPoints;
   std::string points_source = "watertight";  // or "mesh"
+  bool occupancy_enabled = true;
+  OccupancySampling occupancy;
   double dedup_tolerance = 1e-3;
   int eval_size = 4000;  // capped at eval_max_fraction of the kept meshes
   // The cap keeps a large default eval_size from emptying a small corpus'
@@ -58,6 +61,11 @@ struct PrepareConfig {
     f("sdf", "threshold", c.sdf_threshold, true);
     f("points", "count", c.points, true);
     f("points", "source", c.points_source, true);
+    f("occupancy", "enabled", c.occupancy_enabled, true);
+    f("occupancy", "uniform", c.occupancy.uniform, true);
+    f("occupancy", "near", c.occupancy.near, true);
+    f("occupancy", "near_sigma", c.occupancy.near_sigma, true);
+    f("occupancy", "box", c.occupancy.box, true);
     f("dedup", "tolerance", c.dedup_tolerance, false);
     f("", "eval_size", c.eval_size, false);
     f("", "eval_max_fraction", c.eval_max_fraction, false);
@@ -68,6 +76,8 @@ struct PrepareConfig {
   // The per-asset settings as text: results in `output`/work are reused only
   // under the same key.
   std::string asset_settings_key() const;
+  // What the datasets written under these settings hold.
+  DatasetLayout layout() const;
 };
 
 struct PrepareReport {

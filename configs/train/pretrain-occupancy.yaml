@@ -1,0 +1,30 @@
+# Encoder pretraining (Michelangelo's ShapeVAE recipe at CPU scale): the tiny
+# model's point encoder, with its geometry decoder, learns occupancy of the
+# corpus's shapes; the mesh decoder is not run. A mesh-training run then starts
+# from it with model.encoder.init=RUN (frozen: encoder.trainable false, as the
+# official recipe; or fine-tuned). Data: `make pretrain-data` (make corpus's
+# meshes with occupancy samples, 20% held out).
+#   build/meshlm train --config configs/train/pretrain-occupancy.yaml --run-dir runs/pretrain
+#   build/meshlm eval-occupancy --checkpoint runs/pretrain --data pretrain-data/corpus/eval.h5 --out runs/pretrain-eval
+defaults: [tiny.yaml]
+model:
+  encoder: {trainable: true, occupancy_decoder: true}
+train:
+  objective: occupancy
+  occupancy: {near_weight: 0.1, kl_weight: 1.0e-3}
+  train_data: pretrain-data/corpus/train.h5
+  eval_data: pretrain-data/corpus/eval.h5
+  steps: 6000
+  batch_size: 8
+  points: 4096
+  lr: 5.0e-4
+  warmup_start_lr: 1.0e-6
+  min_lr: 5.0e-5
+  warmup_steps: 200
+  eval_every: 250
+  eval_batches: 16
+  checkpoint_every: 250
+  keep_last: 2
+loader:
+  # The loader's reference augmentation: the encoder learns shapes, not poses.
+  augment: {enabled: true, scale_min: 0.75, scale_max: 1.25, rotate: true, shift_scale: 0.1}
