@@ -60,6 +60,31 @@ LoaderStats Loader::stats() const {
   return stats_;
 }
 
+std::vector<Eigen::Index> Loader::query_rows(int uniform, int total, long index, int epoch) const {
+  std::vector<Eigen::Index> rows;
+  const int want = config_.occupancy_queries;
+  if (want <= 0 || want >= total) {
+    for (int i = 0; i < total; ++i) rows.push_back(i);
+    return rows;
+  }
+  // Its own stream, so that the augmentation draws stay what they were.
+  std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(epoch),
+                    static_cast<std::uint64_t>(index), std::uint64_t{13}};
+  std::mt19937_64 rng(seq);
+  const int from_uniform = std::min(uniform, std::max(want / 2, want - (total - uniform)));
+  auto pick = [&](int begin, int end, int count) {
+    std::vector<Eigen::Index> all;
+    for (int i = begin; i < end; ++i) all.push_back(i);
+    std::shuffle(all.begin(), all.end(), rng);
+    all.resize(static_cast<std::size_t>(count));
+    std::sort(all.begin(), all.end());
+    rows.insert(rows.end(), all.begin(), all.end());
+  };
+  pick(0, uniform, from_uniform);
+  pick(uniform, total, want - from_uniform);
+  return rows;
+}
+
 bool Loader::make_sample(long index, int epoch, Sample* out) const {
   DatasetRecord r = reader_->read(index);
   std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(epoch),
@@ -125,14 +150,19 @@ bool Loader::make_sample(long index, int epoch, Sample* out) const {
   const EncoderFrame frame = encoder_frame(p);
   out->points = normalize_for_encoder(p);
   if (config_.occupancy) {
-    const QueryPoints& qs = r.occupancy.points;
-    out->queries.resize(qs.rows(), 3);
-    for (Eigen::Index i = 0; i < qs.rows(); ++i) {
-      const Eigen::Vector3d x = (linear * qs.row(i).transpose().cast<double>() + shift - centre.transpose()) / extent;
-      out->queries.row(i) = (x.transpose().cast<float>() - frame.centre) * frame.scale;
+    const int uniform = reader_->layout().occupancy.uniform;
+    const std::vector<Eigen::Index> rows = query_rows(uniform, static_cast<int>(r.occupancy.points.rows()), index, epoch);
+    out->queries.resize(static_cast<Eigen::Index>(rows.size()), 3);
+    out->labels.resize(rows.size());
+    out->uniform_queries = 0;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const Eigen::Index i = rows[k];
+      const Eigen::Vector3d x =
+          (linear * r.occupancy.points.row(i).transpose().cast<double>() + shift - centre.transpose()) / extent;
+      out->queries.row(static_cast<Eigen::Index>(k)) = (x.transpose().cast<float>() - frame.centre) * frame.scale;
+      out->labels[k] = r.occupancy.labels[static_cast<std::size_t>(i)];
+      out->uniform_queries += i < uniform;
     }
-    out->labels = r.occupancy.labels;
-    out->uniform_queries = reader_->layout().occupancy.uniform;
   }
   return true;
 }

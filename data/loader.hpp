@@ -47,6 +47,18 @@ struct LoaderConfig {
   // their labels, the mesh neither tokenized nor filtered. Set from
   // train.objective, not read from `loader:`.
   bool occupancy = false;
+  // > 0: each sample takes this many of its stored queries, half uniform and
+  // half near (a fresh seeded subset every epoch, as Michelangelo samples
+  // its volume and near points); 0: all. Set from train.occupancy.queries.
+  int occupancy_queries = 0;
+
+  // The same without augmentation, point resampling or shuffling: how
+  // validation and evaluation read a split.
+  LoaderConfig for_scoring() const {
+    LoaderConfig c = *this;
+    c.augment = c.resample_points = c.shuffle = false;
+    return c;
+  }
 
   static LoaderConfig read(ConfigReader section);
   void validate() const;
@@ -93,6 +105,8 @@ class Loader {
   // Samples of an epoch this rank takes: with several ranks the tail that not
   // every rank would get is left out, so that all step together.
   long samples_per_rank() const;
+  // Which stored occupancy queries a sample takes (uniform rows first).
+  std::vector<Eigen::Index> query_rows(int uniform, int total, long index, int epoch) const;
   void stop();
   void produce(int epoch, long skip);
 

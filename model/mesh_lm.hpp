@@ -88,4 +88,19 @@ class MeshLMImpl : public torch::nn::Module {
 };
 TORCH_MODULE(MeshLM);
 
+// Eval mode without a graph for a scope (validation, scoring); the module's
+// mode is restored after.
+class ScoringScope {
+ public:
+  explicit ScoringScope(torch::nn::Module& module) : module_(module), was_training_(module.is_training()) { module.eval(); }
+  ~ScoringScope() { module_.train(was_training_); }
+  ScoringScope(const ScoringScope&) = delete;
+  ScoringScope& operator=(const ScoringScope&) = delete;
+
+ private:
+  torch::NoGradGuard no_grad_;
+  torch::nn::Module& module_;
+  bool was_training_;
+};
+
 }  // namespace meshlm

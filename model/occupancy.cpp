@@ -67,15 +67,11 @@ double occupancy_iou(const torch::Tensor& predicted, const torch::Tensor& labels
 
 OccupancyScores score_occupancy(MeshLM& model, const std::string& data, LoaderConfig loader, long max_batches, int points,
                                 const OccupancyWeights& weights) {
-  loader.augment = false;
-  loader.resample_points = false;
-  loader.shuffle = false;
   loader.occupancy = true;
-  Loader reader(data, loader);
+  loader.occupancy_queries = 0;  // every stored query scores
+  Loader reader(data, loader.for_scoring());
   reader.start_epoch(0);
-  torch::NoGradGuard no_grad;
-  const bool was_training = model->is_training();
-  model->eval();
+  const ScoringScope scoring(*model);
   OccupancyScores s;
   double loss_sum = 0, iou_sum = 0, volume_sum = 0, right = 0, total = 0;
   std::vector<Sample> samples;
@@ -97,7 +93,6 @@ OccupancyScores score_occupancy(MeshLM& model, const std::string& data, LoaderCo
     total += static_cast<double>(b.labels.numel());
     s.shapes += static_cast<long>(samples.size());
   }
-  model->train(was_training);
   MESHLM_CHECK(s.shapes > 0, data << ": no shapes to score occupancy on");
   const double n = static_cast<double>(s.shapes);
   s.loss = loss_sum / n;

@@ -140,6 +140,16 @@ torch::Tensor ShapePosterior::kl() const {
 ShapePerceiverImpl::ShapePerceiverImpl(const EncoderConfig& c) : embed_dim_(c.embed_dim) {
   encoder = register_module("encoder", CrossAttentionEncoder(c));
   pre_kl = register_module("pre_kl", nn::Linear(c.width, 2 * c.embed_dim));
+  // meshlm's start, not Michelangelo's: a fresh encoder's posterior starts
+  // narrow (log-variance bias -4, std 0.14). Starting at std 1 the sampled
+  // latents are mostly noise, and a geometry decoder trained on them reads
+  // the posterior mean (what the mesh decoder is fed) as another input: at
+  // 300 steps on ellipsoids, IoU 0.63 from samples but 0.08 from the mean.
+  // Loaded weights replace it; mesh training never reads the variance half.
+  {
+    torch::NoGradGuard no_grad;
+    pre_kl->bias.index({torch::indexing::Slice(c.embed_dim, 2 * c.embed_dim)}).fill_(-4.0);
+  }
   post_kl = register_module("post_kl", nn::Linear(c.embed_dim, c.width));
   transformer = register_module("transformer", PerceiverTransformer(c.width, c.heads, c.decoder_layers, c.qkv_bias));
   if (c.occupancy_decoder) geo_decoder = register_module("geo_decoder", CrossAttentionDecoder(c));

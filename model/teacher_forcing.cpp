@@ -27,14 +27,9 @@ SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points, bool
 
 TeacherForcedLoss teacher_forced_loss(MeshLM& model, const std::string& data, LoaderConfig loader, long max_batches,
                                       int points, bool bfloat16) {
-  loader.augment = false;
-  loader.resample_points = false;
-  loader.shuffle = false;
-  Loader reader(data, loader);
+  Loader reader(data, loader.for_scoring());
   reader.start_epoch(0);
-  torch::NoGradGuard no_grad;
-  const bool was_training = model->is_training();
-  model->eval();
+  const ScoringScope scoring(*model);
   TeacherForcedLoss result;
   double loss_sum = 0;
   std::vector<Sample> samples;
@@ -48,7 +43,6 @@ TeacherForcedLoss teacher_forced_loss(MeshLM& model, const std::string& data, Lo
     result.tokens += out.tokens;
     result.samples += static_cast<long>(samples.size());
   }
-  model->train(was_training);
   result.mean_loss = result.tokens > 0 ? loss_sum / static_cast<double>(result.tokens) : std::nan("");
   return result;
 }

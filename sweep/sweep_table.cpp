@@ -72,6 +72,21 @@ std::string separated_differences(const std::vector<SweepRow>& rows) {
                                     : "; every difference not listed is within the noise:\n" + listed);
 }
 
+// (printed cells, the variants that print them) for every distinct non-empty
+// `cells_of(row)`, in the order they first appear.
+template <typename F>
+std::vector<std::pair<std::string, std::string>> merged_rows(const std::vector<SweepRow>& rows, F&& cells_of) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& r : rows) {
+    const std::string cells = cells_of(r);
+    if (cells.empty()) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const auto& f) { return f.first == cells; });
+    if (it == out.end()) out.push_back({cells, r.name});
+    else it->second += ", " + r.name;
+  }
+  return out;
+}
+
 std::string bound(const SweepRow& r, const std::string& name, int which) {
   const auto it = r.ci.find(name);
   if (it == r.ci.end()) return "";
@@ -97,32 +112,22 @@ std::string sweep_table_markdown(const std::vector<SweepRow>& rows, const SweepR
        << format_fixed(r.train_seconds, 0) << " | " << format_fixed(r.tokens_per_s, 0) << " | "
        << format_fixed(r.train_peak_mb, 0) << " |\n";
   }
-  // Variants evaluated on the same meshes with the same samples share a floor;
-  // rows are merged by their printed values.
-  std::vector<std::pair<std::string, std::string>> floors;  // printed cells, variant names
-  for (const auto& r : rows) {
-    if (!r.ok) continue;
-    const std::string cells = format_fixed(r.floor_cd * 100) + " | " + format_fixed(r.floor_ecd * 100) + " | " +
-                              format_fixed(r.floor_nc);
-    auto it = std::find_if(floors.begin(), floors.end(), [&](const auto& f) { return f.first == cells; });
-    if (it == floors.end()) floors.push_back({cells, r.name});
-    else it->second += ", " + r.name;
-  }
+  // Variants evaluated on the same meshes with the same samples share a floor
+  // (and a retrieval result); rows are merged by their printed values.
+  const auto floors = merged_rows(rows, [](const SweepRow& r) {
+    return r.ok ? format_fixed(r.floor_cd * 100) + " | " + format_fixed(r.floor_ecd * 100) + " | " + format_fixed(r.floor_nc)
+                : std::string();
+  });
   for (const auto& f : floors)
     md << "| sampling floor (ground truth vs itself" << (floors.size() > 1 ? ": " + f.second : "") << ") | " << f.first
        << " | | | | | | | | | | | |\n";
-  // The lookup table beside the models: one row per distinct retrieval result.
-  std::vector<std::pair<std::string, std::string>> lookups;
-  for (const auto& r : rows) {
-    if (!r.ok || !r.has_retrieval) continue;
-    const std::string cells = with_ci(r, "retrieval_cd", r.retrieval_cd, 100) + " | " +
-                              with_ci(r, "retrieval_ecd", r.retrieval_ecd, 100) + " | " + with_ci(r, "retrieval_nc", r.retrieval_nc) +
-                              " | | " + with_ci(r, "retrieval_num_f", r.retrieval_num_f, 1, 1) + " | | " +
-                              with_ci(r, "retrieval_f_ratio", r.retrieval_f_ratio);
-    auto it = std::find_if(lookups.begin(), lookups.end(), [&](const auto& f) { return f.first == cells; });
-    if (it == lookups.end()) lookups.push_back({cells, r.name});
-    else it->second += ", " + r.name;
-  }
+  // The lookup table beside the models.
+  const auto lookups = merged_rows(rows, [](const SweepRow& r) {
+    if (!r.ok || !r.has_retrieval) return std::string();
+    return with_ci(r, "retrieval_cd", r.retrieval_cd, 100) + " | " + with_ci(r, "retrieval_ecd", r.retrieval_ecd, 100) + " | " +
+           with_ci(r, "retrieval_nc", r.retrieval_nc) + " | | " + with_ci(r, "retrieval_num_f", r.retrieval_num_f, 1, 1) +
+           " | | " + with_ci(r, "retrieval_f_ratio", r.retrieval_f_ratio);
+  });
   for (const auto& l : lookups)
     md << "| retrieval (nearest training cloud" << (lookups.size() > 1 ? ": " + l.second : "") << ") | " << l.first
        << " | | | | | | | |\n";

@@ -235,6 +235,38 @@ TEST_CASE("loader: occupancy queries move with the cloud (same augmentation, sam
   }
 }
 
+TEST_CASE("loader: a seeded subset of the queries per epoch, half uniform, half near", "[occupancy][loader]") {
+  TempDir dir;
+  const std::string train = prepare_spheres(dir, true);
+  const DatasetReader reader(train);
+  LoaderConfig lc;
+  lc.occupancy = true;
+  lc.augment = false;
+  lc.occupancy_queries = 40;
+  const Loader loader(train, lc), again(train, lc);
+  Sample a, b, c;
+  REQUIRE(loader.make_sample(0, 0, &a));
+  REQUIRE(again.make_sample(0, 0, &b));
+  REQUIRE(loader.make_sample(0, 1, &c));
+  REQUIRE(a.queries.rows() == 40);
+  CHECK(a.uniform_queries == 20);
+  CHECK(a.queries == b.queries);  // a rerun takes the same subset
+  CHECK(a.queries != c.queries);  // another epoch another one
+  // Each taken query keeps its own label: find it among the stored ones.
+  lc.occupancy_queries = 0;
+  const Loader whole(train, lc);
+  Sample all;
+  REQUIRE(whole.make_sample(0, 0, &all));
+  for (Eigen::Index k = 0; k < a.queries.rows(); ++k) {
+    Eigen::Index found = -1;
+    for (Eigen::Index i = 0; i < all.queries.rows() && found < 0; ++i)
+      if (all.queries.row(i) == a.queries.row(k)) found = i;
+    REQUIRE(found >= 0);
+    CHECK(a.labels[static_cast<std::size_t>(k)] == all.labels[static_cast<std::size_t>(found)]);
+    CHECK((k < 20) == (found < all.uniform_queries));  // uniform ones first
+  }
+}
+
 TEST_CASE("encoder input from a mesh file: exactly the points training fed for it", "[occupancy][points]") {
   TempDir dir;
   const std::string train = prepare_spheres(dir, true);

@@ -38,6 +38,7 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   ConfigReader occupancy = r.child("occupancy");
   c.occupancy_near_weight = occupancy.get("near_weight", c.occupancy_near_weight);
   c.occupancy_kl_weight = occupancy.get("kl_weight", c.occupancy_kl_weight);
+  c.occupancy_queries = occupancy.get("queries", c.occupancy_queries);
   c.validate();
   return c;
 }
@@ -57,7 +58,8 @@ void TrainConfig::validate() const {
                "train.precision must be float32 or bfloat16, got '" << precision << "'");
   MESHLM_CHECK(objective == "mesh" || objective == "occupancy",
                "train.objective must be mesh or occupancy, got '" << objective << "'");
-  MESHLM_CHECK(occupancy_near_weight >= 0 && occupancy_kl_weight >= 0, "train.occupancy weights must not be negative");
+  MESHLM_CHECK(occupancy_near_weight >= 0 && occupancy_kl_weight >= 0 && occupancy_queries >= 0,
+               "train.occupancy weights and queries must not be negative");
   MESHLM_CHECK(!occupancy() || !packed(), "train.objective occupancy does not pack (train.pack, train.tokens_per_batch)");
 }
 
@@ -75,6 +77,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     MESHLM_CHECK(c.model.encoder.trainable, path << ": train.objective occupancy needs model.encoder.trainable: true");
   }
   c.loader.occupancy = c.train.occupancy();
+  c.loader.occupancy_queries = c.train.occupancy_queries;
   c.loader.tokenizer = c.model.tokenizer;
   c.loader.bins = c.model.bins;
   c.loader.batch_size = c.train.batch_size;
@@ -99,7 +102,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
     << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision
     << "\n  objective: " << c.train.objective << "\n  occupancy: {near_weight: " << c.train.occupancy_near_weight
-    << ", kl_weight: " << c.train.occupancy_kl_weight << "}\n";
+    << ", kl_weight: " << c.train.occupancy_kl_weight << ", queries: " << c.train.occupancy_queries << "}\n";
   y << "loader:\n  shuffle: " << c.loader.shuffle << "\n  resample_points: " << c.loader.resample_points
     << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
     << c.loader.prefetch << "\n  augment: {enabled: " << c.loader.augment << ", scale_min: " << c.loader.scale_min

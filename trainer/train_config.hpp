@@ -48,6 +48,7 @@ struct TrainConfig {
   std::string objective = "mesh";
   bool occupancy() const { return objective == "occupancy"; }
   double occupancy_near_weight = 0.1, occupancy_kl_weight = 1e-3;  // train.occupancy.{near_weight, kl_weight}
+  int occupancy_queries = 0;  // train.occupancy.queries: per sample and step (0: all stored)
   bool bfloat16() const { return precision == "bfloat16"; }
   bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 

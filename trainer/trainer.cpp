@@ -40,9 +40,6 @@ struct MicroStep {
   long tokens = 0;  // predicted tokens over all ranks
 };
 
-// Forward and backward of one micro-batch. Across ranks the loss is the
-// token-weighted mean over the ranks' batches together, so that summed
-// gradients equal one process's gradient on the concatenated batch.
 OccupancyWeights occupancy_weights(const TrainConfig& t) { return {t.occupancy_near_weight, t.occupancy_kl_weight}; }
 
 // The micro-batch's loss and the count it averages over (predicted tokens;
@@ -63,6 +60,9 @@ LossOutput batch_loss(MeshLM& model, const std::vector<Sample>& samples, const R
   return c.train.packed() ? model->forward_packed(b.points, b.packed, face_ids) : model->forward(b.points, b.tokens, face_ids);
 }
 
+// Forward and backward of one micro-batch. Across ranks the loss is the
+// token-weighted mean over the ranks' batches together, so that summed
+// gradients equal one process's gradient on the concatenated batch.
 MicroStep micro_step(MeshLM& model, const std::vector<Sample>& samples, const RunConfig& c, Distributed& dist) {
   MicroStep m;
   LossOutput out;

@@ -11,12 +11,13 @@ model:
   encoder: {trainable: true, occupancy_decoder: true}
 train:
   objective: occupancy
-  occupancy: {near_weight: 0.1, kl_weight: 1.0e-3}
+  # 1024 of each shape's 4096 stored queries per step (512 uniform, 512 near).
+  occupancy: {near_weight: 0.1, kl_weight: 1.0e-3, queries: 1024}
   train_data: pretrain-data/corpus/train.h5
   eval_data: pretrain-data/corpus/eval.h5
-  steps: 6000
+  steps: 9000
   batch_size: 8
-  points: 4096
+  points: 1024  # as the tiny mesh runs feed
   lr: 5.0e-4
   warmup_start_lr: 1.0e-6
   min_lr: 5.0e-5

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "core/error.hpp"
+#include "data/mesh/vdb_polygons.hpp"
 
 namespace meshlm {
 
@@ -30,19 +31,7 @@ Mesh iso_surface(const std::vector<float>& values, int n, double lo, double hi, 
   std::vector<openvdb::Vec3I> tris;
   std::vector<openvdb::Vec4I> quads;
   openvdb::tools::volumeToMesh(*grid, points, tris, quads, -iso, 0.0);
-  Mesh out;
-  out.vertices.resize(static_cast<Eigen::Index>(points.size()), 3);
-  for (std::size_t v = 0; v < points.size(); ++v)
-    for (int c = 0; c < 3; ++c) out.vertices(static_cast<Eigen::Index>(v), c) = lo + points[v][c];
-  out.faces.resize(static_cast<Eigen::Index>(tris.size() + 2 * quads.size()), 3);
-  Eigen::Index f = 0;
-  // OpenVDB winds its polygons opposite to the outward normal convention.
-  for (const auto& t : tris) out.faces.row(f++) << t[0], t[2], t[1];
-  for (const auto& q : quads) {
-    out.faces.row(f++) << q[0], q[2], q[1];
-    out.faces.row(f++) << q[0], q[3], q[2];
-  }
-  return out;
+  return mesh_from_vdb_polygons(points, tris, quads, [&](double world, int) { return lo + world; });
 }
 
 }  // namespace meshlm

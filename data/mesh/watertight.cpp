@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "data/mesh/vdb_polygons.hpp"
 
 namespace meshlm {
 
@@ -119,20 +120,9 @@ Mesh WatertightVolume::surface() const {
   std::vector<openvdb::Vec3I> out_tris;
   std::vector<openvdb::Vec4I> out_quads;
   openvdb::tools::volumeToMesh(*v.udf, out_points, out_tris, out_quads, v.iso, 0.0);
-  Mesh out;
-  out.vertices.resize(static_cast<Eigen::Index>(out_points.size()), 3);
-  for (std::size_t i = 0; i < out_points.size(); ++i) {
-    // volumeToMesh returns world coordinates; back to the input frame.
-    for (int c = 0; c < 3; ++c) out.vertices(i, c) = (out_points[i][c] - 1.0) / v.scale + v.centre(c);
-  }
-  out.faces.resize(static_cast<Eigen::Index>(out_tris.size() + 2 * out_quads.size()), 3);
-  Eigen::Index f = 0;
-  // OpenVDB winds its polygons opposite to the outward normal convention.
-  for (const auto& t : out_tris) out.faces.row(f++) << t[0], t[2], t[1];
-  for (const auto& q : out_quads) {
-    out.faces.row(f++) << q[0], q[2], q[1];
-    out.faces.row(f++) << q[0], q[3], q[2];
-  }
+  // volumeToMesh returns world coordinates; back to the input frame.
+  Mesh out = mesh_from_vdb_polygons(out_points, out_tris, out_quads,
+                                    [&](double world, int c) { return (world - 1.0) / v.scale + v.centre(c); });
   MESHLM_CHECK(out.faces.rows() > 0, "watertight_surface: the iso-surface is empty");
   return out;
 }
