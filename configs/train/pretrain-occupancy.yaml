@@ -12,10 +12,15 @@ model:
 train:
   objective: occupancy
   # 1024 of each shape's 4096 stored queries per step (512 uniform, 512 near).
-  occupancy: {near_weight: 0.1, kl_weight: 1.0e-3, queries: 1024}
+  # near_weight 1, not Michelangelo's 0.1: its shapes are solids, the corpus's
+  # are mostly open surfaces whose watertight version is a thin shell (eval
+  # split: median 1.7% of the uniform queries inside, 32% of shapes under 1%,
+  # near queries 53% inside). With 0.1 the uniform term taught "all outside"
+  # (IoU 0.000 at step 500); the shape is in the near queries.
+  occupancy: {near_weight: 1.0, kl_weight: 1.0e-3, queries: 1024}
   train_data: pretrain-data/corpus/train.h5
   eval_data: pretrain-data/corpus/eval.h5
-  steps: 9000
+  steps: 4000
   batch_size: 8
   points: 1024  # as the tiny mesh runs feed
   lr: 5.0e-4
