@@ -217,6 +217,7 @@ void DatasetWriter::close() {
       write_scalar(f, "occupancy_near", I32, H5::PredType::NATIVE_INT, l.occupancy.near);
       write_scalar(f, "occupancy_near_sigma", F64, H5::PredType::NATIVE_DOUBLE, l.occupancy.near_sigma);
       write_scalar(f, "occupancy_box", F64, H5::PredType::NATIVE_DOUBLE, l.occupancy.box);
+      write_scalar(f, "occupancy_resolution", I32, H5::PredType::NATIVE_INT, l.occupancy.resolution);
       H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
       f.createAttribute("points_source", str, H5::DataSpace(H5S_SCALAR)).write(str, l.sampling.source);
       impl_->ds.clear();
@@ -263,6 +264,8 @@ DatasetReader::DatasetReader(const std::string& path) : impl_(new Impl) {
     l.occupancy.near = read_scalar<int>(f, path, "occupancy_near", H5::PredType::NATIVE_INT);
     l.occupancy.near_sigma = read_scalar<double>(f, path, "occupancy_near_sigma", H5::PredType::NATIVE_DOUBLE);
     l.occupancy.box = read_scalar<double>(f, path, "occupancy_box", H5::PredType::NATIVE_DOUBLE);
+    if (f.attrExists("occupancy_resolution"))  // added within version 2: 0 (the surface's grid) when absent
+      l.occupancy.resolution = read_scalar<int>(f, path, "occupancy_resolution", H5::PredType::NATIVE_INT);
     l.has_occupancy = impl_->queries > 0;
     MESHLM_CHECK(!l.has_occupancy || impl_->queries == l.occupancy.count(),
                  path << ": occupancy_per_mesh " << impl_->queries << " is not occupancy_uniform + occupancy_near");
@@ -295,7 +298,8 @@ bool DatasetLayout::operator==(const DatasetLayout& o) const {
   return sampling.source == o.sampling.source && sampling.resolution == o.sampling.resolution &&
          sampling.points == o.sampling.points && sampling.seed == o.sampling.seed && has_occupancy == o.has_occupancy &&
          (!has_occupancy || (occupancy.uniform == o.occupancy.uniform && occupancy.near == o.occupancy.near &&
-                             occupancy.near_sigma == o.occupancy.near_sigma && occupancy.box == o.occupancy.box));
+                             occupancy.near_sigma == o.occupancy.near_sigma && occupancy.box == o.occupancy.box &&
+                             occupancy.resolution == o.occupancy.resolution));
 }
 const std::string& DatasetReader::path() const { return impl_->path; }
 

@@ -5,7 +5,8 @@
 //   attrs   meshlm_schema = 2, points_per_mesh = P, occupancy_per_mesh = Q,
 //           points_source, surface_resolution, sampling_seed (how the points
 //           were made: generate and eval sample a mesh file the same way),
-//           occupancy_uniform, occupancy_near, occupancy_near_sigma, occupancy_box
+//           occupancy_uniform, occupancy_near, occupancy_near_sigma, occupancy_box,
+//           occupancy_resolution
 //   uid, source                 (N,) strings
 //   vertex_offset, face_offset  (N+1,) int64: mesh i owns rows [off[i], off[i+1])
 //   vertices                    (sum V, 3) float32, normalized to [-0.5, 0.5]

@@ -177,6 +177,42 @@ TEST_CASE("dataset schema 2: occupancy and sampling settings stored; labels thos
   }
 }
 
+TEST_CASE("prepare: data.occupancy.resolution labels from its own grid, which a coarse grid fattens", "[occupancy][prepare]") {
+  // An open square: at a fine grid a thin shell, at a coarse one a thicker slab.
+  TempDir dir;
+  dir.file("assets/.keep", "");
+  Mesh plate = test::square();
+  plate.vertices.col(2).setZero();
+  write_obj(dir.path("assets/plate.obj"), plate);
+  auto inside_share = [&](int resolution) {
+    PrepareConfig c;
+    c.inputs = {dir.path("assets")};
+    c.output = dir.path("data" + std::to_string(resolution));
+    c.sdf_enabled = false;
+    c.sdf_resolution = 64;
+    c.min_faces = 1;
+    c.min_vertex_ratio = 0;
+    c.max_vertex_ratio = 3;
+    c.points = 64;
+    c.occupancy.uniform = 4000;
+    c.occupancy.near = 10;
+    c.occupancy.resolution = resolution;
+    c.eval_size = 0;
+    c.progress = false;
+    run_prepare(c);
+    const DatasetReader reader(dir.path("data" + std::to_string(resolution) + "/train.h5"));
+    CHECK(reader.layout().occupancy.resolution == resolution);
+    const DatasetRecord r = reader.read(0);
+    double inside = 0;
+    for (int i = 0; i < 4000; ++i) inside += r.occupancy.labels[static_cast<std::size_t>(i)];
+    return inside / 4000;
+  };
+  const double fine = inside_share(0), coarse = inside_share(16);
+  INFO("fine " << fine << ", coarse " << coarse);
+  CHECK(fine > 0);
+  CHECK(coarse > 2.5 * fine);  // the slab is 4x thicker (2/16 vs 2/64 of the grid)
+}
+
 TEST_CASE("dataset: prepared without occupancy, the loader's occupancy mode names the file", "[occupancy][prepare]") {
   TempDir dir;
   const std::string train = prepare_spheres(dir, false);

@@ -12,7 +12,7 @@ data:
   max_vertex_ratio: 0.70
   sdf: {enabled: true, resolution: 128, samples: 4096, threshold: 0.05}
   points: {count: 8192, source: watertight}
-  occupancy: {enabled: true, uniform: 2048, near: 2048, near_sigma: 0.01, box: 0.55}
+  occupancy: {enabled: true, uniform: 2048, near: 2048, near_sigma: 0.01, box: 0.55, resolution: 0}  # 0: sdf.resolution
   dedup: {tolerance: 0.001}
   eval_size: 4000
   eval_max_fraction: 0.2   # eval_size is capped at this share of the kept meshes

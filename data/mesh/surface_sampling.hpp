@@ -28,6 +28,10 @@ struct OccupancySampling {
   int uniform = 2048, near = 2048;
   double near_sigma = 0.01;
   double box = 0.55;
+  // The watertight grid the labels come from; 0: the surface's (data.sdf.
+  // resolution). A coarser grid grows thin parts into solids: the corpus's
+  // open surfaces are otherwise shells ~0.016 thick.
+  int resolution = 0;
   int count() const { return uniform + near; }
 };
 

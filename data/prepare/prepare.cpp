@@ -97,6 +97,8 @@ void PrepareConfig::validate() const {
                "data.points.source must be 'watertight' or 'mesh', got '" << points_source << "'");
   MESHLM_CHECK(!occupancy_enabled || (occupancy.uniform >= 0 && occupancy.near >= 0 && occupancy.count() > 0),
                "data.occupancy.uniform and .near must be non-negative and not both 0 (or data.occupancy.enabled: false)");
+  MESHLM_CHECK(occupancy.resolution == 0 || (occupancy.resolution >= 8 && occupancy.resolution <= 1024),
+               "data.occupancy.resolution must be 0 (data.sdf.resolution) or in [8, 1024]");
   MESHLM_CHECK(!occupancy_enabled || (occupancy.near_sigma >= 0 && occupancy.box > 0.5),
                "data.occupancy.near_sigma must be >= 0 and data.occupancy.box > 0.5 (the mesh fills [-0.5, 0.5])");
   MESHLM_CHECK(eval_size >= 0 && workers >= 0, "data.eval_size and data.workers must not be negative");
@@ -158,7 +160,15 @@ AssetResult process_asset(const std::string& path, const PrepareConfig& c) {
   }
   const DatasetLayout layout = c.layout();
   r.points = stored_cloud(r.mesh, r.uid, layout.sampling, &watertight);
-  if (c.occupancy_enabled) r.occupancy = sample_occupancy(*volume, watertight, r.uid, c.occupancy, c.seed);
+  if (c.occupancy_enabled) {
+    if (c.occupancy.resolution > 0 && c.occupancy.resolution != c.sdf_resolution) {
+      // Labels (and the near queries around their boundary) from their own grid.
+      const WatertightVolume coarse(r.mesh, c.occupancy.resolution);
+      r.occupancy = sample_occupancy(coarse, coarse.surface(), r.uid, c.occupancy, c.seed);
+    } else {
+      r.occupancy = sample_occupancy(*volume, watertight, r.uid, c.occupancy, c.seed);
+    }
+  }
   r.kept = true;
   return r;
 }

@@ -66,6 +66,7 @@ struct PrepareConfig {
     f("occupancy", "near", c.occupancy.near, true);
     f("occupancy", "near_sigma", c.occupancy.near_sigma, true);
     f("occupancy", "box", c.occupancy.box, true);
+    f("occupancy", "resolution", c.occupancy.resolution, true);
     f("dedup", "tolerance", c.dedup_tolerance, false);
     f("", "eval_size", c.eval_size, false);
     f("", "eval_max_fraction", c.eval_max_fraction, false);
