@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <random>
 
 #include "data/dataset.hpp"
@@ -324,4 +325,29 @@ TEST_CASE("encoder input from a mesh file: exactly the points training fed for i
     other.source = "mesh";
     CHECK(encoder_input_from_mesh(load_mesh(r.source), r.uid, other, 64) != encoder_points(r.points, 64));
   }
+}
+
+TEST_CASE("prepare: two files with one stem are two assets, each with its own journal", "[prepare]") {
+  TempDir dir;
+  dir.file("assets/.keep", "");
+  Mesh a = test::icosphere(), b = test::icosphere();
+  b.vertices.col(0) *= 0.5;
+  write_obj(dir.path("assets/twin.obj"), a);
+  write_mesh(dir.path("assets/twin.ply"), b);
+  PrepareConfig c;
+  c.inputs = {dir.path("assets")};
+  c.output = dir.path("data");
+  c.sdf_enabled = false;
+  c.occupancy_enabled = false;
+  c.points_source = "mesh";
+  c.points = 64;
+  c.eval_size = 0;
+  c.workers = 2;
+  c.progress = false;
+  const PrepareReport r = run_prepare(c);
+  CHECK(r.kept == 2);
+  long journals = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path("data/work")))
+    journals += e.path().extension() == ".result";
+  CHECK(journals == 2);  // one name for both raced on its temporary file
 }

@@ -17,6 +17,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/fnv1a.hpp"
 #include "core/parallel_for.hpp"
 #include "core/statistics.hpp"
 #include "data/dataset.hpp"
@@ -173,6 +174,15 @@ AssetResult process_asset(const std::string& path, const PrepareConfig& c) {
   return r;
 }
 
+// An asset's journal file. Named by its uid and a hash of its path: two
+// files with one stem (invalid_empty.ply and .stl) are two assets, and
+// parallel workers writing one name raced on its temporary file.
+std::string work_file(const std::string& output, const std::string& source) {
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(Fnv1a().add(source).value()));
+  return (fs::path(output) / "work" / (uid_of(source) + "-" + hash + ".result")).string();
+}
+
 std::set<std::string> read_uid_list(const std::string& path) {
   std::ifstream in(path);
   MESHLM_CHECK(in.good(), path << ": cannot open uid list");
@@ -296,7 +306,7 @@ PrepareReport run_prepare(const PrepareConfig& c) {
   std::atomic<long> done{0};
   std::mutex progress_mutex;
   parallel_for(mine.size(), c.workers, [&](std::size_t i) {
-    const std::string work = (fs::path(c.output) / "work" / (uid_of(mine[i]) + ".result")).string();
+    const std::string work = work_file(c.output, mine[i]);
     // Resume: a result written by an earlier run (atomically) is reused.
     if (!read_asset_result(work, &results[i]) || results[i].source != mine[i]) {
       results[i] = process_asset(mine[i], c);
