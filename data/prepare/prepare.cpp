@@ -145,7 +145,9 @@ AssetResult process_asset(const std::string& path, const PrepareConfig& c) {
   const std::uint64_t seed = asset_seed(r.uid, c.seed);
   std::optional<WatertightVolume> volume;
   Mesh watertight;
-  if (c.sdf_enabled || c.points_source == "watertight" || c.occupancy_enabled) {
+  // Occupancy on its own grid needs no volume at the surface's resolution.
+  const bool own_occupancy_grid = c.occupancy.resolution > 0 && c.occupancy.resolution != c.sdf_resolution;
+  if (c.sdf_enabled || c.points_source == "watertight" || (c.occupancy_enabled && !own_occupancy_grid)) {
     try {
       volume.emplace(r.mesh, c.sdf_resolution);
       watertight = volume->surface();
@@ -162,7 +164,7 @@ AssetResult process_asset(const std::string& path, const PrepareConfig& c) {
   const DatasetLayout layout = c.layout();
   r.points = stored_cloud(r.mesh, r.uid, layout.sampling, &watertight);
   if (c.occupancy_enabled) {
-    if (c.occupancy.resolution > 0 && c.occupancy.resolution != c.sdf_resolution) {
+    if (own_occupancy_grid) {
       // Labels (and the near queries around their boundary) from their own grid.
       const WatertightVolume coarse(r.mesh, c.occupancy.resolution);
       r.occupancy = sample_occupancy(coarse, coarse.surface(), r.uid, c.occupancy, c.seed);
