@@ -62,7 +62,7 @@ int run(const Options& opt) {
 std::function<int()> add_detokenize_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("detokenize", "Decode tokens.jsonl lines into OBJ meshes");
-  sub->add_option("--method", opt->method, "naive | unsort | polygen_amt | amt | amt_swap")->capture_default_str();
+  sub->add_option("--method", opt->method, joined_tokenizer_names(" | "))->capture_default_str();
   sub->add_option("--bins", opt->bins, "quantization bins per axis")->capture_default_str()->check(CLI::Range(2, 1 << 20));
   sub->add_option("--out", opt->out_dir, "output folder")->required();
   sub->add_flag("--strict", opt->strict, "exit 1 if any line fails to decode");

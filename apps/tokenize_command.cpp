@@ -54,7 +54,7 @@ int run(const Options& opt) {
 std::function<int()> add_tokenize_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("tokenize", "Tokenize meshes (files or folders, recursive) and report S_Ratio");
-  sub->add_option("--method", opt->method, "naive | unsort | polygen_amt | amt | amt_swap | all")->capture_default_str();
+  sub->add_option("--method", opt->method, joined_tokenizer_names(" | ") + " | all")->capture_default_str();
   sub->add_option("--bins", opt->bins, "quantization bins per axis")->capture_default_str()->check(CLI::Range(2, 1 << 20));
   sub->add_option("--axes", opt->axes, "vertex sort keys, primary first (reference: zyx)")->capture_default_str();
   sub->add_option("--output", opt->output, "write one JSON object per mesh per line to this file");

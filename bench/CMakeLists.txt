@@ -28,3 +28,6 @@ target_compile_definitions(bench_packing PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SO
 add_executable(encoder_separation encoder_separation.cpp)
 target_link_libraries(encoder_separation PRIVATE meshlm_model)
 target_precompile_headers(encoder_separation REUSE_FROM meshlm_model)
+
+add_executable(bpt_choices bpt_choices.cpp)
+target_link_libraries(bpt_choices PRIVATE meshlm_prepare)

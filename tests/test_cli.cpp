@@ -72,13 +72,13 @@ TEST_CASE("meshlm tokenize writes JSONL, reports bad files and carries on", "[cl
   CHECK_THAT(bad_method.output, Catch::Contains("unknown tokenizer 'amtt'"));
 }
 
-TEST_CASE("meshlm tokenize --method all prints the five-method table", "[cli]") {
+TEST_CASE("meshlm tokenize --method all prints a column for every method", "[cli]") {
   TempDir dir;
   dir.file("tetra.obj", kTetra);
   const Run r = run("tokenize --method all " + dir.path("tetra.obj"));
   INFO(r.output);
   CHECK(r.status == 0);
-  for (const char* m : {"naive", "unsort", "polygen_amt", "amt", "amt_swap"}) CHECK_THAT(r.output, Catch::Contains(m));
+  for (const char* m : {"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt"}) CHECK_THAT(r.output, Catch::Contains(m));
 }
 
 TEST_CASE("meshlm detokenize writes OBJs and names undecodable lines", "[cli]") {

@@ -62,12 +62,13 @@ TEST_CASE("polygen_amt: vertex list, separator, strips of indices", "[polygen_am
   CHECK_THROWS_WITH(make_tokenizer("polygen_amt", small)->encode(two_triangles()), Catch::Contains("max_vertices"));
 }
 
-TEST_CASE("registry: five names, alphabet sizes, unknown names listed", "[tokenizer]") {
-  CHECK(tokenizer_names() == std::vector<std::string>{"naive", "unsort", "polygen_amt", "amt", "amt_swap"});
+TEST_CASE("registry: every name, alphabet sizes, unknown names listed", "[tokenizer]") {
+  CHECK(tokenizer_names() == std::vector<std::string>{"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt"});
   for (const auto& n : tokenizer_names()) CHECK(make_tokenizer(n)->name() == n);
   CHECK(make_tokenizer("amt")->alphabet_size() == 129);  // model vocabulary 129 + 3 = 132
   CHECK(make_tokenizer("amt_swap")->alphabet_size() == 130);
   CHECK(make_tokenizer("naive")->alphabet_size() == 128);
+  CHECK(make_tokenizer("bpt")->alphabet_size() == 2 * 4096 + 512);
   CHECK_THROWS_WITH(make_tokenizer("amt-swap"), Catch::Contains("unknown tokenizer 'amt-swap'") && Catch::Contains("amt_swap"));
 }
 

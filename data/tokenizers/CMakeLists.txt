@@ -9,5 +9,6 @@ add_library(meshlm_tokenizers
   amt.cpp
   amt_swap.cpp
   polygen_amt.cpp
+  bpt.cpp
 )
 target_link_libraries(meshlm_tokenizers PUBLIC meshlm_mesh)

@@ -1,4 +1,4 @@
-// Constructors of the five tokenizers, for the registry in tokenizer.cpp.
+// Constructors of the tokenizers, for the registry in tokenizer.cpp.
 #pragma once
 
 #include <memory>
@@ -12,5 +12,6 @@ std::unique_ptr<Tokenizer> make_unsort_tokenizer(const TokenizerOptions& options
 std::unique_ptr<Tokenizer> make_amt_tokenizer(const TokenizerOptions& options);
 std::unique_ptr<Tokenizer> make_amt_swap_tokenizer(const TokenizerOptions& options);
 std::unique_ptr<Tokenizer> make_polygen_amt_tokenizer(const TokenizerOptions& options);
+std::unique_ptr<Tokenizer> make_bpt_tokenizer(const TokenizerOptions& options);
 
 }  // namespace meshlm

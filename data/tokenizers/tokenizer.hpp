@@ -21,6 +21,12 @@ struct TokenizerOptions {
   AxisOrder axes = kReferenceAxisOrder;
   // Largest vertex count polygen_amt can index (its vocabulary grows with it).
   int max_vertices = 4096;
+  // bpt's choices (bpt.hpp; bench/bpt_choices measures them): cells per axis
+  // of a block, how the next patch centre is chosen, whether fans follow the
+  // faces' orientation (and keep it) or ignore it.
+  int bpt_block = 16;
+  enum class BptCentre { kMostFaces, kRingMostFaces, kLowest } bpt_centre = BptCentre::kMostFaces;
+  bool bpt_oriented = true;
 };
 
 struct Encoded {
@@ -75,8 +81,11 @@ class Tokenizer {
   TokenizerOptions options_;
 };
 
-// Names accepted by make_tokenizer, in the paper's Table 1 order.
+// Names accepted by make_tokenizer: the paper's Table 1 order, then the
+// compressive tokenizers that followed it.
 const std::vector<std::string>& tokenizer_names();
+// The names joined by `separator`, for help texts and error messages.
+std::string joined_tokenizer_names(const std::string& separator);
 
 // Throws Error listing the valid names when `name` is unknown.
 std::unique_ptr<Tokenizer> make_tokenizer(const std::string& name, const TokenizerOptions& options = {});

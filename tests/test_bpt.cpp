@@ -1,0 +1,154 @@
+// bpt (block-wise indexing, patchified aggregation) on meshes worked out by
+// hand, its orientation kept, its compression on a grid, and its decode
+// errors. The generic round-trip, grammar and fuzz properties run it with the
+// other tokenizers.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+
+#include "core/error.hpp"
+#include "data/tokenizers/bpt.hpp"
+#include "tests/test_meshes.hpp"
+
+using namespace meshlm;
+using test::make_mesh;
+
+namespace {
+
+// Faces as coordinate triples in their cyclic order, rotated to start at the
+// smallest vertex: equal sets mean the same faces with the same orientation.
+std::vector<std::array<int, 9>> oriented_faces(const QuantizedMesh& m) {
+  std::vector<std::array<int, 9>> out;
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
+    std::array<std::array<int, 3>, 3> v;
+    for (int k = 0; k < 3; ++k) v[k] = {m.vertices(m.faces(f, k), 0), m.vertices(m.faces(f, k), 1), m.vertices(m.faces(f, k), 2)};
+    std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());
+    std::array<int, 9> row{};
+    for (int k = 0; k < 9; ++k) row[k] = v[k / 3][k % 3];
+    out.push_back(row);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::size_t error_position(const Tokenizer& t, const std::vector<int>& tokens) {
+  try {
+    t.decode(tokens);
+  } catch (const DecodeError& e) {
+    return e.position();
+  }
+  return static_cast<std::size_t>(-1);
+}
+
+}  // namespace
+
+TEST_CASE("bpt layout: 8^3 blocks of 16^3 cells at 128 bins, partial last blocks", "[bpt]") {
+  const BptLayout L(128, 16);
+  CHECK(L.blocks == 8);
+  CHECK(L.alphabet_size() == 2 * 4096 + 512);
+  for (const std::array<int, 3> p : {std::array<int, 3>{0, 0, 0}, {127, 127, 127}, {17, 100, 3}, {15, 16, 31}})
+    CHECK(L.vertex(L.block_of(p), L.offset_of(p)) == p);
+  const BptLayout partial(20, 16);  // two blocks per axis, the second 4 cells wide
+  CHECK(partial.blocks == 2);
+  CHECK_FALSE(partial.valid(partial.vertex(partial.block_of({16, 0, 0}), partial.offset_of({20, 0, 0}) )));
+  CHECK(BptLayout(8, 16).block == 8);  // a block never exceeds the grid
+}
+
+TEST_CASE("bpt: a closed fan is one patch, the ring closed by repeating its first vertex", "[bpt]") {
+  // Centre (5,5,5) and a hexagon around it in one block, counter-clockwise.
+  const std::vector<std::array<int, 3>> v = {{5, 5, 5}, {8, 5, 5}, {7, 8, 5}, {3, 8, 5}, {2, 5, 5}, {3, 2, 5}, {7, 2, 5}};
+  std::vector<std::array<int, 3>> f;
+  for (int i = 0; i < 6; ++i) f.push_back({0, 1 + i, 1 + (i + 1) % 6});
+  const QuantizedMesh fan = make_mesh(v, f);
+  const auto tok = make_tokenizer("bpt");
+  const BptLayout L(128, 16);
+  const Encoded e = tok->encode(fan);
+  // The block, the centre (the vertex with the most faces), then the ring
+  // from its lowest vertex in sort order (z, y, x), (3,2,5), round to it again.
+  const std::vector<std::array<int, 3>> ring = {{3, 2, 5}, {7, 2, 5}, {8, 5, 5}, {7, 8, 5}, {3, 8, 5}, {2, 5, 5}, {3, 2, 5}};
+  std::vector<int> expected = {L.first_block() + 0, L.first_centre_offset() + L.offset_of({5, 5, 5})};
+  for (const auto& p : ring) expected.push_back(L.offset_of(p));
+  CHECK(e.tokens == expected);
+  CHECK(e.roles == std::vector<int>{4, 5, 6, 6, 6, 6, 6, 6, 6});
+  CHECK(oriented_faces(tok->decode(e.tokens)) == oriented_faces(fan));
+}
+
+TEST_CASE("bpt: a block token only where the block changes", "[bpt]") {
+  // (0,0,0), (20,0,0) and (0,20,0) lie in blocks 0, 64 and 8.
+  const QuantizedMesh m = make_mesh({{0, 0, 0}, {20, 0, 0}, {0, 20, 0}, {1, 1, 0}}, {{0, 1, 2}, {0, 2, 3}});
+  const auto tok = make_tokenizer("bpt");
+  const BptLayout L(128, 16);
+  const Encoded e = tok->encode(m);
+  const int b = L.first_block(), c = L.first_centre_offset();
+  // One fan around (0,0,0) (the lower of the two vertices with two faces):
+  // ring (20,0,0) (0,20,0) (1,1,0), each in another block than the one before.
+  CHECK(e.tokens == std::vector<int>{b, c + 0, b + 64, L.offset_of({20, 0, 0}), b + 8, L.offset_of({0, 20, 0}), b,
+                                     L.offset_of({1, 1, 0})});
+  CHECK(oriented_faces(tok->decode(e.tokens)) == oriented_faces(m));
+}
+
+TEST_CASE("bpt keeps every face's orientation, also where neighbours disagree", "[bpt][property]") {
+  for (int bins : {8, 128}) {
+    TokenizerOptions opt;
+    opt.bins = bins;
+    const auto tok = make_tokenizer("bpt", opt);
+    test::RandomMeshes gen(31u + static_cast<unsigned>(bins), bins);
+    for (int i = 0; i < 1500; ++i) {
+      const QuantizedMesh m = gen.next();
+      if (m.faces.rows() == 0) continue;
+      INFO("bins " << bins << " mesh " << i);
+      REQUIRE(oriented_faces(tok->decode(tok->encode(m).tokens)) == oriented_faces(m));
+      // One face flipped: still the same faces, each its own way round.
+      QuantizedMesh flipped = m;
+      std::swap(flipped.faces(0, 1), flipped.faces(0, 2));
+      REQUIRE(oriented_faces(tok->decode(tok->encode(flipped).tokens)) == oriented_faces(flipped));
+    }
+  }
+}
+
+TEST_CASE("bpt compresses a grid below 0.3 of the naive sequence, three quarters of amt", "[bpt]") {
+  std::vector<std::array<int, 3>> v, f;
+  const int n = 20;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) v.push_back({i * 6, j * 6, (i * j) % 7});
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i;
+      f.push_back({a, a + 1, a + n + 1});
+      f.push_back({a, a + n + 1, a + n});
+    }
+  const QuantizedMesh grid = make_mesh(v, f);
+  const auto bpt = make_tokenizer("bpt");
+  const double s_ratio = static_cast<double>(bpt->encode(grid).tokens.size()) / (9.0 * static_cast<double>(f.size()));
+  const double amt = static_cast<double>(make_tokenizer("amt")->encode(grid).tokens.size()) / (9.0 * static_cast<double>(f.size()));
+  INFO("bpt S_Ratio " << s_ratio << ", amt " << amt);
+  CHECK(s_ratio < 0.30);
+  CHECK(s_ratio < 0.75 * amt);
+}
+
+TEST_CASE("bpt decode errors name the position and the reason", "[bpt][decode]") {
+  const auto tok = make_tokenizer("bpt");
+  const BptLayout L(128, 16);
+  const int b = L.first_block(), c = L.first_centre_offset();
+  CHECK(error_position(*tok, {}) == 0);
+  CHECK(error_position(*tok, {5}) == 0);                             // a vertex before any block
+  CHECK(error_position(*tok, {b, b + 1}) == 1);                      // two blocks in a row
+  CHECK(error_position(*tok, {b, 1, 2}) == 1);                       // a ring vertex before any centre
+  CHECK(error_position(*tok, {b, c, 1, c, 2}) == 3);                 // a patch of one ring vertex
+  CHECK(error_position(*tok, {b, c, 0}) == 2);                       // ring vertex = centre
+  CHECK(error_position(*tok, {b, c, 1, 1}) == 3);                    // ring vertex repeated
+  CHECK(error_position(*tok, {b, c, 1, b, 2}) == 3);                 // block 0 again
+  CHECK(error_position(*tok, {b, c, 1, b + 1}) == 4);                // ends after a block token
+  CHECK(error_position(*tok, {b, c, 1}) == 3);                       // ends with one ring vertex
+  CHECK(error_position(*tok, {b, c, 1, 16, L.alphabet_size()}) == 4);  // outside the alphabet
+  CHECK_THROWS_WITH(tok->decode({b, c, 1, 1}), Catch::Contains("repeats"));
+  TokenizerOptions partial;
+  partial.bins = 20;
+  const BptLayout P(20, 16);
+  // Block (1,0,0) is 4 cells wide in x: offset x = 5 lies outside the grid.
+  CHECK_THROWS_WITH(make_tokenizer("bpt", partial)->decode({P.first_block() + 4, P.first_centre_offset() + 5 * 256, 0, 1}),
+                    Catch::Contains("token 1") && Catch::Contains("outside the grid"));
+  // (0,0,1) (0,1,0) (1,0,0) around (0,0,0): two faces.
+  CHECK(tok->decode({b, c, 1, 16, 256}).faces.rows() == 2);
+}
