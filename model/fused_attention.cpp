@@ -43,14 +43,26 @@ struct Slice {
   bool visible(int64_t i, int64_t j) const { return j < causal_end(i) && j >= key_begin(i) && (!keys || keys[j]); }
 };
 
+// Whether ATen's bfloat16 product is oneDNN's on bfloat16 dot-product units
+// (avx512_bf16, which every AMX CPU has). Without them (an AMD EPYC without
+// AVX-512, 2026-12-16) its products lose more than bfloat16 rounding: dv
+// 3.5% off the float64 reference at 300 keys, against under 3% with them.
+bool native_bf16_products() {
+  static const bool yes = __builtin_cpu_supports("avx512bf16");
+  return yes;
+}
+
 // The products of a tile go through ATen, which calls BLAS (float, double)
-// or oneDNN (bfloat16) on strided views without copying them.
+// or oneDNN (bfloat16) on strided views without copying them; bfloat16 tiles
+// are multiplied in float where the CPU has no bfloat16 units.
 template <typename T>
 void accumulate_product(Tensor acc, const Tensor& a, const Tensor& b) {
   if (acc.scalar_type() == a.scalar_type()) {
     acc.addmm_(a, b);
-  } else {
+  } else if (native_bf16_products()) {
     acc.add_(at::mm(a, b));  // bfloat16 product into a float accumulator
+  } else {
+    acc.addmm_(a.to(acc.scalar_type()), b.to(acc.scalar_type()));
   }
 }
 

@@ -9,9 +9,11 @@
 
 #include "core/error.hpp"
 #include "data/tokenizers/bpt.hpp"
+#include "tests/decode_position.hpp"
 #include "tests/test_meshes.hpp"
 
 using namespace meshlm;
+using test::error_position;
 using test::make_mesh;
 
 namespace {
@@ -30,15 +32,6 @@ std::vector<std::array<int, 9>> oriented_faces(const QuantizedMesh& m) {
   }
   std::sort(out.begin(), out.end());
   return out;
-}
-
-std::size_t error_position(const Tokenizer& t, const std::vector<int>& tokens) {
-  try {
-    t.decode(tokens);
-  } catch (const DecodeError& e) {
-    return e.position();
-  }
-  return static_cast<std::size_t>(-1);
 }
 
 }  // namespace

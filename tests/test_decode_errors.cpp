@@ -6,20 +6,11 @@
 
 #include "core/error.hpp"
 #include "data/tokenizers/tokenizer.hpp"
+#include "tests/decode_position.hpp"
 #include "tests/test_meshes.hpp"
 
 using namespace meshlm;
-
-namespace {
-std::size_t error_position(const Tokenizer& t, const std::vector<int>& tokens) {
-  try {
-    t.decode(tokens);
-  } catch (const DecodeError& e) {
-    return e.position();
-  }
-  return static_cast<std::size_t>(-1);
-}
-}  // namespace
+using test::error_position;
 
 TEST_CASE("decode errors name the offending position", "[decode]") {
   const auto amt = make_tokenizer("amt");
