@@ -31,9 +31,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    const int bins = argc > 2 ? std::stoi(argv[2]) : 128;
     TokenizeFilesOptions o;
     o.paths = {argv[1]};
-    o.tokenizer.bins = argc > 2 ? std::stoi(argv[2]) : 128;
+    o.tokenizer.bins = bins;
     std::printf("%-44s %6s %9s %9s %6s %8s\n", "variant", "meshes", "mean S_R", "med S_R", "rt err", "ms/mesh");
     o.methods = {"amt"};
     row("amt", o);
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
       }
     }
     o.tokenizer = TokenizerOptions{};
-    o.tokenizer.bins = argc > 2 ? std::stoi(argv[2]) : 128;
+    o.tokenizer.bins = bins;
     for (int block : {4, 8, 32}) {
       o.tokenizer.bpt_block = block;
       row("bpt block " + std::to_string(block) + ", defaults otherwise", o);

@@ -17,6 +17,7 @@
 #include "data/mesh/surface_sampling.hpp"
 #include "data/mesh/watertight.hpp"
 #include "data/prepare/prepare.hpp"
+#include "tests/sphere_assets.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_assets.hpp"
 
@@ -129,14 +130,8 @@ TEST_CASE("occupancy samples: seeded, uniform then near, near points close to th
 namespace {
 
 std::string prepare_spheres(const TempDir& dir, bool occupancy) {
-  dir.file("assets/.keep", "");
-  for (int i = 0; i < 4; ++i) {
-    Mesh m = test::icosphere();
-    m.vertices.col(i % 3) *= 0.5 + 0.1 * i;
-    write_obj(dir.path("assets/s" + std::to_string(i) + ".obj"), m);
-  }
   PrepareConfig c;
-  c.inputs = {dir.path("assets")};
+  c.inputs = {test::write_squashed_spheres(dir, 4, 0.5, 0.1)};
   c.output = dir.path("data");
   c.sdf_resolution = 32;
   c.sdf_threshold = 0.2;

@@ -8,10 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "data/io/mesh_io.hpp"
 #include "data/prepare/prepare.hpp"
-#include "tests/temp_dir.hpp"
-#include "tests/test_assets.hpp"
+#include "tests/sphere_assets.hpp"
 #include "trainer/metrics_log.hpp"
 
 namespace meshlm::test {
@@ -19,14 +17,8 @@ namespace meshlm::test {
 // `count` distinct squashed spheres, prepared into train/eval; occupancy
 // samples (on a coarse grid) only for the pretraining tests that need them.
 inline void prepare_data(const TempDir& dir, int count = 8, bool occupancy = false) {
-  dir.file("assets/.keep", "");
-  for (int i = 0; i < count; ++i) {
-    Mesh m = test::icosphere();
-    m.vertices.col(i % 3) *= 0.4 + 0.07 * i;
-    write_obj(dir.path("assets/s" + std::to_string(i) + ".obj"), m);
-  }
   PrepareConfig c;
-  c.inputs = {dir.path("assets")};
+  c.inputs = {write_squashed_spheres(dir, count, 0.4, 0.07)};
   c.output = dir.path("data");
   c.sdf_enabled = false;
   c.points_source = "mesh";

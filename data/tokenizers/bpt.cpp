@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <climits>
 #include <functional>
-#include <tuple>
 #include <numeric>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "data/tokenizers/factories.hpp"
@@ -42,17 +42,6 @@ struct RingEdge {
 // anything else comes out in pieces, still every face once.
 std::vector<std::vector<RingEdge>> fans_of(std::vector<RingEdge> edges, bool oriented) {
   const std::size_t faces = edges.size();
-  if (!oriented)
-    for (std::size_t k = 0; k < faces; ++k) edges.push_back({edges[k].to, edges[k].from, edges[k].slot});
-  std::vector<RingEdge> by_face = edges;  // edges[k] is face k's before sorting
-  std::sort(edges.begin(), edges.end());
-  std::vector<char> taken(faces, 0);
-  std::size_t left = faces;
-  auto next_from = [&](int x) -> const RingEdge* {
-    for (auto it = std::lower_bound(edges.begin(), edges.end(), RingEdge{x, -1, -1}); it != edges.end() && it->from == x; ++it)
-      if (!taken[static_cast<std::size_t>(it->slot)]) return &*it;
-    return nullptr;
-  };
   // Per ring vertex: oriented, out - in; otherwise the degree's parity.
   std::vector<std::pair<int, int>> balance;
   for (const RingEdge& e : edges) {
@@ -71,7 +60,17 @@ std::vector<std::vector<RingEdge>> fans_of(std::vector<RingEdge> edges, bool ori
       balance_of(e.to) ^= 1;
     }
   };
-  for (std::size_t k = 0; k < faces; ++k) take(by_face[k], 1);
+  for (const RingEdge& e : edges) take(e, 1);
+  if (!oriented)
+    for (std::size_t k = 0; k < faces; ++k) edges.push_back({edges[k].to, edges[k].from, edges[k].slot});
+  std::sort(edges.begin(), edges.end());
+  std::vector<char> taken(faces, 0);
+  std::size_t left = faces;
+  auto next_from = [&](int x) -> const RingEdge* {
+    for (auto it = std::lower_bound(edges.begin(), edges.end(), RingEdge{x, -1, -1}); it != edges.end() && it->from == x; ++it)
+      if (!taken[static_cast<std::size_t>(it->slot)]) return &*it;
+    return nullptr;
+  };
   std::vector<std::vector<RingEdge>> fans;
   while (left > 0) {
     int start = -1, any = -1;
@@ -144,6 +143,8 @@ class CentreChooser {
   std::vector<std::vector<int>> buckets_;
   int top_ = 0, lowest_ = 0;
 };
+
+std::unique_ptr<GrammarState> bpt_grammar(const TokenizerOptions& options);
 
 class BptTokenizer : public Tokenizer {
  public:
@@ -340,9 +341,9 @@ class BptGrammar : public GrammarState {
   std::array<int, 3> centre_{}, prev_{};
 };
 
-}  // namespace
-
 std::unique_ptr<GrammarState> bpt_grammar(const TokenizerOptions& options) { return std::make_unique<BptGrammar>(options); }
+
+}  // namespace
 
 std::unique_ptr<Tokenizer> make_bpt_tokenizer(const TokenizerOptions& options) {
   return std::make_unique<BptTokenizer>(options);

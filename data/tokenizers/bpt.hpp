@@ -65,6 +65,4 @@ inline constexpr int kCentreOffset = 5;
 inline constexpr int kOffset = 6;
 }  // namespace bpt_role
 
-std::unique_ptr<GrammarState> bpt_grammar(const TokenizerOptions& options);
-
 }  // namespace meshlm
