@@ -29,7 +29,7 @@ struct OccupancyWeights {
 };
 
 struct OccupancyLoss {
-  torch::Tensor loss;  // BCE(volume) + near * BCE(near) + kl * mean KL per shape
+  torch::Tensor loss;  // BCE(volume) + near * BCE(near) + kl * KL (per latent element, mean over shapes)
   torch::Tensor logits;  // (B, Q)
   double far_bce = 0, near_bce = 0, kl = 0;
   long queries = 0;

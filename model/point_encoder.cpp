@@ -133,8 +133,13 @@ torch::Tensor ShapePosterior::sample(torch::Generator gen) const {
   return mean + torch::exp(0.5 * logvar) * torch::randn(mean.sizes(), gen, mean.options());
 }
 
+// Averaged over a shape's latent elements, as Michelangelo's
+// DiagonalGaussianDistribution.kl (a mean, not the usual sum): its kl_weight
+// of 1e-3 is meant for that scale. Summed over 32 x 16 elements, the same
+// weight pressed the posterior onto the prior 512 times harder, and
+// pretraining did not learn (docs/results/pretraining.md).
 torch::Tensor ShapePosterior::kl() const {
-  return 0.5 * (mean.pow(2) + logvar.exp() - 1.0 - logvar).sum({1, 2});
+  return 0.5 * (mean.pow(2) + logvar.exp() - 1.0 - logvar).mean({1, 2});
 }
 
 ShapePerceiverImpl::ShapePerceiverImpl(const EncoderConfig& c) : embed_dim_(c.embed_dim) {

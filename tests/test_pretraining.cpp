@@ -89,7 +89,7 @@ TEST_CASE("occupancy loss: BCE on volume and near points and the KL term, as a f
         const double m = mean[i][l][e].item<double>(), lv = logvar[i][l][e].item<double>();
         kl += 0.5 * (m * m + std::exp(lv) - 1 - lv);
       }
-  kl /= 2;
+  kl /= 2 * 4 * 4;  // per shape, the mean over its 4 x 4 latent elements
   CHECK(got.far_bce == Approx(far).epsilon(1e-5));
   CHECK(got.near_bce == Approx(near).epsilon(1e-5));
   CHECK(got.kl == Approx(kl).epsilon(1e-5));
@@ -184,4 +184,19 @@ TEST_CASE("model.encoder.init: a missing or mismatched file fails before the run
                     Catch::Contains(file) && Catch::Contains("point_encoder.model.shape_model.") &&
                         Catch::Contains("has shape") && Catch::Contains("the model expects"));
   CHECK_FALSE(std::filesystem::exists(run));
+}
+
+TEST_CASE("train.occupancy.sample_posterior: the mean by default, posterior samples when asked; the run records it",
+          "[pretrain]") {
+  TempDir dir;
+  test::prepare_data(dir, 8, true);
+  const std::string config = pretrain_config(dir);
+  run_training({config, dir.path("mean"), false, {"train.steps=3"}, true, 0});
+  run_training({config, dir.path("sampled"), false, {"train.steps=3", "train.occupancy.sample_posterior=true"}, true, 0});
+  const auto mean = logged_losses(dir.path("mean")), sampled = logged_losses(dir.path("sampled"));
+  REQUIRE(mean.size() == 3);
+  REQUIRE(sampled.size() == 3);
+  CHECK(mean[0] != sampled[0]);  // the same first batch, another latent
+  CHECK(RunConfig::from_file(dir.path("mean/config.yaml"), {}).train.occupancy_sample_posterior == false);
+  CHECK(RunConfig::from_file(dir.path("sampled/config.yaml"), {}).train.occupancy_sample_posterior == true);
 }

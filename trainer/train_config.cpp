@@ -39,6 +39,7 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.occupancy_near_weight = occupancy.get("near_weight", c.occupancy_near_weight);
   c.occupancy_kl_weight = occupancy.get("kl_weight", c.occupancy_kl_weight);
   c.occupancy_queries = occupancy.get("queries", c.occupancy_queries);
+  c.occupancy_sample_posterior = occupancy.get("sample_posterior", c.occupancy_sample_posterior);
   c.validate();
   return c;
 }
@@ -102,7 +103,8 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
     << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision
     << "\n  objective: " << c.train.objective << "\n  occupancy: {near_weight: " << c.train.occupancy_near_weight
-    << ", kl_weight: " << c.train.occupancy_kl_weight << ", queries: " << c.train.occupancy_queries << "}\n";
+    << ", kl_weight: " << c.train.occupancy_kl_weight << ", queries: " << c.train.occupancy_queries
+    << ", sample_posterior: " << (c.train.occupancy_sample_posterior ? "true" : "false") << "}\n";
   y << "loader:\n  shuffle: " << c.loader.shuffle << "\n  resample_points: " << c.loader.resample_points
     << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
     << c.loader.prefetch << "\n  augment: {enabled: " << c.loader.augment << ", scale_min: " << c.loader.scale_min

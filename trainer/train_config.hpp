@@ -49,6 +49,11 @@ struct TrainConfig {
   bool occupancy() const { return objective == "occupancy"; }
   double occupancy_near_weight = 0.1, occupancy_kl_weight = 1e-3;  // train.occupancy.{near_weight, kl_weight}
   int occupancy_queries = 0;  // train.occupancy.queries: per sample and step (0: all stored)
+  // train.occupancy.sample_posterior: decode posterior samples while training
+  // (Michelangelo) or its mean (meshlm's default), which scoring and the mesh
+  // decoder read: measured on 8 corpus shapes, 600 steps, samples left the
+  // mean's IoU at 0.50 while the mean reached 0.91 (docs/results/pretraining.md).
+  bool occupancy_sample_posterior = false;
   bool bfloat16() const { return precision == "bfloat16"; }
   bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 

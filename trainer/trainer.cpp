@@ -47,7 +47,7 @@ OccupancyWeights occupancy_weights(const TrainConfig& t) { return {t.occupancy_n
 LossOutput batch_loss(MeshLM& model, const std::vector<Sample>& samples, const RunConfig& c) {
   if (c.train.occupancy()) {
     const OccupancyBatch b = to_occupancy_batch(samples, c.train.points);
-    const OccupancyLoss l = occupancy_loss(model->point_encoder->shape(), b, occupancy_weights(c.train), true);
+    const OccupancyLoss l = occupancy_loss(model->point_encoder->shape(), b, occupancy_weights(c.train), c.train.occupancy_sample_posterior);
     LossOutput out;
     out.loss = l.loss;
     out.tokens = l.queries;

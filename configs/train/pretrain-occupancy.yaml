@@ -17,15 +17,17 @@ train:
   # split: median 1.7% of the uniform queries inside, 32% of shapes under 1%,
   # near queries 53% inside). With 0.1 the uniform term taught "all outside"
   # (IoU 0.000 at step 500); the shape is in the near queries.
-  occupancy: {near_weight: 1.0, kl_weight: 1.0e-3, queries: 1024}
+  # The posterior mean is decoded while training, as scoring and the mesh
+  # decoder read it (sample_posterior: true is Michelangelo's way).
+  occupancy: {near_weight: 1.0, kl_weight: 1.0e-3, queries: 1024, sample_posterior: false}
   train_data: pretrain-data/corpus/train.h5
   eval_data: pretrain-data/corpus/eval.h5
   steps: 4000
   batch_size: 8
   points: 1024  # as the tiny mesh runs feed
-  lr: 5.0e-4
+  lr: 1.0e-3  # 8 corpus shapes, mean decoded, no augmentation: 2e-3 gave IoU 0.91 at step 600
   warmup_start_lr: 1.0e-6
-  min_lr: 5.0e-5
+  min_lr: 1.0e-4
   warmup_steps: 200
   eval_every: 250
   eval_batches: 16
