@@ -186,7 +186,7 @@ TEST_CASE("model.encoder.init: a missing or mismatched file fails before the run
   CHECK_FALSE(std::filesystem::exists(run));
 }
 
-TEST_CASE("train.occupancy.sample_posterior: the mean by default, posterior samples when asked; the run records it",
+TEST_CASE("train.occupancy.sample_posterior: the mean by default, posterior samples when asked, and the run records it",
           "[pretrain]") {
   TempDir dir;
   test::prepare_data(dir, 8, true);
