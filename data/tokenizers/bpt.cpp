@@ -286,18 +286,8 @@ class BptGrammar : public GrammarState {
   explicit BptGrammar(const TokenizerOptions& o) : L_(o.bins, o.bpt_block) {}
 
   void allowed(std::vector<char>* allowed) const override {
-    allowed->assign(static_cast<std::size_t>(L_.alphabet_size()), 0);
-    const bool centre_ok = ring_ < 0 || ring_ >= 2;
-    if (current_ >= 0) {
-      for (int o = 0; o < L_.offsets(); ++o) {
-        const std::array<int, 3> p = L_.vertex(current_, o);
-        if (!L_.valid(p)) continue;
-        (*allowed)[L_.first_centre_offset() + o] = centre_ok;
-        (*allowed)[o] = ring_ >= 0 && p != centre_ && p != prev_;
-      }
-    }
-    if (!pending_)
-      for (int b = 0; b < L_.block_count(); ++b) (*allowed)[L_.first_block() + b] = b != current_ && (centre_ok || has_ring_cell(b));
+    allowed->resize(static_cast<std::size_t>(L_.alphabet_size()));
+    for (int t = 0; t < L_.alphabet_size(); ++t) (*allowed)[t] = ok(t);
   }
   bool can_end() const override { return ring_ >= 2 && !pending_; }
   int role_of(int token) const override {
@@ -305,10 +295,7 @@ class BptGrammar : public GrammarState {
     return token >= L_.first_centre_offset() ? bpt_role::kCentreOffset : bpt_role::kOffset;
   }
   void advance(int token) override {
-    std::vector<char> ok;
-    allowed(&ok);
-    MESHLM_CHECK(token >= 0 && token < static_cast<int>(ok.size()) && ok[token],
-                 "token " << token << " is not allowed here by the grammar");
+    MESHLM_CHECK(ok(token), "token " << token << " is not allowed here by the grammar");
     if (token >= L_.first_block()) {
       current_ = token - L_.first_block();
       pending_ = true;
@@ -326,6 +313,19 @@ class BptGrammar : public GrammarState {
   std::unique_ptr<GrammarState> clone() const override { return std::make_unique<BptGrammar>(*this); }
 
  private:
+  bool ok(int t) const {
+    if (t < 0 || t >= L_.alphabet_size()) return false;
+    const bool centre_ok = ring_ < 0 || ring_ >= 2;
+    if (t >= L_.first_block()) {
+      const int b = t - L_.first_block();
+      return !pending_ && b != current_ && (centre_ok || has_ring_cell(b));
+    }
+    if (current_ < 0) return false;
+    const std::array<int, 3> p = L_.vertex(current_, t % L_.offsets());
+    if (!L_.valid(p)) return false;
+    if (t >= L_.first_centre_offset()) return centre_ok;
+    return ring_ >= 0 && p != centre_ && p != prev_;
+  }
   // Whether block b has a cell inside the grid other than the centre, so that
   // a block token inside a ring never leaves nothing to write.
   bool has_ring_cell(int b) const {
