@@ -31,3 +31,8 @@ target_precompile_headers(encoder_separation REUSE_FROM meshlm_model)
 
 add_executable(bpt_choices bpt_choices.cpp)
 target_link_libraries(bpt_choices PRIVATE meshlm_prepare)
+
+add_executable(bench_generation bench_generation.cpp)
+target_link_libraries(bench_generation PRIVATE meshlm_model)
+target_precompile_headers(bench_generation REUSE_FROM meshlm_model)
+target_compile_definitions(bench_generation PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -193,12 +193,10 @@ EvalOptions resolve_options(const EvalOptions& options) {
   if (!o.retrieval.empty()) DatasetReader check(o.retrieval);  // throws naming the file, before anything is written
   MESHLM_CHECK(o.samples > 0, "eval: --samples must be positive");
   MESHLM_CHECK(o.faces_scale > 0, "eval: --faces-scale must be positive");
+  MESHLM_CHECK(o.batch > 0, "eval: --batch must be positive (got " << o.batch << ")");
   return o;
 }
 
-// One record: its ground truth, the generation from its point cloud, their
-// metrics and files. `truth` and `generation` are kept for the condition
-// matching over all samples.
 // The retrieval baseline for one record: the training mesh nearest its
 // cloud, as the model would emit it (quantized, cleaned), against the target.
 void add_retrieval(SampleResult* row, const DatasetRecord& record, const Mesh& truth, const RetrievalIndex& index,
@@ -218,42 +216,57 @@ void add_retrieval(SampleResult* row, const DatasetRecord& record, const Mesh& t
   write_obj(mesh_path, retrieved);
 }
 
-SampleResult evaluate_sample(long i, const DatasetRecord& record, MeshGenerator& generator, const Tokenizer& tokenizer,
-                             const EvalOptions& o, const RetrievalIndex* retrieval, EvalSummary* summary, Mesh* truth,
-                             std::optional<Mesh>* generation) {
-  const ModelConfig& config = generator.config();
-  MetricOptions metric_options;
-  metric_options.samples = o.samples;
-  metric_options.seed = o.sampling.seed;
-  const GroundTruth gt = ground_truth(record, tokenizer, config);
+// One record before its generation: the ground truth as the model sees it,
+// its numbers and sampling floor, and what the generator is fed.
+struct PendingSample {
+  long index = 0;
+  DatasetRecord record;
+  GroundTruth gt;
   SampleResult row;
-  row.uid = record.uid;
-  row.gt_vertices = gt.mesh.vertices.rows();
-  row.gt_faces = gt.mesh.faces.rows();
-  row.gt_tokens = gt.tokens;
-  row.s_ratio = gt.tokens > 0 ? static_cast<double>(gt.tokens) / (9.0 * static_cast<double>(row.gt_faces)) : kNaN;
-  row.gt_note = gt.note;
-  auto t_metric = std::chrono::steady_clock::now();
-  row.floor = sampling_floor(gt.mesh, metric_options);
-  summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+  PointCloud encoder_input;
+  int faces = -1;
+};
 
+PendingSample prepare_sample(long i, DatasetRecord record, const ModelConfig& config, const Tokenizer& tokenizer,
+                             const EvalOptions& o, const MetricOptions& metric_options, EvalSummary* summary) {
+  PendingSample p;
+  p.index = i;
+  p.gt = ground_truth(record, tokenizer, config);
+  SampleResult& row = p.row;
+  row.uid = record.uid;
+  row.gt_vertices = p.gt.mesh.vertices.rows();
+  row.gt_faces = p.gt.mesh.faces.rows();
+  row.gt_tokens = p.gt.tokens;
+  row.s_ratio = p.gt.tokens > 0 ? static_cast<double>(p.gt.tokens) / (9.0 * static_cast<double>(row.gt_faces)) : kNaN;
+  row.gt_note = p.gt.note;
+  const auto t_metric = std::chrono::steady_clock::now();
+  row.floor = sampling_floor(p.gt.mesh, metric_options);
+  summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   const int faces = static_cast<int>(std::lround(o.faces_scale * static_cast<double>(row.gt_faces)));
-  SamplingOptions sampling = o.sampling;
-  sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(i);
-  const auto t0 = std::chrono::steady_clock::now();
-  const MeshGenerationResult g = generator.generate(record.points, config.face_count_condition ? faces : -1, sampling, o.points);
-  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary->generation_seconds += row.seconds;
+  p.faces = config.face_count_condition ? faces : -1;
+  p.encoder_input = encoder_points(record.points, o.points);
+  p.record = std::move(record);
+  return p;
+}
+
+// The rest once the generation is there: its metrics against the truth, the
+// retrieval row, the files. `truth` and `generation` are kept for the
+// condition matching over all samples.
+SampleResult finish_sample(PendingSample& p, const MeshGenerationResult& g, const ModelConfig& config, const EvalOptions& o,
+                           const MetricOptions& metric_options, const RetrievalIndex* retrieval, EvalSummary* summary,
+                           Mesh* truth, std::optional<Mesh>* generation) {
+  SampleResult& row = p.row;
+  const GroundTruth& gt = p.gt;
   *truth = gt.mesh;
   generation->reset();
   row.status = to_string(g.generated.status);
   row.generated_tokens = static_cast<long>(g.generated.tokens.size());
   row.first_difference = first_difference(g.generated.tokens, gt.token_ids);
-  const std::string stem = sample_file_stem(record.uid, static_cast<std::size_t>(i));
+  const std::string stem = sample_file_stem(p.record.uid, static_cast<std::size_t>(p.index));
   write_obj((fs::path(o.out) / "meshes" / (stem + ".gt.obj")).string(), gt.mesh);
+  auto t_metric = std::chrono::steady_clock::now();
   if (retrieval) {
-    t_metric = std::chrono::steady_clock::now();
-    add_retrieval(&row, record, gt.mesh, *retrieval, config, metric_options,
+    add_retrieval(&row, p.record, gt.mesh, *retrieval, config, metric_options,
                   (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string());
     summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   }
@@ -342,11 +355,37 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   const long count = o.limit > 0 ? std::min(o.limit, dataset.size()) : dataset.size();
   std::vector<Mesh> truths(static_cast<std::size_t>(count));
   std::vector<std::optional<Mesh>> generations(static_cast<std::size_t>(count));
-  for (long i = 0; i < count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    summary.rows.push_back(evaluate_sample(i, dataset.read(i), generator, *tokenizer, o, retrieval.get(), &summary, &truths[k],
-                                               &generations[k]));
-    if (o.progress) print_sample(i, count, summary.rows.back());
+  const ModelConfig& config = generator.config();
+  MetricOptions metric_options;
+  metric_options.samples = o.samples;
+  metric_options.seed = o.sampling.seed;
+  // Samples are generated o.batch at a time; sample i still samples with
+  // seed + i, so the batch size changes speed, not what a sample draws.
+  for (long first = 0; first < count; first += o.batch) {
+    const long n = std::min<long>(o.batch, count - first);
+    std::vector<PendingSample> pending;
+    std::vector<PointCloud> inputs;
+    std::vector<int> faces;
+    for (long i = first; i < first + n; ++i) {
+      pending.push_back(prepare_sample(i, dataset.read(i), config, *tokenizer, o, metric_options, &summary));
+      inputs.push_back(pending.back().encoder_input);
+      faces.push_back(pending.back().faces);
+    }
+    SamplingOptions sampling = o.sampling;
+    sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(first);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<MeshGenerationResult> generated = generator.generate_batch(inputs, faces, sampling);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary.generation_seconds += seconds;
+    for (long j = 0; j < n; ++j) {
+      const auto k = static_cast<std::size_t>(first + j);
+      PendingSample& p = pending[static_cast<std::size_t>(j)];
+      p.row.seconds = seconds / static_cast<double>(n);  // the batch's time, shared
+      summary.rows.push_back(finish_sample(p, generated[static_cast<std::size_t>(j)], config, o, metric_options,
+                                           retrieval.get(), &summary, &truths[k], &generations[k]));
+      summary.generated_tokens += summary.rows.back().generated_tokens;
+      if (o.progress) print_sample(first + j, count, summary.rows.back());
+    }
   }
   add_perplexity(&summary, generator, o);
   match_all_conditions(&summary, truths, generations, o);

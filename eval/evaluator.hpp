@@ -17,6 +17,9 @@
 
 namespace meshlm {
 
+// Measured in docs/evaluation.md (bench/bench_generation): PLACEHOLDER.
+inline constexpr int kDefaultEvalBatch = 16;
+
 struct EvalOptions {
   std::string checkpoint;    // model .safetensors, a checkpoint folder, or a run folder (its latest checkpoint)
   std::string model_config;  // for weights without meshlm metadata (the official checkpoint)
@@ -34,6 +37,8 @@ struct EvalOptions {
   long perplexity_batches = 0;  // 0: the whole split
   int report_samples = 6;    // shown side by side in report.html
   int threads = 0;           // 0: all cores
+  // Samples generated together (one decoder batch; finished ones leave it).
+  int batch = kDefaultEvalBatch;
   int condition_samples = 2000;  // surface samples per mesh for condition accuracy
   BootstrapOptions bootstrap;    // confidence intervals of the means
   bool progress = true;
@@ -93,6 +98,7 @@ struct EvalSummary {
   long exact = 0;               // generations equal to their ground truth's tokens
   long first_token_wrong = 0;   // first_difference == 0
   double condition_seconds = 0, generation_seconds = 0, metric_seconds = 0;
+  long generated_tokens = 0;  // over all samples: generated_tokens / generation_seconds is the throughput
   long perplexity_tokens = 0, ecd_undefined = 0;
   // 95% bootstrap intervals over samples of every mean above, by its
   // summary.json name (cd, ecd, nc, ..., condition_accuracy, floor_cd, ...).

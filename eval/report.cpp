@@ -77,6 +77,9 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
                     {"distance", "Chamfer (both ways, unsquared) to every evaluated ground truth"},
                     {"seconds", s.condition_seconds}};
   j["seconds"] = {{"generation", s.generation_seconds}, {"metrics", s.metric_seconds}, {"condition", s.condition_seconds}};
+  j["generation"] = {{"batch", o.batch},
+                     {"tokens", s.generated_tokens},
+                     {"tokens_per_s", json_number(s.generation_seconds > 0 ? s.generated_tokens / s.generation_seconds : 0.0)}};
   j["exact"] = s.exact;
   j["first_token_wrong"] = s.first_token_wrong;
   j["decode_failures"] = s.decode_failures;

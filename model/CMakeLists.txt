@@ -4,6 +4,7 @@ add_library(meshlm_model
   model_config.cpp
   attention.cpp
   fused_attention.cpp
+  decode_attention.cpp
   attention_rows.cpp
   opt_decoder.cpp
   point_encoder.cpp

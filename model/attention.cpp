@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "model/decode_attention.hpp"
 #include "model/fused_attention.hpp"
 
 namespace meshlm {
@@ -9,6 +10,10 @@ namespace meshlm {
 torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
                         const AttentionOptions& options) {
   const bool dropout = options.dropout > 0 && options.training;
+  // One query that sees every key (a decode step with the cache).
+  if (options.fused && !dropout && !options.key_mask.defined() && !options.sample_ids.defined() &&
+      decode_attention_applies(q, k, v))
+    return decode_attention(q, k, v);
   if (options.fused && !dropout) return fused_attention(q, k, v, options.causal, options.key_mask, options.sample_ids);
   return reference_attention(q, k, v, options);
 }

@@ -36,6 +36,20 @@ __attribute__((always_inline)) inline float exp_nonpositive(float x) {
 }  // namespace
 
 MESHLM_VECTOR_CLONES
+float dot(const float* a, const float* b, int64_t n) {
+  float sum = 0;
+#pragma omp simd reduction(+ : sum)
+  for (int64_t c = 0; c < n; ++c) sum += a[c] * b[c];
+  return sum;
+}
+
+MESHLM_VECTOR_CLONES
+void axpy(float alpha, const float* x, float* y, int64_t n) {
+#pragma omp simd
+  for (int64_t c = 0; c < n; ++c) y[c] += alpha * x[c];
+}
+
+MESHLM_VECTOR_CLONES
 float visible_max(const float* s, int64_t lo, int64_t hi, const bool* keys) {
   float m = -std::numeric_limits<float>::infinity();
   if (keys) {

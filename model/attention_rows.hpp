@@ -21,6 +21,11 @@ float exp_shifted(float* s, int64_t n, int64_t lo, int64_t hi, float m, const bo
 // ds[c] <- p[c] * (ds[c] - delta).
 void softmax_grad(float* p, float* ds, int64_t n, int64_t lo, int64_t hi, float lse, float delta, const bool* keys);
 
+// The dot product of a and b, and y += alpha * x, over n floats: the key
+// and value loops of attention for a single query (decode_attention.hpp).
+float dot(const float* a, const float* b, int64_t n);
+void axpy(float alpha, const float* x, float* y, int64_t n);
+
 // bfloat16 bits <-> float, rounding to nearest even on the way back.
 void bf16_to_float(const uint16_t* in, float* out, int64_t n);
 void float_to_bf16(const float* in, uint16_t* out, int64_t n);

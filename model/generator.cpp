@@ -38,18 +38,65 @@ torch::Tensor filter_logits(torch::Tensor logits, int top_k, double top_p) {
   return logits;
 }
 
-// Logits of the last position by running everything again (no cache): the
-// baseline the cache is measured against.
-torch::Tensor recompute_last(MeshLM& model, const torch::Tensor& prefix, const std::vector<torch::Tensor>& tokens,
-                             const std::vector<torch::Tensor>& roles) {
+// Logits of the last position of every row by running everything again (no
+// cache): the baseline the cache is measured against. `tokens`, `roles`:
+// (B, L) so far.
+torch::Tensor recompute_last(MeshLM& model, const torch::Tensor& prefix, const torch::Tensor& tokens,
+                             const torch::Tensor& roles) {
   OptDecoder& decoder = model->transformer->model->decoder;
-  const int64_t b = prefix.size(0), p = prefix.size(1), l = static_cast<int64_t>(tokens.size());
-  torch::Tensor x = prefix;
-  if (l > 0) x = torch::cat({prefix, decoder->embed(torch::stack(tokens, 1), torch::stack(roles, 1))}, 1);
+  const int64_t b = prefix.size(0), p = prefix.size(1), l = tokens.size(1);
+  const torch::Tensor x = torch::cat({prefix, decoder->embed(tokens, roles)}, 1);
   const torch::Tensor segment = torch::cat({torch::zeros({b, p}, torch::kLong), torch::ones({b, l}, torch::kLong)}, 1);
   const torch::Tensor positions = torch::arange(p + l, torch::kLong).unsqueeze(0).expand({b, p + l});
   const torch::Tensor h = decoder->forward(x, segment, positions, {}, nullptr);
   return model->transformer->lm_head(h.index({torch::indexing::Slice(), -1}));
+}
+
+// The decoder's state for the rows still generating: with the cache, its
+// keys and values; without, the tokens so far. keep() drops finished rows,
+// so that they cost nothing in later steps.
+class DecoderState {
+ public:
+  DecoderState(MeshLM& model, const torch::Tensor& prefix, bool use_cache)
+      : model_(model), prefix_(prefix), use_cache_(use_cache) {
+    if (use_cache_) model_->start(prefix_, &cache_);  // its logits predict bos, which is forced
+  }
+  // Logits (A, vocab) after feeding one token per active row.
+  torch::Tensor advance(const torch::Tensor& tokens, const torch::Tensor& roles) {
+    if (use_cache_) return model_->step(tokens, roles, &cache_);
+    tokens_ = tokens_.defined() ? torch::cat({tokens_, tokens.unsqueeze(1)}, 1) : tokens.unsqueeze(1);
+    roles_ = roles_.defined() ? torch::cat({roles_, roles.unsqueeze(1)}, 1) : roles.unsqueeze(1);
+    return recompute_last(model_, prefix_, tokens_, roles_);
+  }
+  void keep(const torch::Tensor& rows) {
+    if (use_cache_) {
+      cache_.keep_rows(rows);
+      return;
+    }
+    prefix_ = prefix_.index_select(0, rows);
+    tokens_ = tokens_.index_select(0, rows);
+    roles_ = roles_.index_select(0, rows);
+  }
+
+ private:
+  MeshLM& model_;
+  torch::Tensor prefix_, tokens_, roles_;
+  bool use_cache_;
+  KVCache cache_;
+};
+
+// Fills row `a` of `m` (an accessor into the (A, vocab) mask) from a grammar:
+// its tokens shifted by 3, eos where it may end.
+void fill_mask(torch::TensorAccessor<bool, 1> m, GrammarState* grammar, bool use_grammar, int vocab,
+               std::vector<char>* allowed) {
+  if (!use_grammar) {
+    for (int t = kTokenShift; t < vocab; ++t) m[t] = true;
+    m[kEos] = true;
+    return;
+  }
+  grammar->allowed(allowed);
+  for (std::size_t t = 0; t < allowed->size(); ++t) m[static_cast<int64_t>(t) + kTokenShift] = (*allowed)[t] != 0;
+  m[kEos] = grammar->can_end();
 }
 
 }  // namespace
@@ -64,88 +111,87 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
                "tokenizer '" << tokenizer.name() << "' has " << tokenizer.alphabet_size() << " tokens, the model "
                              << vocab - kTokenShift << " (trained with another tokenizer or bin count?)");
   const int limit = options.max_tokens > 0 ? options.max_tokens : model->config().max_mesh_tokens() - 2;
-  torch::Generator gen = at::detail::createCPUGenerator(options.seed);
 
   std::vector<Generated> out(batch);
   std::vector<std::unique_ptr<GrammarState>> grammar(batch);
   std::vector<std::size_t> last_end(batch, 0);  // tokens kept if cut back
-  std::vector<bool> done(batch, false);
-  for (auto& g : grammar) g = tokenizer.grammar();
+  // One generator per row, seeded seed + row: a row samples the same tokens
+  // whatever else shares its batch (up to rounding in the logits).
+  std::vector<torch::Generator> gens;
+  for (int64_t b = 0; b < batch; ++b) {
+    grammar[b] = tokenizer.grammar();
+    gens.push_back(at::detail::createCPUGenerator(options.seed + static_cast<std::uint64_t>(b)));
+  }
+  std::vector<int64_t> active(batch);  // original row of each row still generating
+  for (int64_t b = 0; b < batch; ++b) active[b] = b;
 
-  KVCache cache;
-  std::vector<torch::Tensor> history_tokens, history_roles;
-  auto advance_model = [&](const torch::Tensor& tokens, const torch::Tensor& roles) {
-    if (options.use_cache) return model->step(tokens, roles, &cache);
-    history_tokens.push_back(tokens);
-    history_roles.push_back(roles);
-    return recompute_last(model, prefix, history_tokens, history_roles);
-  };
-  if (options.use_cache) model->start(prefix, &cache);  // its logits predict bos, which is forced
-  torch::Tensor logits = advance_model(torch::full({batch}, kBos, torch::kLong), torch::full({batch}, kBos, torch::kLong));
-
+  DecoderState state(model, prefix, options.use_cache);
+  torch::Tensor logits = state.advance(torch::full({batch}, kBos, torch::kLong), torch::full({batch}, kBos, torch::kLong));
   std::vector<char> allowed;
-  for (int step = 0; step < limit; ++step) {
-    // Mask: grammar tokens shifted by 3; eos where the grammar may end.
-    torch::Tensor mask = torch::zeros({batch, vocab}, torch::kBool);
+  for (int step = 0; step < limit && !active.empty(); ++step) {
+    const auto rows = static_cast<int64_t>(active.size());
+    torch::Tensor mask = torch::zeros({rows, vocab}, torch::kBool);
     auto m = mask.accessor<bool, 2>();
-    for (int64_t b = 0; b < batch; ++b) {
-      if (done[b]) {
-        m[b][kPad] = true;
-        continue;
-      }
-      if (options.use_grammar) {
-        grammar[b]->allowed(&allowed);
-        for (std::size_t t = 0; t < allowed.size(); ++t) m[b][t + kTokenShift] = allowed[t] != 0;
-        m[b][kEos] = grammar[b]->can_end();
-      } else {
-        for (int t = kTokenShift; t < vocab; ++t) m[b][t] = true;
-        m[b][kEos] = true;
-      }
-    }
+    for (int64_t a = 0; a < rows; ++a) fill_mask(m[a], grammar[active[a]].get(), options.use_grammar, vocab, &allowed);
     torch::Tensor scores = logits.to(torch::kFloat32).masked_fill(mask.logical_not(), -std::numeric_limits<float>::infinity());
     torch::Tensor next;
     if (options.greedy) {
       next = scores.argmax(-1);
     } else {
-      scores = filter_logits(scores / options.temperature, options.top_k, options.top_p);
-      next = torch::multinomial(scores.softmax(-1), 1, false, gen).squeeze(-1);
+      const torch::Tensor probs = filter_logits(scores / options.temperature, options.top_k, options.top_p).softmax(-1);
+      next = torch::empty({rows}, torch::kLong);
+      for (int64_t a = 0; a < rows; ++a) next[a] = torch::multinomial(probs[a], 1, false, gens[active[a]]).item<int64_t>();
     }
     auto chosen = next.accessor<int64_t, 1>();
-    torch::Tensor roles = torch::full({batch}, kPad, torch::kLong);
+    torch::Tensor roles = torch::empty({rows}, torch::kLong);
     auto r = roles.accessor<int64_t, 1>();
-    bool all_done = true;
-    for (int64_t b = 0; b < batch; ++b) {
-      if (done[b]) continue;
+    std::vector<int64_t> keep;  // positions in this step's rows that go on
+    for (int64_t a = 0; a < rows; ++a) {
+      const int64_t b = active[a];
       ++out[b].steps;
-      const int token = static_cast<int>(chosen[b]);
+      const int token = static_cast<int>(chosen[a]);
       if (token == kEos) {
         out[b].status = GenerationStatus::kEos;
-        done[b] = true;
-        r[b] = kEos;
         continue;
       }
       const int raw = token - kTokenShift;
-      grammar[b]->allowed(&allowed);
-      if (raw < 0 || raw >= static_cast<int>(allowed.size()) || !allowed[raw]) {
+      // Masked tokens cannot be chosen, so the mask is the grammar's answer;
+      // without masking the grammar is asked.
+      bool ok = raw >= 0 && raw < vocab - kTokenShift;
+      if (ok && !options.use_grammar) {
+        grammar[b]->allowed(&allowed);
+        ok = allowed[raw] != 0;
+      } else if (ok) {
+        ok = m[a][token];
+      }
+      out[b].tokens.push_back(raw);
+      if (!ok) {
         out[b].status = GenerationStatus::kInvalidToken;
-        out[b].tokens.push_back(raw);
-        done[b] = true;
         continue;
       }
-      r[b] = grammar[b]->role_of(raw);
+      r[a] = grammar[b]->role_of(raw);
       grammar[b]->advance(raw);
-      out[b].tokens.push_back(raw);
       if (grammar[b]->can_end()) last_end[b] = out[b].tokens.size();
-      all_done = false;
+      keep.push_back(a);
     }
-    if (all_done) break;
-    logits = advance_model(next.masked_fill(mask.index({torch::indexing::Slice(), kPad}), kPad), roles);
+    if (keep.empty()) {
+      active.clear();
+      break;
+    }
+    if (static_cast<int64_t>(keep.size()) < rows) {
+      const torch::Tensor kept = torch::tensor(keep, torch::kLong);
+      state.keep(kept);
+      next = next.index_select(0, kept);
+      roles = roles.index_select(0, kept);
+      std::vector<int64_t> still;
+      for (int64_t a : keep) still.push_back(active[a]);
+      active = std::move(still);
+    }
+    logits = state.advance(next, roles);
   }
-  for (int64_t b = 0; b < batch; ++b) {
-    if (!done[b]) {
-      out[b].status = GenerationStatus::kLengthLimit;
-      out[b].tokens.resize(last_end[b]);
-    }
+  for (int64_t b : active) {
+    out[b].status = GenerationStatus::kLengthLimit;
+    out[b].tokens.resize(last_end[b]);
   }
   return out;
 }

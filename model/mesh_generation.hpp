@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "data/mesh/mesh.hpp"
 #include "data/mesh/point_cloud.hpp"
@@ -43,6 +44,11 @@ class MeshGenerator {
   // The same from what the encoder sees, as made by encoder_points or
   // encoder_input_from_mesh (surface_sampling.hpp).
   MeshGenerationResult generate_from_encoder_input(const PointCloud& encoder_input, int faces, const SamplingOptions& options);
+  // Several at once, decoded as one batch (finished rows leave it). Input i
+  // samples with seed options.seed + i, so results do not depend on how the
+  // inputs are split into batches (up to rounding in the logits).
+  std::vector<MeshGenerationResult> generate_batch(const std::vector<PointCloud>& encoder_inputs, const std::vector<int>& faces,
+                                                   const SamplingOptions& options);
 
  private:
   struct State;

@@ -1,6 +1,8 @@
 #include "model/opt_decoder.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "model/attention.hpp"
 
@@ -16,22 +18,40 @@ OptAttentionImpl::OptAttentionImpl(int hidden, int heads, double dropout, bool f
   out_proj = register_module("out_proj", nn::Linear(hidden, hidden));
 }
 
-torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
-                                        torch::Tensor* cache_v, const torch::Tensor& sample_ids) {
+std::pair<torch::Tensor, torch::Tensor> LayerCache::append(const torch::Tensor& k, const torch::Tensor& v) {
+  const int64_t t = k.size(2), needed = length_ + t;
+  if (!keys_.defined() || needed > keys_.size(2)) {
+    const int64_t capacity = std::max<int64_t>({needed, 2 * (keys_.defined() ? keys_.size(2) : 0), 64});
+    torch::Tensor keys = torch::empty({k.size(0), k.size(1), capacity, k.size(3)}, k.options());
+    torch::Tensor values = torch::empty({v.size(0), v.size(1), capacity, v.size(3)}, v.options());
+    if (length_ > 0) {
+      keys.narrow(2, 0, length_).copy_(keys_.narrow(2, 0, length_));
+      values.narrow(2, 0, length_).copy_(values_.narrow(2, 0, length_));
+    }
+    keys_ = keys;
+    values_ = values;
+  }
+  keys_.narrow(2, length_, t).copy_(k);
+  values_.narrow(2, length_, t).copy_(v);
+  length_ = needed;
+  return {keys_.narrow(2, 0, length_), values_.narrow(2, 0, length_)};
+}
+
+void LayerCache::keep_rows(const torch::Tensor& rows) {
+  if (!keys_.defined()) return;
+  keys_ = keys_.index_select(0, rows);
+  values_ = values_.index_select(0, rows);
+}
+
+torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& key_mask, LayerCache* cache,
+                                        const torch::Tensor& sample_ids) {
   const int64_t b = x.size(0), t = x.size(1), hidden = x.size(2), d = hidden / heads_;
   auto split = [&](const torch::Tensor& y) { return y.view({b, t, heads_, d}).transpose(1, 2); };
   // OPT scales the query projection by head_dim^-0.5 before the product.
   torch::Tensor q = split(q_proj(x) * (1.0 / std::sqrt(static_cast<double>(d))));
   torch::Tensor k = split(k_proj(x));
   torch::Tensor v = split(v_proj(x));
-  if (cache_k) {
-    if (cache_k->defined()) {
-      k = torch::cat({*cache_k, k}, 2);
-      v = torch::cat({*cache_v, v}, 2);
-    }
-    *cache_k = k;
-    *cache_v = v;
-  }
+  if (cache) std::tie(k, v) = cache->append(k, v);
   AttentionOptions opt;
   opt.causal = true;
   opt.key_mask = key_mask;
@@ -51,10 +71,10 @@ OptLayerImpl::OptLayerImpl(const DecoderConfig& c) : pre_ln_(c.pre_layer_norm), 
   final_layer_norm = register_module("final_layer_norm", nn::LayerNorm(nn::LayerNormOptions({c.hidden})));
 }
 
-torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
-                                    torch::Tensor* cache_v, const torch::Tensor& sample_ids) {
+torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_mask, LayerCache* cache,
+                                    const torch::Tensor& sample_ids) {
   torch::Tensor h = pre_ln_ ? self_attn_layer_norm(x) : x;
-  h = torch::dropout(self_attn(h, key_mask, cache_k, cache_v, sample_ids), dropout_, is_training());
+  h = torch::dropout(self_attn(h, key_mask, cache, sample_ids), dropout_, is_training());
   x = x + h;
   if (!pre_ln_) x = self_attn_layer_norm(x);
   h = pre_ln_ ? final_layer_norm(x) : x;
@@ -83,14 +103,9 @@ torch::Tensor OptDecoderImpl::embed(const torch::Tensor& tokens, const torch::Te
 torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
                                       const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids) {
   x = x + cond_embed(segment) + embed_positions(positions + 2);
-  if (cache && cache->keys.empty()) {
-    cache->keys.resize(layers->size());
-    cache->values.resize(layers->size());
-  }
-  for (std::size_t i = 0; i < layers->size(); ++i) {
-    x = layers[i]->as<OptLayer>()->forward(x, key_mask, cache ? &cache->keys[i] : nullptr,
-                                           cache ? &cache->values[i] : nullptr, sample_ids);
-  }
+  if (cache && cache->layers.empty()) cache->layers.resize(layers->size());
+  for (std::size_t i = 0; i < layers->size(); ++i)
+    x = layers[i]->as<OptLayer>()->forward(x, key_mask, cache ? &cache->layers[i] : nullptr, sample_ids);
   if (pre_ln_) x = final_layer_norm(x);
   return x;
 }

@@ -11,18 +11,39 @@
 
 namespace meshlm {
 
-// Keys and values of every layer for the positions seen so far.
+// Keys and values of one layer for the positions seen so far, in storage
+// that grows by doubling: a step writes its position in place instead of
+// concatenating (which copied the whole cache at every token).
+class LayerCache {
+ public:
+  // Appends k and v (B, H, T, D); returns views (B, H, length, D) of every
+  // position so far.
+  std::pair<torch::Tensor, torch::Tensor> append(const torch::Tensor& k, const torch::Tensor& v);
+  // Keeps only the batch rows `rows` (int64 indices), in that order.
+  void keep_rows(const torch::Tensor& rows);
+  int64_t length() const { return length_; }
+
+ private:
+  torch::Tensor keys_, values_;  // (B, H, capacity, D)
+  int64_t length_ = 0;
+};
+
+// Every layer's cache; all rows of a batch share one length (generation
+// starts them together and drops finished ones).
 struct KVCache {
-  std::vector<torch::Tensor> keys, values;  // per layer, (B, H, T, D)
-  int64_t length() const { return keys.empty() || !keys[0].defined() ? 0 : keys[0].size(2); }
+  std::vector<LayerCache> layers;
+  int64_t length() const { return layers.empty() ? 0 : layers[0].length(); }
+  void keep_rows(const torch::Tensor& rows) {
+    for (LayerCache& l : layers) l.keep_rows(rows);
+  }
 };
 
 class OptAttentionImpl : public torch::nn::Module {
  public:
   OptAttentionImpl(int hidden, int heads, double dropout, bool fused);
   // x: (B, T, hidden). With a cache, appends this step's keys and values.
-  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_mask, torch::Tensor* cache_k,
-                        torch::Tensor* cache_v, const torch::Tensor& sample_ids = {});
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_mask, LayerCache* cache,
+                        const torch::Tensor& sample_ids = {});
 
  private:
   int heads_;
@@ -35,7 +56,7 @@ TORCH_MODULE(OptAttention);
 class OptLayerImpl : public torch::nn::Module {
  public:
   OptLayerImpl(const DecoderConfig& c);
-  torch::Tensor forward(torch::Tensor x, const torch::Tensor& key_mask, torch::Tensor* cache_k, torch::Tensor* cache_v,
+  torch::Tensor forward(torch::Tensor x, const torch::Tensor& key_mask, LayerCache* cache,
                         const torch::Tensor& sample_ids = {});
 
  private:

@@ -48,6 +48,7 @@ add_executable(meshlm_model_tests
   test_model_parity.cpp
   test_fused_attention.cpp
   test_generation.cpp
+  test_batched_generation.cpp
   test_trainer.cpp
   test_eval.cpp
   test_distributed.cpp

@@ -138,6 +138,31 @@ TEST_CASE("meshlm init-model and generate, and their errors", "[cli][generation]
   const Run both = run("generate --checkpoint " + weights + " --mesh " + mesh + " --points x.npy");
   CHECK(both.status == 1);
   CHECK_THAT(both.output, Catch::Contains("exactly one of --points and --mesh"));
+
+  // Several inputs: one batch, --out a folder of <input name>.obj, and the
+  // same meshes whatever the batch size (input i samples with seed + i).
+  std::filesystem::create_directories(dir.path("other"));
+  const std::string second = dir.path("other/second.obj");
+  std::filesystem::copy_file(mesh, second);
+  const std::string both_meshes = " --mesh " + mesh + " " + second + " --num-points 256 --max-tokens 60";
+  const Run batched = run("generate --checkpoint " + weights + both_meshes + " --out " + dir.path("batch2"));
+  INFO(batched.output);
+  REQUIRE(batched.status == 0);
+  const Run single = run("generate --checkpoint " + weights + both_meshes + " --batch 1 --out " + dir.path("batch1"));
+  REQUIRE(single.status == 0);
+  for (const char* name : {"tetra.obj", "second.obj"}) {
+    INFO(name);
+    REQUIRE(std::filesystem::exists(dir.path("batch2/") + name));
+    CHECK(meshlm::test::slurp(dir.path("batch2/") + name) == meshlm::test::slurp(dir.path("batch1/") + name));
+  }
+  const Run to_file = run("generate --checkpoint " + weights + both_meshes + " --out " + dir.path("x.obj"));
+  CHECK(to_file.status == 1);
+  CHECK_THAT(to_file.output, Catch::Contains("x.obj") && Catch::Contains("--out is a folder"));
+  std::filesystem::copy_file(mesh, dir.path("other/tetra.obj"));
+  const Run same_name =
+      run("generate --checkpoint " + weights + " --mesh " + mesh + " " + dir.path("other/tetra.obj") + " --out " + dir.path("dup"));
+  CHECK(same_name.status == 1);
+  CHECK_THAT(same_name.output, Catch::Contains("other/tetra.obj") && Catch::Contains("the name 'tetra'"));
 }
 
 TEST_CASE("meshlm formats lists exactly the extensions load_mesh reads", "[cli][formats]") {

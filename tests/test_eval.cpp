@@ -137,6 +137,23 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   CHECK(j["bootstrap"]["resamples"] == o.bootstrap.resamples);
   CHECK(j["condition"]["samples"] == o.condition_samples);
   CHECK(j["points"] == 128);  // o.points 128; with 0 it is the run's train.points (also 128)
+  // Generated together (the default batch) or one at a time: sample i draws
+  // with seed + i either way, so the samples are the same.
+  REQUIRE(o.batch > 1);
+  CHECK(j["generation"]["batch"] == o.batch);
+  CHECK(j["generation"]["tokens_per_s"].get<double>() > 0);
+  EvalOptions single = o;
+  single.batch = 1;
+  single.out = dir.path("eval-single");
+  const EvalSummary s1 = run_evaluation(single);
+  REQUIRE(s1.rows.size() == s.rows.size());
+  for (std::size_t i = 0; i < s.rows.size(); ++i) {
+    INFO("sample " << i);
+    CHECK(s1.rows[i].generated_tokens == s.rows[i].generated_tokens);
+    CHECK(s1.rows[i].status == s.rows[i].status);
+    CHECK(s1.rows[i].first_difference == s.rows[i].first_difference);
+  }
+  CHECK(s1.generated_tokens == s.generated_tokens);
   const std::string table = compare_evaluations({{"tiny", dir.path("eval")}});
   CHECK_THAT(table, Catch::Contains("| tiny | " + std::to_string(s.samples) + " | "));
   CHECK_THROWS_WITH(compare_evaluations({{"x", dir.path("nowhere")}}), Catch::Contains("nowhere/summary.json"));

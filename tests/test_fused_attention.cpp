@@ -112,3 +112,28 @@ TEST_CASE("fused attention refuses mismatched shapes", "[attention]") {
   CHECK_THROWS_WITH(fused_attention(q, k, k, true, torch::ones({1, 4}, torch::kBool)), Catch::Contains("key_mask"));
   CHECK_THROWS_WITH(fused_attention(q, torch::randn({1, 2, 5, 4}), k, true, {}), Catch::Contains("do not match"));
 }
+
+#include "model/decode_attention.hpp"
+
+TEST_CASE("decode attention (one query on a strided cache) is within 1e-5 of the float64 reference", "[attention]") {
+  torch::manual_seed(4);
+  for (int64_t t : {1, 7, 130, 700}) {
+    INFO("keys " << t);
+    // The cache's storage holds more positions than are filled, as LayerCache does.
+    const torch::Tensor storage_k = torch::randn({3, 4, t + 50, 16}), storage_v = torch::randn({3, 4, t + 50, 16});
+    const torch::Tensor k = storage_k.narrow(2, 0, t), v = storage_v.narrow(2, 0, t);
+    const torch::Tensor q = torch::randn({3, 4, 1, 16}) * 2.0;
+    torch::NoGradGuard no_grad;
+    REQUIRE(decode_attention_applies(q, k, v));
+    AttentionOptions causal;
+    causal.causal = true;
+    const torch::Tensor want = reference_attention(q.to(torch::kDouble), k.to(torch::kDouble), v.to(torch::kDouble), causal);
+    CHECK(relative_error(decode_attention(q, k, v), want) < 1e-5);
+    CHECK(relative_error(attention(q, k, v, causal), want) < 1e-5);  // what the model's step calls
+  }
+  // Not for training, several queries, or other types.
+  const torch::Tensor q = torch::randn({1, 2, 1, 8}, torch::requires_grad()), k = torch::randn({1, 2, 5, 8});
+  CHECK_FALSE(decode_attention_applies(q, k, k));
+  CHECK_FALSE(decode_attention_applies(torch::randn({1, 2, 3, 8}), k, k));
+  CHECK_FALSE(decode_attention_applies(q.detach().to(torch::kDouble), k.to(torch::kDouble), k.to(torch::kDouble)));
+}

@@ -1,0 +1,151 @@
+// Generation throughput against batch size: generated tokens/s of
+// meshlm::generate (KV cache, grammar mask, top-k/top-p sampling, as eval
+// runs it) on random weights, every row decoding `tokens` tokens, beside the
+// roofline of a decode step: the bytes it must read (weights once per step,
+// each row's keys and values) at the memory bandwidth measured in the same
+// run, and its FLOPs at the GEMM rate measured in the same run.
+//
+//   build/bench/bench_generation [--model tiny|opt-125m] [--tokens N] [--batches 1,4,16] [--rounds R]
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/statistics.hpp"
+#include "model/generator.hpp"
+
+using namespace meshlm;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Read bandwidth: summing a tensor far larger than the caches.
+double read_gbytes_per_s() {
+  const torch::Tensor big = torch::ones({64 * 1024 * 1024});  // 256 MB
+  big.sum();
+  std::vector<double> rates;
+  for (int i = 0; i < 5; ++i) {
+    const auto t0 = Clock::now();
+    big.sum().item<float>();
+    rates.push_back(static_cast<double>(big.numel()) * 4 / seconds_since(t0) / 1e9);
+  }
+  return median(rates);
+}
+
+// The rate of a decode step's products at batch b: (b x hidden) by (hidden x ffn).
+double gemm_gflops(int m, int k, int n) {
+  const torch::Tensor a = torch::randn({m, k}), w = torch::randn({k, n});
+  torch::mm(a, w);
+  int reps = 0;
+  const auto t0 = Clock::now();
+  while (seconds_since(t0) < 0.5 || reps < 3) {
+    torch::mm(a, w);
+    ++reps;
+  }
+  return 2.0 * m * k * n * reps / seconds_since(t0) / 1e9;
+}
+
+// The model alone: start + `tokens` cached steps at batch b, no mask, no
+// sampling. Returns ms per step.
+double raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens) {
+  const int64_t b = prefix.size(0);
+  const torch::Tensor tok = torch::full({b}, 10, torch::kLong), role = torch::full({b}, 7, torch::kLong);
+  KVCache cache;
+  const auto t0 = Clock::now();
+  model->start(prefix, &cache);
+  for (int i = 0; i < tokens; ++i) model->step(tok, role, &cache);
+  return seconds_since(t0) / tokens * 1e3;
+}
+
+std::vector<int> parse_list(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(std::atoi(item.c_str()));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string name = "tiny";
+  int tokens = 1024, rounds = 3, threads = static_cast<int>(std::thread::hardware_concurrency());
+  std::vector<int> batches = {1, 4, 16};
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--model") == 0) name = argv[i + 1];
+    else if (std::strcmp(argv[i], "--tokens") == 0) tokens = std::atoi(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--batches") == 0) batches = parse_list(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--rounds") == 0) rounds = std::atoi(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
+  }
+  torch::set_num_threads(threads);
+  torch::NoGradGuard no_grad;
+  ModelConfig c = ModelConfig::from_file(std::string(MESHLM_SOURCE_DIR) + "/configs/model/" + name + ".yaml");
+  c.max_faces = std::max(c.max_faces, static_cast<int>((tokens + 16) / (9 * c.max_seq_ratio)) + 1);
+  torch::manual_seed(0);
+  MeshLM model(c);
+  model->eval();
+  TokenizerOptions topt;
+  topt.bins = c.bins;
+  const auto tokenizer = make_tokenizer(c.tokenizer, topt);
+  // No eos: every row decodes `tokens` tokens, so a batch is b x tokens.
+  model->transformer->lm_head->weight[kEos].fill_(-1e3);
+
+  const double bandwidth = read_gbytes_per_s();
+  int64_t weight_bytes = 0, params = 0;
+  for (const auto& p : model->transformer->parameters()) {
+    weight_bytes += p.numel() * 4;
+    params += p.numel();
+  }
+  const int64_t embedding = model->transformer->model->decoder->named_parameters()["embed_tokens.weight"].numel() +
+                            model->transformer->model->decoder->named_parameters()["embed_positions.weight"].numel();
+  const double d = c.decoder.hidden, layers = c.decoder.layers, prefix = c.prefix_length();
+  const double mean_length = prefix + tokens / 2.0;  // keys each step reads, on average
+  std::printf("bench_generation: %s (decoder %lld parameters, %.0f MB), %d tokens per row after a %d-position prefix, "
+              "%d threads, OPENBLAS_CORETYPE=%s\n",
+              name.c_str(), static_cast<long long>(params), weight_bytes / 1e6, tokens, c.prefix_length(),
+              torch::get_num_threads(), std::getenv("OPENBLAS_CORETYPE") ? std::getenv("OPENBLAS_CORETYPE") : "(unset)");
+  std::printf("read bandwidth %.1f GB/s (sum of 256 MB)\n", bandwidth);
+  std::printf("%6s %12s %9s %12s %12s %12s %12s %10s\n", "batch", "tokens/s", "x batch1", "ms/step", "model ms", "roofline ms",
+              "GEMM GF/s", "bytes/step");
+  double base = 0;
+  for (int b : batches) {
+    const torch::Tensor prefix_t = model->encode_prefix(torch::rand({b, 256, 6}) - 0.5);
+    SamplingOptions opt;
+    opt.max_tokens = tokens;
+    std::vector<double> rates;
+    for (int r = 0; r < rounds; ++r) {
+      opt.seed = static_cast<uint64_t>(r);
+      const auto t0 = Clock::now();
+      const std::vector<Generated> out = generate(model, *tokenizer, prefix_t, opt);
+      const double s = seconds_since(t0);
+      long n = 0;
+      for (const Generated& g : out) n += g.steps;
+      rates.push_back(n / s);
+    }
+    const double rate = median(rates);
+    std::vector<double> raw;
+    for (int r = 0; r < rounds; ++r) raw.push_back(raw_step_ms(model, prefix_t, tokens));
+    if (base == 0) base = rate;
+    // Per step: every weight but the embeddings' unused rows once, each row's
+    // keys and values of every layer (float32).
+    const double kv_bytes = b * mean_length * d * 4 * 2 * layers;
+    const double bytes = static_cast<double>(weight_bytes - embedding * 4) + kv_bytes;
+    const double gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn);
+    const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
+    const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
+    std::printf("%6d %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM\n", b, rate, rate / base, b / rate * 1e3, median(raw),
+                roofline_ms, gemm, bytes / 1e6);
+  }
+  std::printf("(medians of %d runs per batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
+              "alone; roofline = max(bytes / bandwidth, FLOPs / GEMM "
+              "rate at that batch))\n", rounds);
+  return 0;
+}

@@ -1,0 +1,49 @@
+#include "model/decode_attention.hpp"
+
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/error.hpp"
+#include "model/attention_rows.hpp"
+
+namespace meshlm {
+
+bool decode_attention_applies(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v) {
+  const bool grad = torch::GradMode::is_enabled() && (q.requires_grad() || k.requires_grad() || v.requires_grad());
+  return !grad && q.dim() == 4 && q.size(2) == 1 && q.scalar_type() == torch::kFloat32 &&
+         k.scalar_type() == torch::kFloat32 && v.scalar_type() == torch::kFloat32 && k.size(2) > 0;
+}
+
+torch::Tensor decode_attention(const torch::Tensor& q_in, const torch::Tensor& k_in, const torch::Tensor& v_in) {
+  MESHLM_CHECK(decode_attention_applies(q_in, k_in, v_in), "decode_attention: needs (B, H, 1, D) float32 queries, got "
+                                                               << q_in.sizes() << " " << q_in.scalar_type());
+  auto inner = [](const torch::Tensor& t) { return t.stride(-1) == 1 ? t : t.contiguous(); };
+  const torch::Tensor q = q_in.contiguous(), k = inner(k_in), v = inner(v_in);
+  const int64_t b = q.size(0), h = q.size(1), d = q.size(3), t = k.size(2);
+  torch::Tensor out = torch::empty({b, h, 1, d}, q.options());
+  const float* qd = q.data_ptr<float>();
+  const float* kd = k.data_ptr<float>();
+  const float* vd = v.data_ptr<float>();
+  float* od = out.data_ptr<float>();
+  at::parallel_for(0, b * h, 1, [&](int64_t begin, int64_t end) {
+    std::vector<float> scores(t);
+    for (int64_t idx = begin; idx < end; ++idx) {
+      const int64_t bi = idx / h, hi = idx % h;
+      const float* qi = qd + idx * d;
+      const float* ki = kd + bi * k.stride(0) + hi * k.stride(1);
+      const float* vi = vd + bi * v.stride(0) + hi * v.stride(1);
+      for (int64_t j = 0; j < t; ++j) scores[j] = rows::dot(qi, ki + j * k.stride(2), d);
+      const float m = *std::max_element(scores.begin(), scores.end());
+      const float sum = rows::exp_shifted(scores.data(), t, 0, t, m, nullptr);
+      float* o = od + idx * d;
+      std::fill(o, o + d, 0.0f);
+      for (int64_t j = 0; j < t; ++j) rows::axpy(scores[j] / sum, vi + j * v.stride(2), o, d);
+    }
+  });
+  return out;
+}
+
+}  // namespace meshlm

@@ -1,0 +1,20 @@
+// Attention for one query per (batch, head) against a KV cache: the decode
+// step of generation. The fused kernel's tiles are two BLAS calls per 128
+// keys, each paying ATen's dispatch and BLAS's packing for a single row; at
+// batch 16 that cost the tiny model's step 10x its memory traffic. Here the
+// loops over keys and values run directly on the (strided) cache.
+#pragma once
+
+#include <torch/torch.h>
+
+namespace meshlm {
+
+// Whether decode_attention takes these inputs: one float32 query per slice,
+// no gradient wanted, every key visible (causal with one query sees all).
+bool decode_attention_applies(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v);
+
+// q: (B, H, 1, D), k and v: (B, H, T, D) float32 whose last dimension is
+// contiguous (views of a larger cache are fine). Returns (B, H, 1, D).
+torch::Tensor decode_attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v);
+
+}  // namespace meshlm

@@ -1,0 +1,185 @@
+// Batched generation: a batch decodes each row as it would decode alone
+// (finished rows leave the batch, the KV cache is compacted), and sampling
+// stays reproducible.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "model/generator.hpp"
+#include "tests/tiny_model_config.hpp"
+
+using namespace meshlm;
+
+namespace {
+
+constexpr int64_t kRows = 8;
+
+// A random-weight amt model and kRows random prefixes. Random
+// weights alone rarely choose eos, so with `ragged` its row of the LM head
+// is set so that rows stop at different steps.
+struct Setup {
+  MeshLM model{nullptr};
+  std::unique_ptr<Tokenizer> tokenizer;
+  torch::Tensor prefix;
+};
+Setup ragged_setup(uint64_t seed, bool ragged) {
+  torch::manual_seed(seed);
+  Setup s;
+  s.model = MeshLM(test::tiny_model_config("amt", 16, 60));
+  s.model->eval();
+  TokenizerOptions topt;
+  topt.bins = 16;
+  s.tokenizer = make_tokenizer("amt", topt);
+  torch::NoGradGuard no_grad;
+  // Random prefixes, not encoded clouds: an untrained encoder maps random
+  // clouds to nearly the same prefix, and the rows would decode alike.
+  const int64_t p = s.model->config().prefix_length(), hidden = s.model->config().decoder.hidden;
+  s.prefix = torch::randn({kRows, p, hidden}) * 2.0;
+  if (!ragged) return s;
+  SamplingOptions opt;
+  opt.greedy = true;
+  opt.max_tokens = 120;
+  // eos along the input embedding of one token: its logit is high after that
+  // token, which rows emit at different steps. The token and length that
+  // spread the stopping steps widest.
+  torch::Tensor w = s.model->transformer->lm_head->weight;
+  const torch::Tensor embeddings = s.model->transformer->model->decoder->named_parameters()["embed_tokens.weight"];
+  std::size_t best_spread = 0;
+  torch::Tensor best;
+  for (int token = 0; token < s.tokenizer->alphabet_size(); ++token) {
+    for (double scale : {4.0, 16.0, 64.0}) {
+      const torch::Tensor row = embeddings[token + kTokenShift] * scale;
+      w[kEos].copy_(row);
+      std::set<int> steps;
+      for (const Generated& g : generate(s.model, *s.tokenizer, s.prefix, opt)) steps.insert(g.steps);
+      if (steps.size() > best_spread) {
+        best_spread = steps.size();
+        best = row;
+      }
+    }
+  }
+  w[kEos].copy_(best);
+  return s;
+}
+
+std::vector<Generated> one_at_a_time(Setup& s, SamplingOptions opt) {
+  std::vector<Generated> out;
+  const uint64_t seed = opt.seed;
+  for (int64_t b = 0; b < kRows; ++b) {
+    opt.seed = seed + static_cast<uint64_t>(b);  // what row b of a batch uses
+    out.push_back(generate(s.model, *s.tokenizer, s.prefix.narrow(0, b, 1), opt).front());
+  }
+  return out;
+}
+
+// Teacher-forced logits (vocab) of the position that predicts tokens[j] of
+// the row, computed in one full pass: the independent judge of a near tie.
+torch::Tensor logits_at(Setup& s, int64_t row, const std::vector<int>& tokens, std::size_t j) {
+  torch::NoGradGuard no_grad;
+  OptDecoder& decoder = s.model->transformer->model->decoder;
+  const torch::Tensor prefix = s.prefix.narrow(0, row, 1);
+  std::vector<int64_t> ids = {kBos}, roles = {kBos};
+  auto grammar = s.tokenizer->grammar();
+  for (std::size_t i = 0; i < j; ++i) {
+    ids.push_back(tokens[i] + kTokenShift);
+    roles.push_back(grammar->role_of(tokens[i]));
+    grammar->advance(tokens[i]);
+  }
+  const auto l = static_cast<int64_t>(ids.size()), p = prefix.size(1);
+  const torch::Tensor x =
+      torch::cat({prefix, decoder->embed(torch::tensor(ids).unsqueeze(0), torch::tensor(roles).unsqueeze(0))}, 1);
+  const torch::Tensor segment = torch::cat({torch::zeros({1, p}, torch::kLong), torch::ones({1, l}, torch::kLong)}, 1);
+  const torch::Tensor positions = torch::arange(p + l, torch::kLong).unsqueeze(0);
+  return s.model->transformer->lm_head(decoder->forward(x, segment, positions, {}, nullptr)).index({0, -1});
+}
+
+int model_token(const Generated& g, std::size_t j) { return j < g.tokens.size() ? g.tokens[j] + kTokenShift : kEos; }
+
+}  // namespace
+
+TEST_CASE("batched greedy generation equals one at a time, each row stopping at its own eos", "[generation][batch]") {
+  Setup s = ragged_setup(21, true);
+  SamplingOptions opt;
+  opt.greedy = true;
+  opt.max_tokens = 120;
+  const std::vector<Generated> batched = generate(s.model, *s.tokenizer, s.prefix, opt);
+  const std::vector<Generated> alone = one_at_a_time(s, opt);
+  // The batch must really be ragged, or compaction went untested.
+  std::set<int> steps;
+  int eos = 0;
+  for (const Generated& g : batched) {
+    steps.insert(g.steps);
+    eos += g.status == GenerationStatus::kEos;
+  }
+  INFO("distinct stopping steps " << steps.size() << ", rows ending in eos " << eos);
+  REQUIRE(steps.size() >= 3);
+  REQUIRE(eos >= 4);
+  int equal = 0;
+  for (int64_t b = 0; b < kRows; ++b) {
+    INFO("row " << b);
+    CHECK(batched[b].status == alone[b].status);
+    CHECK(batched[b].steps == alone[b].steps);
+    if (batched[b].tokens == alone[b].tokens) {
+      ++equal;
+      continue;
+    }
+    // A different product order (a matrix for the batch, a vector alone) may
+    // flip a near tie; then the two choices must be within rounding of each
+    // other at the first difference.
+    std::size_t j = 0;
+    while (model_token(batched[b], j) == model_token(alone[b], j)) ++j;
+    const torch::Tensor logits = logits_at(s, b, alone[b].tokens, j);
+    const double margin =
+        std::abs(logits[model_token(batched[b], j)].item<double>() - logits[model_token(alone[b], j)].item<double>());
+    INFO("first difference at token " << j << ", logit margin " << margin);
+    CHECK(margin < 1e-5);
+  }
+  CHECK(equal >= kRows - 1);
+}
+
+TEST_CASE("batched sampling: each row draws as it would alone, and a seed fixes the batch", "[generation][batch]") {
+  Setup s = ragged_setup(21, true);
+  SamplingOptions opt;
+  opt.seed = 9;
+  opt.max_tokens = 120;
+  const std::vector<Generated> batched = generate(s.model, *s.tokenizer, s.prefix, opt);
+  const std::vector<Generated> again = generate(s.model, *s.tokenizer, s.prefix, opt);
+  const std::vector<Generated> alone = one_at_a_time(s, opt);
+  std::set<int> steps;
+  for (int64_t b = 0; b < kRows; ++b) {
+    INFO("row " << b);
+    steps.insert(batched[b].steps);
+    CHECK(batched[b].tokens == again[b].tokens);
+    CHECK(batched[b].tokens == alone[b].tokens);
+  }
+  INFO("distinct stopping steps " << steps.size());
+  CHECK(steps.size() >= 2);  // rows went on after others left the batch
+  opt.seed = 10;  // row b of seed 10 is row b + 1 of seed 9
+  const std::vector<Generated> shifted = generate(s.model, *s.tokenizer, s.prefix.narrow(0, 1, kRows - 1), opt);
+  for (int64_t b = 0; b + 1 < kRows; ++b) CHECK(shifted[b].tokens == batched[b + 1].tokens);
+}
+
+TEST_CASE("the KV cache grows in place and keeps the rows asked for", "[generation][batch]") {
+  LayerCache cache;
+  const torch::Tensor k0 = torch::randn({3, 2, 5, 4}), v0 = torch::randn({3, 2, 5, 4});
+  auto [k, v] = cache.append(k0, v0);
+  CHECK(cache.length() == 5);
+  CHECK(torch::equal(k, k0));
+  CHECK(torch::equal(v, v0));
+  std::vector<torch::Tensor> ks = {k0}, vs = {v0};
+  for (int i = 0; i < 100; ++i) {  // past the first capacity (64): storage regrows
+    ks.push_back(torch::randn({3, 2, 1, 4}));
+    vs.push_back(torch::randn({3, 2, 1, 4}));
+    std::tie(k, v) = cache.append(ks.back(), vs.back());
+  }
+  CHECK(cache.length() == 105);
+  CHECK(torch::equal(k, torch::cat(ks, 2)));
+  CHECK(torch::equal(v, torch::cat(vs, 2)));
+  cache.keep_rows(torch::tensor({2, 0}, torch::kLong));
+  std::tie(k, v) = cache.append(torch::zeros({2, 2, 1, 4}), torch::ones({2, 2, 1, 4}));
+  CHECK(cache.length() == 106);
+  CHECK(torch::equal(k.narrow(2, 0, 105), torch::cat(ks, 2).index_select(0, torch::tensor({2, 0}, torch::kLong))));
+  CHECK(torch::equal(v.narrow(2, 105, 1), torch::ones({2, 2, 1, 4})));
+}
