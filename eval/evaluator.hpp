@@ -17,7 +17,8 @@
 
 namespace meshlm {
 
-// Measured in docs/evaluation.md (bench/bench_generation): PLACEHOLDER.
+// Generated tokens/s peak there for the tiny model (batch 32 is slower);
+// docs/evaluation.md, bench/bench_generation.
 inline constexpr int kDefaultEvalBatch = 16;
 
 struct EvalOptions {
