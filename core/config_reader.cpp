@@ -28,10 +28,30 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 namespace {
 
+// Values a config may hold once its aliases are expanded: far above any real
+// config, far below what a small file of nested aliases can stand for
+// ("billion laughs": nine levels of nine references, 387 million values).
+constexpr std::size_t kMaxConfigValues = 100000;
+
+// Counts the values below `node` as reading them would visit them (an alias
+// once per reference), giving up at the limit so that time stays bounded.
+void check_expanded_size(const YAML::Node& node, std::size_t* left, const std::string& name) {
+  MESHLM_CHECK(*left > 0, name << ": the config expands to more than " << kMaxConfigValues
+                                << " values (nested aliases?); refused");
+  --*left;
+  if (node.IsMap()) {
+    for (const auto& kv : node) check_expanded_size(kv.second, left, name);
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) check_expanded_size(item, left, name);
+  }
+}
+
 YAML::Node parse_mapping(const std::function<YAML::Node()>& load, const std::string& name) {
   try {
     YAML::Node node = load();
     MESHLM_CHECK(!node || node.IsMap(), name << ": a config must be a YAML mapping");
+    std::size_t left = kMaxConfigValues;
+    check_expanded_size(node, &left, name);
     return node ? node : YAML::Node(YAML::NodeType::Map);
   } catch (const YAML::Exception& e) {
     MESHLM_FAIL(name << ":" << e.mark.line + 1 << ": invalid YAML: " << e.msg);

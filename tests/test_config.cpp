@@ -1,6 +1,8 @@
 // Config files: typed values, unknown keys with suggestions, file and line.
 #include <catch2/catch.hpp>
 
+#include <chrono>
+
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "tests/temp_dir.hpp"
@@ -82,4 +84,25 @@ TEST_CASE("config reader: file and line through defaults, and overrides named as
   CHECK(ok.child("train").get("steps", 1) == 7);
   CHECK(ok.child("train").get("lr", 0.0) == 0.1);
   CHECK(ok.child("model").child("decoder").get("layers", 1) == 2);
+}
+
+TEST_CASE("config reader: nested aliases that expand to billions of values are refused quickly", "[config][bad-input]") {
+  // Nine levels of nine references: 9^9 (387 million) values from 1 KB.
+  std::string yaml = "l0: &l0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string prev = "*l" + std::to_string(level - 1);
+    yaml += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [" + prev;
+    for (int i = 1; i < 9; ++i) yaml += ", " + prev;
+    yaml += "]\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(ConfigReader::from_string(yaml, "bomb.yaml"),
+                    Catch::Contains("bomb.yaml") && Catch::Contains("nested aliases"));
+  test::TempDir dir;
+  const std::string path = dir.file("bomb.yaml", yaml);
+  CHECK_THROWS_WITH(ConfigReader::from_file(path), Catch::Contains(path) && Catch::Contains("more than 100000 values"));
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 5.0);
+  // An alias or two, as a person writes them, still reads.
+  ConfigReader ok = ConfigReader::from_string("base: &b {lr: 0.1}\ntrain: *b\n", "ok.yaml");
+  CHECK(ok.child("train").get("lr", 0.0) == 0.1);
 }

@@ -156,6 +156,15 @@ TEST_CASE("training: bad input fails before the first step, nothing overwritten"
                     Catch::Contains("/no/such.h5"));
   CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.batch_size=zero"}, true, 0}),
                     Catch::Contains("train.batch_size") && Catch::Contains("an integer"));
+  // Values only the data shows absurd, each named with where it was set.
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.batch_size=1000000000"}, true, 0}),
+                    Catch::Contains("override train.batch_size=1000000000: train.batch_size") &&
+                        Catch::Contains("samples of " + dir.path("data/train.h5")));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.points=100000"}, true, 0}),
+                    Catch::Contains("train.points 100000 is more than the") && Catch::Contains("points per mesh"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.tokens_per_batch=100000", "train.max_tokens=5000"}, true, 0}),
+                    Catch::Contains("train.max_tokens 5000 is below one batch"));
+  CHECK_FALSE(std::filesystem::exists(dir.path("r")));  // nothing written by any of them
   run_training({config, dir.path("r"), false, {"train.steps=5"}, true, 0});
   const auto before = losses(dir.path("r"));
   CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.steps=5"}, true, 0}), Catch::Contains("--resume"));

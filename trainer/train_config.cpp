@@ -69,7 +69,11 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   RunConfig c;
   c.source = path;
   c.model = ModelConfig::read(r.child("model"));
-  c.train = TrainConfig::read(r.child("train"));
+  ConfigReader train = r.child("train");
+  c.train = TrainConfig::read(train);
+  for (const char* key : {"points", "batch_size", "max_tokens", "tokens_per_batch"})
+    c.where[std::string("train.") + key] = train.where(key);
+  c.where["train.occupancy.queries"] = train.child("occupancy").where("queries");
   c.loader = LoaderConfig::read(r.child("loader"));
   r.finish();
   if (c.train.occupancy()) {
@@ -85,8 +89,11 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   c.loader.tokens_per_batch = c.train.tokens_per_batch;
   c.loader.prefix_tokens = c.model.prefix_length();
   MESHLM_CHECK(c.train.tokens_per_batch == 0 || c.train.tokens_per_batch >= c.model.max_positions(),
-               "train.tokens_per_batch " << c.train.tokens_per_batch << " is below the model's " << c.model.max_positions()
+               c.where.at("train.tokens_per_batch") << " " << c.train.tokens_per_batch << " is below the model's " << c.model.max_positions()
                                          << " positions: the longest sample would not fit");
+  MESHLM_CHECK(c.train.max_tokens == 0 || c.train.tokens_per_batch == 0 || c.train.max_tokens >= c.train.tokens_per_batch,
+               c.where.at("train.max_tokens") << " " << c.train.max_tokens << " is below one batch's "
+                                              << c.train.tokens_per_batch << " tokens (train.tokens_per_batch)");
   c.loader.seed = c.train.seed;
   c.loader.max_tokens = c.model.max_mesh_tokens() - 2;  // bos and eos take two positions
   std::ostringstream y;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "core/config_reader.hpp"
@@ -68,6 +69,9 @@ struct RunConfig {
   LoaderConfig loader;
   std::string source;  // the file it came from
   std::string resolved_yaml;
+  // "file:line: train.points" of the values checked against the data once
+  // it is open (check_against_data in the trainer), by key path.
+  std::map<std::string, std::string> where;
 
   static RunConfig from_file(const std::string& path, const std::vector<std::string>& overrides);
 };

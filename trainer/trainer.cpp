@@ -95,6 +95,24 @@ void check_dataset(const char* key, const std::string& path) {
   }
 }
 
+// Values that only the data can show absurd: more points or queries per
+// sample than the dataset stores, a batch larger than the whole split (a
+// batch_size of 10^9 would otherwise reach the allocator).
+void check_against_data(const RunConfig& c) {
+  const DatasetReader data(c.train.train_data);
+  MESHLM_CHECK(c.train.points <= data.points_per_mesh(),
+               c.where.at("train.points") << " " << c.train.points << " is more than the " << data.points_per_mesh()
+                                          << " points per mesh that " << c.train.train_data << " stores");
+  MESHLM_CHECK(c.train.batch_size <= data.size(),
+               c.where.at("train.batch_size") << " " << c.train.batch_size << " is more than the " << data.size()
+                                              << " samples of " << c.train.train_data);
+  if (c.train.occupancy())
+    MESHLM_CHECK(c.train.occupancy_queries <= data.layout().occupancy_per_mesh(),
+                 c.where.at("train.occupancy.queries") << " " << c.train.occupancy_queries << " is more than the "
+                                                        << data.layout().occupancy_per_mesh() << " occupancy queries per mesh that "
+                                                        << c.train.train_data << " stores");
+}
+
 // The checkpoint to continue from, or "" to start (over). A folder that a
 // kill stopped before its first checkpoint holds nothing to keep: it starts
 // over, with --resume or without.
@@ -238,6 +256,7 @@ TrainSummary run_training(const TrainRunOptions& o) {
   const RunConfig c = RunConfig::from_file(o.config, o.overrides);
   check_dataset("train.train_data", c.train.train_data);
   if (!c.train.eval_data.empty()) check_dataset("train.eval_data", c.train.eval_data);
+  check_against_data(c);
   const DistributedEnv env = DistributedEnv::from_environment();
   // Rank 0 alone owns the run folder: config, metrics, checkpoints.
   const bool main_rank = env.rank == 0;
