@@ -9,6 +9,7 @@ add_library(meshlm_core
   checkpoint_folder.cpp
   safetensors_header.cpp
   child_process.cpp
+  tfevents.cpp
 )
 target_include_directories(meshlm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meshlm_core PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json)

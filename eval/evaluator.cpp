@@ -325,6 +325,9 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   const EvalOptions o = resolve_options(options);
   const std::string model_file = resolve_model_file(o.checkpoint);
   const DatasetReader dataset(o.data);  // throws naming the file
+  MESHLM_CHECK(o.points <= dataset.points_per_mesh(), "eval: --points " << o.points << " is more than the "
+                                                          << dataset.points_per_mesh() << " points per mesh that "
+                                                          << o.data << " stores");
   std::error_code ec;
   fs::create_directories(fs::path(o.out) / "meshes", ec);
   MESHLM_CHECK(!ec, o.out << ": cannot create the output folder: " << ec.message());

@@ -110,7 +110,10 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
   MESHLM_CHECK(tokenizer.alphabet_size() + kTokenShift == vocab,
                "tokenizer '" << tokenizer.name() << "' has " << tokenizer.alphabet_size() << " tokens, the model "
                              << vocab - kTokenShift << " (trained with another tokenizer or bin count?)");
-  const int limit = options.max_tokens > 0 ? options.max_tokens : model->config().max_mesh_tokens() - 2;
+  const int positions = model->config().max_mesh_tokens() - 2;  // bos and the prefix take the rest
+  MESHLM_CHECK(options.max_tokens <= positions, "--max-tokens " << options.max_tokens << " is beyond the model's positions: "
+                                                                 << "at most " << positions << " mesh tokens");
+  const int limit = options.max_tokens > 0 ? options.max_tokens : positions;
 
   std::vector<Generated> out(batch);
   std::vector<std::unique_ptr<GrammarState>> grammar(batch);

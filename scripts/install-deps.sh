@@ -11,6 +11,7 @@ PACKAGES=(
   libopenvdb-dev libboost-dev libtinygltf-dev libnanoflann-dev libassimp-dev
   catch2 libbenchmark-dev
   python3 python3-numpy python3-torch
+  protobuf-compiler
 )
 
 missing=()

@@ -49,6 +49,7 @@ add_executable(meshlm_model_tests
   test_fused_attention.cpp
   test_generation.cpp
   test_batched_generation.cpp
+  test_tensorboard.cpp
   test_trainer.cpp
   test_eval.cpp
   test_distributed.cpp

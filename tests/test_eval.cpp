@@ -182,7 +182,14 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   CHECK(html.find("http") == std::string::npos);  // nothing to download: works offline
   CHECK(fs::exists(dir.path("eval/meshes")));
 
-  // Bad input: a missing eval set, a corrupt checkpoint.
+  // Bad input: more points or tokens than the data and the model hold, a
+  // missing eval set, a corrupt checkpoint.
+  EvalOptions too_many = o;
+  too_many.points = 100000;
+  CHECK_THROWS_WITH(run_evaluation(too_many), Catch::Contains("--points 100000") && Catch::Contains("eval.h5"));
+  too_many = o;
+  too_many.sampling.max_tokens = 1000000;
+  CHECK_THROWS_WITH(run_evaluation(too_many), Catch::Contains("--max-tokens 1000000 is beyond the model's positions"));
   o.data = dir.path("data/none.h5");
   CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("none.h5"));
   o.data = dir.path("data/eval.h5");

@@ -1,6 +1,7 @@
 #include "trainer/metrics_log.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -27,7 +28,26 @@ std::string to_json_line(const MetricsLine& m) {
   return j.dump();
 }
 
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, double>> tensorboard_scalars(const MetricsLine& m) {
+  std::vector<std::pair<std::string, double>> v = {
+      {"train/loss", m.loss}, {"train/lr", m.lr}, {"train/train_tokens", static_cast<double>(m.train_tokens)}};
+  if (m.seconds_per_step > 0) {
+    v.emplace_back("train/tokens_per_s", m.tokens_per_s);
+    v.emplace_back("train/s_per_step", m.seconds_per_step);
+  }
+  if (m.has_val) {
+    v.emplace_back("val/loss", m.val_loss);
+    if (m.has_iou) v.emplace_back("val/iou", m.val_iou);
+    else v.emplace_back("val/perplexity", m.val_perplexity);
+  }
+  return v;
+}
 
 std::vector<MetricsLine> read_metrics(const std::string& path) {
   std::vector<MetricsLine> out;
@@ -66,12 +86,25 @@ MetricsLog::MetricsLog(const std::string& run_dir, long resume_step)
   write_file_atomically(path_, [&](std::ostream& out) {
     for (const auto& m : lines_) out << to_json_line(m) << "\n";
   });
+  // One event file holding what metrics.jsonl holds: an earlier one (which
+  // may hold steps past the checkpoint resumed from) is replaced.
+  const std::filesystem::path dir(run_dir);
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().filename().string().rfind("events.out.tfevents.", 0) == 0) std::filesystem::remove(entry.path());
+  events_ = std::make_unique<EventFileWriter>(run_dir);
+  const double now = now_seconds();
+  for (const auto& m : lines_) events_->scalars(m.step, tensorboard_scalars(m), now);
+  events_->flush();
 }
+
+MetricsLog::~MetricsLog() = default;
 
 void MetricsLog::append(const MetricsLine& m) {
   lines_.push_back(m);
   std::ofstream out(path_, std::ios::app);
   out << to_json_line(m) << "\n";
+  events_->scalars(m.step, tensorboard_scalars(m), now_seconds());
+  events_->flush();
 }
 
 void MetricsLog::write_curve() const {

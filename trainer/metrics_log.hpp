@@ -1,9 +1,15 @@
-// RUN/metrics.jsonl (one JSON object per logged step) and RUN/loss.svg, a
-// loss curve a person can open without a notebook.
+// RUN/metrics.jsonl (one JSON object per logged step), RUN/loss.svg, a
+// loss curve a person can open without a notebook, and the same scalars as
+// a TensorBoard event file (RUN/events.out.tfevents.*; tags in
+// tensorboard_scalars).
 #pragma once
 
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "core/tfevents.hpp"
 
 namespace meshlm {
 
@@ -25,6 +31,7 @@ class MetricsLog {
   // Keeps the lines of an earlier run up to `resume_step` (dropping any
   // written after the checkpoint it resumes from).
   MetricsLog(const std::string& run_dir, long resume_step);
+  ~MetricsLog();
   void append(const MetricsLine& line);
   void write_curve() const;
   const std::vector<MetricsLine>& lines() const { return lines_; }
@@ -32,7 +39,13 @@ class MetricsLog {
  private:
   std::string path_, svg_;
   std::vector<MetricsLine> lines_;
+  std::unique_ptr<EventFileWriter> events_;
 };
+
+// A metrics line as TensorBoard scalars: train/loss, train/lr,
+// train/train_tokens, train/tokens_per_s and train/s_per_step (where
+// measured), val/loss with val/perplexity or val/iou.
+std::vector<std::pair<std::string, double>> tensorboard_scalars(const MetricsLine& line);
 
 std::vector<MetricsLine> read_metrics(const std::string& path);
 

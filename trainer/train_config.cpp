@@ -73,7 +73,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   c.train = TrainConfig::read(train);
   for (const char* key : {"points", "batch_size", "max_tokens", "tokens_per_batch"})
     c.where[std::string("train.") + key] = train.where(key);
-  c.where["train.occupancy.queries"] = train.child("occupancy").where("queries");
+  c.where["train.occupancy.queries"] = train.where("occupancy.queries");  // not child(): a second reader would leave the first one's keys unread
   c.loader = LoaderConfig::read(r.child("loader"));
   r.finish();
   if (c.train.occupancy()) {
