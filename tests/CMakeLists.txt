@@ -65,9 +65,9 @@ target_compile_definitions(meshlm_model_tests PRIVATE
 add_dependencies(meshlm_model_tests meshlm meshlm-torch)
 target_precompile_headers(meshlm_model_tests REUSE_FROM meshlm_model)
 catch_discover_tests(meshlm_model_tests)
-add_test(NAME netns-two-hosts:data-parallel-losses,dead-host-stops-the-other
+add_test(NAME netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the-other
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh netns $<TARGET_FILE:meshlm_model_tests> [netns])
-set_tests_properties(netns-two-hosts:data-parallel-losses,dead-host-stops-the-other
+set_tests_properties(netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the-other
                      PROPERTIES SKIP_RETURN_CODE 77)
 
 # README.md and docs/ point only at paths that exist.

@@ -142,7 +142,7 @@ TEST_CASE("launch stops with the failing process's status", "[distributed]") {
 
 // Hidden ([.netns]): ctest runs it through tests/run_or_skip.sh, which
 // reports a skip where network namespaces cannot be made.
-TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead host stops the other",
+TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead or silent host stops the other",
           "[.netns][distributed][two-hosts]") {
   TwoHosts hosts;
   REQUIRE(hosts.ok);
@@ -196,4 +196,39 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
   CHECK(survivor > 0);  // ended (not -1, still running), and not with success
   CHECK_THAT(log_a, Catch::Contains("rank 0 of 2") && Catch::Contains("failed"));
   CHECK(wait_for(b2.pid, 30) == 128 + SIGKILL);
+
+  // Host b's process stopped (SIGSTOP: no reset, just silence), then host
+  // b's link taken down: host a gives up after distributed.timeout_s plus a
+  // few seconds, naming the rank and the collective.
+  for (const char* fault : {"sigstop", "link-down"}) {
+    INFO(fault);
+    const std::string run = dir.path(std::string("silent-") + fault), log_a3 = run + "-a.log";
+    auto silent_cmd = train(run, {"train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000",
+                                  "distributed.timeout_s=10"});
+    const ChildProcess a3 = hosts.launch(0, port, silent_cmd, log_a3), b3 = hosts.launch(1, port, silent_cmd, run + "-b.log");
+    for (int i = 0; i < 3000 && lines_of(run + "/metrics.jsonl") < 3; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    REQUIRE(lines_of(run + "/metrics.jsonl") >= 3);
+    const pid_t silent = child_of(b3.pid);
+    REQUIRE(silent > 0);
+    if (std::string(fault) == "sigstop") REQUIRE(kill(silent, SIGSTOP) == 0);
+    else REQUIRE(sh("ip -n " + hosts.ns[1] + " link set " + hosts.dev[1] + " down"));
+    const auto t1 = std::chrono::steady_clock::now();
+    const int exit_a = wait_for(a3.pid, 40);
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    if (exit_a < 0) {
+      kill(child_of(a3.pid), SIGKILL);
+      wait_for(a3.pid, 10);
+    }
+    kill(silent, SIGKILL);
+    wait_for(b3.pid, 30);
+    if (std::string(fault) == "link-down") sh("ip -n " + hosts.ns[1] + " link set " + hosts.dev[1] + " up");
+    std::ifstream la3(log_a3);
+    const std::string log(std::istreambuf_iterator<char>(la3), {});
+    INFO("host a after " << waited << " s: " << log);
+    CHECK(exit_a > 0);
+    CHECK(waited < 10 + 15);
+    CHECK_THAT(log, Catch::Contains("rank 0 of 2") && Catch::Contains("timed out after 10 s") &&
+                        Catch::Contains("waiting for rank 1") && Catch::Contains("all-reduce"));
+  }
 }

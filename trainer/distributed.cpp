@@ -55,17 +55,17 @@ struct Distributed::Group {
   long broadcasts = 0;
 };
 
-Distributed::Distributed(const DistributedEnv& env) : env_(env) {
+Distributed::Distributed(const DistributedEnv& env, int timeout_s) : env_(env), timeout_s_(timeout_s) {
   if (env_.world_size <= 1) return;
   group_ = std::make_unique<Group>();
   c10d::TCPStoreOptions so;
   so.port = static_cast<std::uint16_t>(env_.master_port);
   so.isServer = env_.rank == 0;
   so.numWorkers = static_cast<std::size_t>(env_.world_size);
-  so.timeout = std::chrono::minutes(5);
+  so.timeout = std::chrono::seconds(timeout_s_);
   try {
     group_->store = c10::make_intrusive<c10d::TCPStore>(env_.master_addr, so);
-    auto options = c10d::ProcessGroupGloo::Options::create(std::chrono::minutes(30));
+    auto options = c10d::ProcessGroupGloo::Options::create(std::chrono::seconds(timeout_s_));
     options->devices.push_back(gloo_device(env_.master_addr));
     options->threads = 2;
     group_->pg = c10::make_intrusive<c10d::ProcessGroupGloo>(group_->store, env_.rank, env_.world_size, options);
@@ -83,8 +83,18 @@ void Distributed::finish(const c10::intrusive_ptr<c10d::Work>& work, const char*
   try {
     work->wait();
   } catch (const std::exception& e) {
-    MESHLM_FAIL("rank " << env_.rank << " of " << env_.world_size << ": " << what
-                        << " failed (another process or machine stopped, or the network broke): " << e.what());
+    // Gloo says "Timed out" when a peer is silent (stopped, hung, its
+    // network gone) rather than gone; with two ranks the peer is the other.
+    const std::string message = e.what();
+    const bool timed_out = message.find("imed out") != std::string::npos;
+    std::string peer = "another rank";
+    if (env_.world_size == 2) peer = "rank " + std::to_string(1 - env_.rank);
+    if (timed_out)
+      MESHLM_FAIL("rank " << env_.rank << " of " << env_.world_size << ": " << what << " timed out after "
+                          << timeout_s_ << " s (distributed.timeout_s) waiting for " << peer
+                          << " (stopped, hung, or its network went silent): " << message);
+    MESHLM_FAIL("rank " << env_.rank << " of " << env_.world_size << ": " << what << " failed (" << peer
+                        << " stopped, or the network broke): " << message);
   }
 }
 

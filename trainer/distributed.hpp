@@ -27,7 +27,9 @@ struct DistributedEnv {
 
 class Distributed {
  public:
-  explicit Distributed(const DistributedEnv& env);
+  // `timeout_s`: how long a collective (and joining the group) waits for the
+  // other ranks before it fails naming them.
+  explicit Distributed(const DistributedEnv& env, int timeout_s = 300);
   ~Distributed();
   Distributed(const Distributed&) = delete;
   Distributed& operator=(const Distributed&) = delete;
@@ -52,6 +54,7 @@ class Distributed {
   // Waits for a collective; its failure becomes an Error naming this rank.
   void finish(const c10::intrusive_ptr<c10d::Work>& work, const char* what) const;
   DistributedEnv env_;
+  int timeout_s_;
   std::unique_ptr<Group> group_;
 };
 

@@ -75,6 +75,9 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     c.where[std::string("train.") + key] = train.where(key);
   c.where["train.occupancy.queries"] = train.where("occupancy.queries");  // not child(): a second reader would leave the first one's keys unread
   c.loader = LoaderConfig::read(r.child("loader"));
+  ConfigReader distributed = r.child("distributed");
+  c.distributed_timeout_s = distributed.get("timeout_s", c.distributed_timeout_s);
+  MESHLM_CHECK(c.distributed_timeout_s > 0, distributed.where("timeout_s") << " must be a positive number of seconds");
   r.finish();
   if (c.train.occupancy()) {
     MESHLM_CHECK(c.model.encoder.occupancy_decoder,
@@ -116,6 +119,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
     << c.loader.prefetch << "\n  augment: {enabled: " << c.loader.augment << ", scale_min: " << c.loader.scale_min
     << ", scale_max: " << c.loader.scale_max << ", rotate: " << c.loader.rotate << ", shift_scale: " << c.loader.shift_scale << "}\n";
+  y << "distributed:\n  timeout_s: " << c.distributed_timeout_s << "\n";
   c.resolved_yaml = y.str();
   return c;
 }

@@ -67,6 +67,11 @@ struct RunConfig {
   ModelConfig model;
   TrainConfig train;
   LoaderConfig loader;
+  // distributed.timeout_s: how long a rank waits in a collective for the
+  // others before it gives up naming them. Rank 0 validates and writes
+  // checkpoints while the others wait in the next collective, so it must
+  // exceed the longest of those.
+  int distributed_timeout_s = 300;
   std::string source;  // the file it came from
   std::string resolved_yaml;
   // "file:line: train.points" of the values checked against the data once

@@ -262,7 +262,7 @@ TrainSummary run_training(const TrainRunOptions& o) {
   const bool main_rank = env.rank == 0;
   std::string resume_from;
   if (main_rank) resume_from = choose_start(o);
-  Distributed dist(env);
+  Distributed dist(env, c.distributed_timeout_s);
   // All ranks resume from the checkpoint rank 0 chose (a shared folder).
   resume_from = dist.broadcast_string(resume_from);
   MESHLM_CHECK(resume_from.empty() || fs::exists(resume_from),
