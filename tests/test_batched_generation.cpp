@@ -8,6 +8,7 @@
 #include <set>
 
 #include "model/generator.hpp"
+#include "tests/generation_setup.hpp"
 #include "tests/tiny_model_config.hpp"
 
 using namespace meshlm;
@@ -19,11 +20,7 @@ constexpr int64_t kRows = 8;
 // A random-weight amt model and kRows random prefixes. Random
 // weights alone rarely choose eos, so with `ragged` its row of the LM head
 // is set so that rows stop at different steps.
-struct Setup {
-  MeshLM model{nullptr};
-  std::unique_ptr<Tokenizer> tokenizer;
-  torch::Tensor prefix;
-};
+using Setup = test::GenerationSetup;
 Setup ragged_setup(uint64_t seed, bool ragged) {
   torch::manual_seed(seed);
   Setup s;

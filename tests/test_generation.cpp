@@ -4,6 +4,7 @@
 
 #include "model/generator.hpp"
 #include "model/weights.hpp"
+#include "tests/generation_setup.hpp"
 #include "tests/tiny_model_config.hpp"
 
 using namespace meshlm;
@@ -12,11 +13,7 @@ namespace {
 ModelConfig tiny(const std::string& tokenizer) { return test::tiny_model_config(tokenizer, 16, 60); }
 
 // A random-weight amt model, its tokenizer and the prefix of `batch` random clouds.
-struct Setup {
-  MeshLM model{nullptr};
-  std::unique_ptr<Tokenizer> tokenizer;
-  torch::Tensor prefix;
-};
+using Setup = test::GenerationSetup;
 Setup random_amt_setup(uint64_t seed, int64_t batch) {
   torch::manual_seed(seed);
   Setup s;
