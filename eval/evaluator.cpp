@@ -293,10 +293,12 @@ SampleResult finish_sample(PendingSample& p, const MeshGenerationResult& g, cons
   return row;
 }
 
-void print_sample(long i, long count, const SampleResult& row) {
-  std::printf("[%ld/%ld] %s: %s, %ld tokens, %s%s\n", i + 1, count, row.uid.c_str(), row.status.c_str(),
+// One line per sample, with the time left at the rate so far.
+void print_sample(long i, long count, const SampleResult& row, double elapsed) {
+  const double eta = elapsed / static_cast<double>(i + 1) * static_cast<double>(count - i - 1);
+  std::printf("[%ld/%ld] %s: %s, %ld tokens, %s%s  ETA %.0f s\n", i + 1, count, row.uid.c_str(), row.status.c_str(),
               row.generated_tokens, row.decoded ? ("CD " + std::to_string(row.metrics.cd * 100) + "e-2").c_str() : "no mesh",
-              row.decode_error.empty() ? "" : (" (" + row.decode_error + ")").c_str());
+              row.decode_error.empty() ? "" : (" (" + row.decode_error + ")").c_str(), eta);
   std::fflush(stdout);
 }
 
@@ -362,6 +364,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   MetricOptions metric_options;
   metric_options.samples = o.samples;
   metric_options.seed = o.sampling.seed;
+  const auto started = std::chrono::steady_clock::now();
   // Samples are generated o.batch at a time; sample i still samples with
   // seed + i, so the batch size changes speed, not what a sample draws.
   for (long first = 0; first < count; first += o.batch) {
@@ -387,7 +390,9 @@ EvalSummary run_evaluation(const EvalOptions& options) {
       summary.rows.push_back(finish_sample(p, generated[static_cast<std::size_t>(j)], config, o, metric_options,
                                            retrieval.get(), &summary, &truths[k], &generations[k]));
       summary.generated_tokens += summary.rows.back().generated_tokens;
-      if (o.progress) print_sample(first + j, count, summary.rows.back());
+      if (o.progress)
+        print_sample(first + j, count, summary.rows.back(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     }
   }
   add_perplexity(&summary, generator, o);

@@ -87,6 +87,39 @@ struct Job {
   ChildExit exit;
 };
 
+
+// Mean seconds of the jobs of one kind finished so far.
+struct JobTimes {
+  double seconds = 0;
+  long count = 0;
+  void add(double s) {
+    seconds += s;
+    ++count;
+  }
+};
+
+// "  [k of n jobs done, ETA T s]": the jobs not yet finished at the mean time
+// of their kind so far, spread over the parallel slots; no ETA while a kind
+// left to run has no finished job to go by.
+std::string sweep_eta(const std::vector<Job>& jobs, const JobTimes& trained, const JobTimes& evaluated, int parallel) {
+  long done = 0;
+  double left = 0;
+  bool known = true;
+  for (const Job& j : jobs) {
+    if (j.finished) {
+      ++done;
+      continue;
+    }
+    const JobTimes& t = j.train ? trained : evaluated;
+    if (t.count == 0) known = false;
+    else left += t.seconds / static_cast<double>(t.count);
+  }
+  std::string out = "  [" + std::to_string(done) + " of " + std::to_string(jobs.size()) + " jobs done";
+  if (done < static_cast<long>(jobs.size()) && known)
+    out += ", ETA " + std::to_string(static_cast<long>(left / std::max(1, parallel))) + " s";
+  return out + "]";
+}
+
 // Signals: passed on to the running children, and no new child starts.
 constexpr int kMaxChildren = 256;
 volatile std::sig_atomic_t g_stop = 0;
@@ -289,6 +322,7 @@ double run_jobs(SweepPlan& plan, const SweepConfig& c, const SweepOptions& o) {
     for (std::size_t k = 0; k < jobs.size(); ++k)
       if (jobs[k].train == (pass == 1)) order.push_back(k);
   const SignalForwarding forwarding;
+  JobTimes trained, evaluated;  // of the jobs this invocation ran
   for (;;) {
     for (std::size_t k : order) {
       if (static_cast<int>(running.size()) >= o.parallel || g_stop) break;
@@ -326,12 +360,13 @@ double run_jobs(SweepPlan& plan, const SweepConfig& c, const SweepOptions& o) {
       std::vector<std::string> not_yet;
       write_tables(c, out, collect_rows(c, out, run_of_variant, &not_yet), "\n(sweep in progress)\n");
     }
-    if (!o.quiet) std::printf("sweep: %s %s %s in %.0f s (peak %.0f MB)\n", j.train ? "train" : "eval",
+    (j.train ? trained : evaluated).add(e.seconds);
+    if (!o.quiet) std::printf("sweep: %s %s %s in %.0f s (peak %.0f MB)%s\n", j.train ? "train" : "eval",
                               j.train ? j.run.c_str() : c.variants[j.variant].name.c_str(),
                               !j.failed ? "finished"
                               : e.exit_code == 0 ? ("stopped before its last step (see " + j.log + ")").c_str()
                                                  : ("FAILED (exit " + std::to_string(e.exit_code) + ", see " + j.log + ")").c_str(),
-                              e.seconds, e.peak_mb);
+                              e.seconds, e.peak_mb, sweep_eta(jobs, trained, evaluated, o.parallel).c_str());
     std::fflush(stdout);
   }
   return child_seconds;

@@ -18,6 +18,7 @@
 #include "eval/summary_compare.hpp"
 #include "sweep/sweep.hpp"
 #include "sweep/sweep_table.hpp"
+#include "tests/capture_stdout.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/trainer.hpp"
@@ -145,7 +146,11 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   EvalOptions single = o;
   single.batch = 1;
   single.out = dir.path("eval-single");
-  const EvalSummary s1 = run_evaluation(single);
+  single.progress = true;  // a line per sample with the time left
+  EvalSummary s1;
+  const std::string printed = test::capture_stdout(dir.path("eval-single.log"), [&] { s1 = run_evaluation(single); });
+  CHECK(lines_of(dir.path("eval-single.log")) == static_cast<long>(s.rows.size()));
+  CHECK_THAT(printed, Catch::Contains("[1/" + std::to_string(s.rows.size()) + "]") && Catch::Contains("ETA 0 s\n"));
   REQUIRE(s1.rows.size() == s.rows.size());
   for (std::size_t i = 0; i < s.rows.size(); ++i) {
     INFO("sample " << i);
@@ -226,7 +231,12 @@ TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns ski
           "    rows: [{name: Paper AMT, cd: 2.348, s_ratio: 0.492}]\n");
   (void)base;
   SweepOptions o = quiet_sweep(sweep);
-  const SweepResult r = run_sweep(o);
+  o.quiet = false;  // its progress lines, with the jobs done and the time left
+  SweepResult r;
+  const std::string printed = test::capture_stdout(dir.path("sweep.log"), [&] { r = run_sweep(o); });
+  o.quiet = true;
+  CHECK_THAT(printed, Catch::Contains("[1 of 5 jobs done]") && Catch::Contains("jobs done, ETA ") &&
+                          Catch::Contains("[5 of 5 jobs done]"));
   REQUIRE(r.rows.size() == 3);
   for (const auto& row : r.rows) {
     INFO(row.name << ": " << row.error);
