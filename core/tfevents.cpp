@@ -55,11 +55,11 @@ std::string event_header(int64_t step, double wall_time) {
   return e;
 }
 
-double now_seconds() {
+}  // namespace
+
+double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
-
-}  // namespace
 
 uint32_t crc32c(const void* data, std::size_t size) {
   static const std::array<uint32_t, 256> table = crc_table();
@@ -77,7 +77,7 @@ uint32_t masked_crc32c(const void* data, std::size_t size) {
 EventFileWriter::EventFileWriter(const std::string& dir) {
   char host[256] = "localhost";
   gethostname(host, sizeof(host) - 1);
-  const double now = now_seconds();
+  const double now = wall_seconds();
   path_ = (std::filesystem::path(dir) / ("events.out.tfevents." + std::to_string(static_cast<long long>(now)) + "." + host))
               .string();
   out_.open(path_, std::ios::binary | std::ios::trunc);

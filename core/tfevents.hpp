@@ -17,6 +17,9 @@ namespace meshlm {
 uint32_t crc32c(const void* data, std::size_t size);
 uint32_t masked_crc32c(const void* data, std::size_t size);
 
+// Seconds since the epoch, as an Event's wall_time.
+double wall_seconds();
+
 class EventFileWriter {
  public:
   // Creates DIR/events.out.tfevents.<seconds>.<host> and writes the

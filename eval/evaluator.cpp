@@ -217,13 +217,12 @@ void add_retrieval(SampleResult* row, const DatasetRecord& record, const Mesh& t
 }
 
 // One record before its generation: the ground truth as the model sees it,
-// its numbers and sampling floor, and what the generator is fed.
+// its numbers and sampling floor, and the face count the model is asked for.
 struct PendingSample {
   long index = 0;
   DatasetRecord record;
   GroundTruth gt;
   SampleResult row;
-  PointCloud encoder_input;
   int faces = -1;
 };
 
@@ -244,7 +243,6 @@ PendingSample prepare_sample(long i, DatasetRecord record, const ModelConfig& co
   summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   const int faces = static_cast<int>(std::lround(o.faces_scale * static_cast<double>(row.gt_faces)));
   p.faces = config.face_count_condition ? faces : -1;
-  p.encoder_input = encoder_points(record.points, o.points);
   p.record = std::move(record);
   return p;
 }
@@ -374,7 +372,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     std::vector<int> faces;
     for (long i = first; i < first + n; ++i) {
       pending.push_back(prepare_sample(i, dataset.read(i), config, *tokenizer, o, metric_options, &summary));
-      inputs.push_back(pending.back().encoder_input);
+      inputs.push_back(encoder_points(pending.back().record.points, o.points));
       faces.push_back(pending.back().faces);
     }
     SamplingOptions sampling = o.sampling;

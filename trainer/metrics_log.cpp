@@ -1,7 +1,6 @@
 #include "trainer/metrics_log.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -26,10 +25,6 @@ std::string to_json_line(const MetricsLine& m) {
     else j["val_perplexity"] = m.val_perplexity;
   }
   return j.dump();
-}
-
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -92,7 +87,7 @@ MetricsLog::MetricsLog(const std::string& run_dir, long resume_step)
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     if (entry.path().filename().string().rfind("events.out.tfevents.", 0) == 0) std::filesystem::remove(entry.path());
   events_ = std::make_unique<EventFileWriter>(run_dir);
-  const double now = now_seconds();
+  const double now = wall_seconds();
   for (const auto& m : lines_) events_->scalars(m.step, tensorboard_scalars(m), now);
   events_->flush();
 }
@@ -103,7 +98,7 @@ void MetricsLog::append(const MetricsLine& m) {
   lines_.push_back(m);
   std::ofstream out(path_, std::ios::app);
   out << to_json_line(m) << "\n";
-  events_->scalars(m.step, tensorboard_scalars(m), now_seconds());
+  events_->scalars(m.step, tensorboard_scalars(m), wall_seconds());
   events_->flush();
 }
 
