@@ -78,7 +78,7 @@ TEST_CASE("meshlm tokenize --method all prints a column for every method", "[cli
   const Run r = run("tokenize --method all " + dir.path("tetra.obj"));
   INFO(r.output);
   CHECK(r.status == 0);
-  for (const char* m : {"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt"}) CHECK_THAT(r.output, Catch::Contains(m));
+  for (const char* m : {"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt", "edgebreaker"}) CHECK_THAT(r.output, Catch::Contains(m));
 }
 
 TEST_CASE("meshlm detokenize writes OBJs and names undecodable lines", "[cli]") {

@@ -63,7 +63,7 @@ TEST_CASE("polygen_amt: vertex list, separator, strips of indices", "[polygen_am
 }
 
 TEST_CASE("registry: every name, alphabet sizes, unknown names listed", "[tokenizer]") {
-  CHECK(tokenizer_names() == std::vector<std::string>{"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt"});
+  CHECK(tokenizer_names() == std::vector<std::string>{"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt", "edgebreaker"});
   for (const auto& n : tokenizer_names()) CHECK(make_tokenizer(n)->name() == n);
   CHECK(make_tokenizer("amt")->alphabet_size() == 129);  // model vocabulary 129 + 3 = 132
   CHECK(make_tokenizer("amt_swap")->alphabet_size() == 130);

@@ -10,5 +10,7 @@ add_library(meshlm_tokenizers
   amt_swap.cpp
   polygen_amt.cpp
   bpt.cpp
+  cut_border.cpp
+  edgebreaker.cpp
 )
 target_link_libraries(meshlm_tokenizers PUBLIC meshlm_mesh)

@@ -13,5 +13,6 @@ std::unique_ptr<Tokenizer> make_amt_tokenizer(const TokenizerOptions& options);
 std::unique_ptr<Tokenizer> make_amt_swap_tokenizer(const TokenizerOptions& options);
 std::unique_ptr<Tokenizer> make_polygen_amt_tokenizer(const TokenizerOptions& options);
 std::unique_ptr<Tokenizer> make_bpt_tokenizer(const TokenizerOptions& options);
+std::unique_ptr<Tokenizer> make_edgebreaker_tokenizer(const TokenizerOptions& options);
 
 }  // namespace meshlm

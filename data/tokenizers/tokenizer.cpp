@@ -16,6 +16,7 @@ const std::map<std::string, Factory>& registry() {
       {"naive", make_naive_tokenizer},     {"unsort", make_unsort_tokenizer},
       {"polygen_amt", make_polygen_amt_tokenizer}, {"amt", make_amt_tokenizer},
       {"amt_swap", make_amt_swap_tokenizer},    {"bpt", make_bpt_tokenizer},
+      {"edgebreaker", make_edgebreaker_tokenizer},
   };
   return r;
 }
@@ -23,7 +24,7 @@ const std::map<std::string, Factory>& registry() {
 }  // namespace
 
 const std::vector<std::string>& tokenizer_names() {
-  static const std::vector<std::string> names = {"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt"};
+  static const std::vector<std::string> names = {"naive", "unsort", "polygen_amt", "amt", "amt_swap", "bpt", "edgebreaker"};
   return names;
 }
 

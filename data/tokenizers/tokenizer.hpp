@@ -27,6 +27,10 @@ struct TokenizerOptions {
   int bpt_block = 16;
   enum class BptCentre { kMostFaces, kRingMostFaces, kLowest } bpt_centre = BptCentre::kMostFaces;
   bool bpt_oriented = true;
+  // edgebreaker (edgebreaker.hpp): how many border places an S label can
+  // reach in either direction; a tip further away is written as a vertex.
+  // Its vertices use bpt_block's blocks.
+  int edgebreaker_reach = 32;
 };
 
 struct Encoded {
