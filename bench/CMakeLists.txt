@@ -32,6 +32,9 @@ target_precompile_headers(encoder_separation REUSE_FROM meshlm_model)
 add_executable(bpt_choices bpt_choices.cpp)
 target_link_libraries(bpt_choices PRIVATE meshlm_prepare)
 
+add_executable(edgebreaker_choices edgebreaker_choices.cpp)
+target_link_libraries(edgebreaker_choices PRIVATE meshlm_prepare)
+
 add_executable(bench_generation bench_generation.cpp)
 target_link_libraries(bench_generation PRIVATE meshlm_model)
 target_precompile_headers(bench_generation REUSE_FROM meshlm_model)

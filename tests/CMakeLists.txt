@@ -7,6 +7,7 @@ add_executable(meshlm_tests
   test_amt_cases.cpp
   test_other_tokenizers.cpp
   test_bpt.cpp
+  test_edgebreaker.cpp
   test_roundtrip_property.cpp
   test_decode_errors.cpp
   test_mesh_io.cpp

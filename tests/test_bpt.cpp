@@ -8,6 +8,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "data/mesh/triangle_set.hpp"
 #include "data/tokenizers/bpt.hpp"
 #include "tests/decode_position.hpp"
 #include "tests/test_meshes.hpp"
@@ -16,25 +17,6 @@ using namespace meshlm;
 using test::error_position;
 using test::make_mesh;
 
-namespace {
-
-// Faces as coordinate triples in their cyclic order, rotated to start at the
-// smallest vertex: equal sets mean the same faces with the same orientation.
-std::vector<std::array<int, 9>> oriented_faces(const QuantizedMesh& m) {
-  std::vector<std::array<int, 9>> out;
-  for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
-    std::array<std::array<int, 3>, 3> v;
-    for (int k = 0; k < 3; ++k) v[k] = {m.vertices(m.faces(f, k), 0), m.vertices(m.faces(f, k), 1), m.vertices(m.faces(f, k), 2)};
-    std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());
-    std::array<int, 9> row{};
-    for (int k = 0; k < 9; ++k) row[k] = v[k / 3][k % 3];
-    out.push_back(row);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-}  // namespace
 
 TEST_CASE("bpt layout: 8^3 blocks of 16^3 cells at 128 bins, partial last blocks", "[bpt]") {
   const BptLayout L(128, 16);
@@ -64,7 +46,7 @@ TEST_CASE("bpt: a closed fan is one patch, the ring closed by repeating its firs
   for (const auto& p : ring) expected.push_back(L.offset_of(p));
   CHECK(e.tokens == expected);
   CHECK(e.roles == std::vector<int>{4, 5, 6, 6, 6, 6, 6, 6, 6});
-  CHECK(oriented_faces(tok->decode(e.tokens)) == oriented_faces(fan));
+  CHECK(oriented_triangle_set(tok->decode(e.tokens)) == oriented_triangle_set(fan));
 }
 
 TEST_CASE("bpt: a block token only where the block changes", "[bpt]") {
@@ -78,7 +60,7 @@ TEST_CASE("bpt: a block token only where the block changes", "[bpt]") {
   // ring (20,0,0) (0,20,0) (1,1,0), each in another block than the one before.
   CHECK(e.tokens == std::vector<int>{b, c + 0, b + 64, L.offset_of({20, 0, 0}), b + 8, L.offset_of({0, 20, 0}), b,
                                      L.offset_of({1, 1, 0})});
-  CHECK(oriented_faces(tok->decode(e.tokens)) == oriented_faces(m));
+  CHECK(oriented_triangle_set(tok->decode(e.tokens)) == oriented_triangle_set(m));
 }
 
 TEST_CASE("bpt keeps every face's orientation, also where neighbours disagree", "[bpt][property]") {
@@ -91,11 +73,11 @@ TEST_CASE("bpt keeps every face's orientation, also where neighbours disagree", 
       const QuantizedMesh m = gen.next();
       if (m.faces.rows() == 0) continue;
       INFO("bins " << bins << " mesh " << i);
-      REQUIRE(oriented_faces(tok->decode(tok->encode(m).tokens)) == oriented_faces(m));
+      REQUIRE(oriented_triangle_set(tok->decode(tok->encode(m).tokens)) == oriented_triangle_set(m));
       // One face flipped: still the same faces, each its own way round.
       QuantizedMesh flipped = m;
       std::swap(flipped.faces(0, 1), flipped.faces(0, 2));
-      REQUIRE(oriented_faces(tok->decode(tok->encode(flipped).tokens)) == oriented_faces(flipped));
+      REQUIRE(oriented_triangle_set(tok->decode(tok->encode(flipped).tokens)) == oriented_triangle_set(flipped));
     }
   }
 }

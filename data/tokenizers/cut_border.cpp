@@ -7,25 +7,44 @@ namespace meshlm {
 int CutBorder::new_edge(int from, int to) {
   const int id = static_cast<int>(open_.size());
   keys_.push_back(key(from, to));
+  next_same_.push_back(-1);
   auto twin = open_by_key_.find(key(to, from));
-  if (twin != open_by_key_.end() && !twin->second.empty()) {
+  if (twin != open_by_key_.end()) {
     // The most recent twin: a fixed choice, so that the encoder and the
     // decoder glue the same pair where an edge has several (non-manifold).
-    open_[static_cast<std::size_t>(twin->second.back())] = 0;
-    twin->second.pop_back();
+    const int glued = twin->second;
+    open_[static_cast<std::size_t>(glued)] = 0;
+    if (next_same_[static_cast<std::size_t>(glued)] < 0)
+      open_by_key_.erase(twin);
+    else
+      twin->second = next_same_[static_cast<std::size_t>(glued)];
     open_.push_back(0);
     return id;
   }
   open_.push_back(1);
-  open_by_key_[keys_.back()].push_back(id);
+  auto [head, inserted] = open_by_key_.emplace(keys_.back(), id);
+  if (!inserted) {
+    next_same_.back() = head->second;
+    head->second = id;
+  }
   return id;
 }
 
 void CutBorder::close(int edge) {
-  if (!open_[static_cast<std::size_t>(edge)]) return;
-  open_[static_cast<std::size_t>(edge)] = 0;
-  auto& ids = open_by_key_[keys_[static_cast<std::size_t>(edge)]];
-  ids.erase(std::find(ids.begin(), ids.end(), edge));
+  const auto e = static_cast<std::size_t>(edge);
+  if (!open_[e]) return;
+  open_[e] = 0;
+  auto head = open_by_key_.find(keys_[e]);
+  if (head->second == edge) {
+    if (next_same_[e] < 0)
+      open_by_key_.erase(head);
+    else
+      head->second = next_same_[e];
+    return;
+  }
+  int at = head->second;
+  while (next_same_[static_cast<std::size_t>(at)] != edge) at = next_same_[static_cast<std::size_t>(at)];
+  next_same_[static_cast<std::size_t>(at)] = next_same_[e];
 }
 
 bool CutBorder::any_open(const Loop& loop) const {
@@ -107,10 +126,11 @@ void CutBorder::close_gate() {
 }
 
 void CutBorder::clear() {
+  // Edge by edge rather than clearing the map, whose buckets would cost a
+  // component each (a game asset has hundreds of small components).
+  for (const Loop& loop : loops_)
+    for (const Element& e : loop) close(e.edge);
   loops_.clear();
-  open_.clear();
-  keys_.clear();
-  open_by_key_.clear();
 }
 
 }  // namespace meshlm

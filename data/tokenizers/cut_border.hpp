@@ -64,9 +64,12 @@ class CutBorder {
   void settle();
 
   std::vector<Loop> loops_;  // a stack: the top loop has the gate
-  std::vector<char> open_;   // per edge id
+  // Per edge id: open or not, its key, and the next open edge of the same
+  // key (a list, most recent first, headed in open_by_key_).
+  std::vector<char> open_;
   std::vector<std::uint64_t> keys_;
-  std::unordered_map<std::uint64_t, std::vector<int>> open_by_key_;
+  std::vector<int> next_same_;
+  std::unordered_map<std::uint64_t, int> open_by_key_;
 };
 
 }  // namespace meshlm

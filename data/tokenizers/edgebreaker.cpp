@@ -209,22 +209,23 @@ class EdgebreakerTokenizer : public Tokenizer {
     std::vector<int> rank(static_cast<std::size_t>(nv));
     for (Eigen::Index i = 0; i < nv; ++i) rank[order[i]] = static_cast<int>(i);
     std::vector<std::array<int, 3>> faces(static_cast<std::size_t>(nf));
-    std::unordered_map<std::uint64_t, std::vector<int>> with_edge;  // directed edge -> faces holding it
+    // (directed edge, face holding it), sorted: the faces across a gate.
+    std::vector<std::pair<std::uint64_t, int>> with_edge;
+    with_edge.reserve(static_cast<std::size_t>(3 * nf));
+    // Components start at the lowest face left (by its vertices in sort order).
+    std::vector<std::pair<std::array<int, 3>, int>> starts;
+    starts.reserve(static_cast<std::size_t>(nf));
     for (Eigen::Index f = 0; f < nf; ++f) {
       auto& t = faces[f];
       for (int k = 0; k < 3; ++k) t[k] = rank[mesh.faces(f, k)];
       std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-      for (int k = 0; k < 3; ++k) with_edge[edge_key(t[k], t[(k + 1) % 3])].push_back(static_cast<int>(f));
+      for (int k = 0; k < 3; ++k) with_edge.push_back({edge_key(t[k], t[(k + 1) % 3]), static_cast<int>(f)});
+      std::array<int, 3> sorted = t;
+      std::sort(sorted.begin(), sorted.end());
+      starts.push_back({sorted, static_cast<int>(f)});
     }
-    // Components start at the lowest face left (by its vertices in sort order).
-    std::vector<int> starts(static_cast<std::size_t>(nf));
-    std::iota(starts.begin(), starts.end(), 0);
-    auto sorted_triple = [&](int f) {
-      std::array<int, 3> s = faces[f];
-      std::sort(s.begin(), s.end());
-      return s;
-    };
-    std::sort(starts.begin(), starts.end(), [&](int a, int b) { return sorted_triple(a) < sorted_triple(b); });
+    std::sort(with_edge.begin(), with_edge.end());
+    std::sort(starts.begin(), starts.end());
 
     Encoded out;
     int current = -1;
@@ -243,7 +244,7 @@ class EdgebreakerTokenizer : public Tokenizer {
     std::vector<char> used(static_cast<std::size_t>(nf), 0);
     std::size_t needed = 0;  // tokens up to the last face: the B's after it are implied
     CutBorder border;
-    for (int f : starts) {
+    for (const auto& [unused_key, f] : starts) {
       if (used[f]) continue;
       if (needed > 0) {
         out.tokens.resize(needed);
@@ -258,12 +259,13 @@ class EdgebreakerTokenizer : public Tokenizer {
       while (border.has_gate()) {
         const int a = border.gate_from(), b = border.gate_to();
         int across = -1;
-        if (auto it = with_edge.find(edge_key(b, a)); it != with_edge.end())
-          for (int g : it->second)
-            if (!used[g]) {
-              across = g;
-              break;
-            }
+        const std::uint64_t wanted = edge_key(b, a);
+        for (auto it = std::lower_bound(with_edge.begin(), with_edge.end(), std::pair<std::uint64_t, int>{wanted, -1});
+             it != with_edge.end() && it->first == wanted; ++it)
+          if (!used[it->second]) {
+            across = it->second;
+            break;
+          }
         if (across < 0) {
           put(L_.boundary(), edgebreaker_role::kLabel);
           border.close_gate();
