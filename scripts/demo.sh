@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the bundled default data: fetch real artist meshes from two
 # Debian data packages (minetest-data, minetest-mod-pipeworks; see README for
-# licences), tokenize them with all five methods and print the S_Ratio
+# licences), tokenize them with all seven methods and print the S_Ratio
 # comparison, prepare the small ones into HDF5 datasets, train the tiny model
 # until it reproduces its training meshes, and evaluate it twice: on those
 # meshes (seen: generated from their own point clouds) and on held-out ones
