@@ -14,18 +14,14 @@ namespace meshlm {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// "(N MB free)" for the folder of `path`, so a full disk says so.
 std::string free_space_note(const fs::path& path) {
   struct statvfs s {};
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  const fs::path dir = fs::is_directory(path, ec) ? path : path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (::statvfs(dir.c_str(), &s) != 0) return "";
   const double mb = static_cast<double>(s.f_bavail) * static_cast<double>(s.f_frsize) / 1e6;
   return " (" + std::to_string(static_cast<long long>(mb)) + " MB free in " + dir.string() + ")";
 }
-
-}  // namespace
 
 fs::path temporary_path_for(const fs::path& path) { return fs::path(path.string() + ".tmp"); }
 

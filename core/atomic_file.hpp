@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <ostream>
+#include <string>
 #include <string_view>
 
 namespace meshlm {
@@ -25,6 +26,10 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& path);
 // Moves a finished file or folder onto `to`: fsync of `from`, rename (a file
 // `to` is replaced; a folder `to` is removed first), fsync of the parent.
 void move_into_place(const std::filesystem::path& from, const std::filesystem::path& to);
+
+// " (N MB free in DIR)" for the folder holding `path` (or the folder `path`
+// itself), so that a write that fails on a full disk says so; "" when unknown.
+std::string free_space_note(const std::filesystem::path& path);
 
 // fsync of a file or folder; errors are ignored (best effort on filesystems
 // that refuse it for folders).

@@ -1,5 +1,6 @@
 #include "core/checkpoint_folder.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -47,6 +48,34 @@ std::string latest_checkpoint(const std::string& run_dir) {
     }
   }
   return path;
+}
+
+std::string newest_verified_checkpoint(const std::string& run_dir, std::vector<std::string>* refused) {
+  const fs::path root = fs::path(run_dir) / "checkpoints";
+  std::vector<std::pair<long, std::string>> complete;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(root, ec)) {
+    const long s = checkpoint_step(e.path().string());
+    if (s >= 0 && fs::exists(e.path() / "manifest.json")) complete.emplace_back(s, e.path().string());
+  }
+  std::sort(complete.rbegin(), complete.rend());
+  for (const auto& [step, dir] : complete) {
+    try {
+      verify_manifest(dir);
+      return dir;
+    } catch (const Error& e) {
+      refused->push_back(e.what());
+    }
+  }
+  return "";
+}
+
+std::uintmax_t folder_bytes(const std::string& dir) {
+  std::uintmax_t bytes = 0;
+  std::error_code ec;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec))
+    if (e.is_regular_file(ec)) bytes += e.file_size(ec);
+  return bytes;
 }
 
 void write_manifest(const std::string& dir, const std::vector<std::string>& files) {

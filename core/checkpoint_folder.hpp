@@ -4,6 +4,7 @@
 // verify them here.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,13 @@ long checkpoint_step(const std::string& dir);
 
 // The newest complete checkpoint of a run, or "" when there is none.
 std::string latest_checkpoint(const std::string& run_dir);
+
+// The newest complete checkpoint that verifies, or "" when none does; each
+// newer one that does not is added to `refused` as its verify_manifest error.
+std::string newest_verified_checkpoint(const std::string& run_dir, std::vector<std::string>* refused);
+
+// Bytes of the files under `dir` (0 when it does not exist).
+std::uintmax_t folder_bytes(const std::string& dir);
 
 // Fsyncs `files` in `dir` and writes their manifest.json (atomically, last).
 void write_manifest(const std::string& dir, const std::vector<std::string>& files);

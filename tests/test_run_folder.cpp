@@ -1,11 +1,13 @@
 // Run folders under stress: resume after batches that the loader dropped
-// whole, a kill before the first checkpoint, and starts that fail, which must
-// leave an earlier run byte for byte as it was.
+// whole, a kill before the first checkpoint, starts that fail, which must
+// leave an earlier run byte for byte as it was, a flipped bit in the newest
+// checkpoint, and a disk that fills up while a checkpoint is written.
 #include <catch2/catch.hpp>
 
 #include <signal.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -197,6 +199,78 @@ TEST_CASE("a start that fails leaves the run folder byte for byte as it was", "[
   // The same resume with good input goes on from step 5.
   run_training({config, run, true, {"train.steps=8"}, true, 0});
   CHECK(test::losses(run).size() == 8);
+}
+
+TEST_CASE("a corrupt newest checkpoint: resume names it and goes on from the one before; eval refuses it", "[trainer][corrupt]") {
+  TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir);
+  run_training({config, dir.path("fresh"), false, {}, true, 0});
+  const auto want = loss_texts(dir.path("fresh"));
+  const std::string run = dir.path("run");
+  run_training({config, run, false, {}, true, 12});  // checkpoints at 5, 10 and 12 (keep_last 2)
+  const std::string newest = latest_checkpoint(run);
+  REQUIRE(checkpoint_step(newest) == 12);
+  {
+    std::fstream f(newest + "/model.safetensors", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(fs::file_size(newest + "/model.safetensors") / 2));
+    const char byte = static_cast<char>(f.get());
+    f.seekp(static_cast<std::streamoff>(fs::file_size(newest + "/model.safetensors") / 2));
+    f.put(static_cast<char>(byte ^ 0x10));
+  }
+  // eval (and generate) read weights through resolve_model_file.
+  CHECK_THROWS_WITH(resolve_model_file(run), Catch::Contains("step_12") && Catch::Contains("model.safetensors") &&
+                                                 Catch::Contains("does not match its checksum"));
+  const CliRun r = run_cli("train --config " + config + " --run-dir " + run + " --resume --quiet");
+  INFO(r.output);
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("step_12: model.safetensors does not match its checksum") &&
+                           Catch::Contains("resuming from " + run + "/checkpoints/step_10, the newest checkpoint that verifies"));
+  CHECK(loss_texts(run) == want);
+  CHECK(checkpoint_step(latest_checkpoint(run)) == 20);
+  CHECK_NOTHROW(verify_manifest(latest_checkpoint(run)));
+}
+
+// Hidden: tests/run_or_skip.sh smallfs runs it in its own mount namespace
+// with a small tmpfs at $MESHLM_SMALL_FS.
+TEST_CASE("a checkpoint that fills the disk fails by name, leaves no partial folder, and --resume goes on once space is freed",
+          "[.][smallfs]") {
+  const char* small = std::getenv("MESHLM_SMALL_FS");
+  REQUIRE(small != nullptr);
+  TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir);
+  run_training({config, dir.path("fresh"), false, {}, true, 0});
+  const auto want = loss_texts(dir.path("fresh"));
+  const std::uintmax_t checkpoint = folder_bytes(latest_checkpoint(dir.path("fresh")));
+  const std::uintmax_t margin = 256 * 1024;  // config, metrics, event file, loss curve
+  INFO("a checkpoint takes " << checkpoint << " bytes");
+  REQUIRE(checkpoint > 2 * margin);
+  // Room for the first checkpoint and half of the second.
+  const std::string run = std::string(small) + "/run", filler = std::string(small) + "/filler";
+  const std::uintmax_t room = checkpoint + checkpoint / 2 + margin;
+  REQUIRE(fs::space(small).available > room);
+  {
+    std::ofstream f(filler, std::ios::binary);
+    const std::string block(1 << 16, 'x');
+    for (std::uintmax_t left = fs::space(small).available - room; left > 0;) {
+      const std::uintmax_t n = std::min<std::uintmax_t>(left, block.size());
+      f.write(block.data(), static_cast<std::streamsize>(n));
+      left -= n;
+    }
+  }
+  CHECK_THROWS_WITH(run_training({config, run, false, {}, true, 0}),
+                    Catch::Contains(run + "/checkpoints/step_10: writing the checkpoint of step 10 failed") &&
+                        Catch::Contains("MB free in " + run + "/checkpoints)") && Catch::Contains("after removing the partial folder") &&
+                        Catch::Contains("newest complete checkpoint is " + run + "/checkpoints/step_5") &&
+                        Catch::Contains("--resume"));
+  CHECK_FALSE(fs::exists(run + "/checkpoints/step_10.tmp"));
+  CHECK_FALSE(fs::exists(run + "/checkpoints/step_10"));
+  REQUIRE(checkpoint_step(latest_checkpoint(run)) == 5);
+  CHECK_NOTHROW(verify_manifest(latest_checkpoint(run)));
+  fs::remove(filler);
+  run_training({config, run, true, {}, true, 0});
+  CHECK(loss_texts(run) == want);
 }
 
 // A reader plotting throughput must not get zeros: a step's line carries

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
@@ -17,24 +18,60 @@ namespace meshlm {
 
 namespace fs = std::filesystem;
 
-std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer,
-                            const TrainState& state) {
-  const fs::path root = fs::path(run_dir) / "checkpoints";
-  const fs::path final_dir = root / ("step_" + std::to_string(state.step));
-  const fs::path tmp = root / ("step_" + std::to_string(state.step) + ".tmp");
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp, ec);
-  MESHLM_CHECK(!ec, tmp.string() << ": cannot create checkpoint folder: " << ec.message());
+namespace {
+
+// An exception's first line: c10's carry a stack trace after it.
+std::string first_line(const std::string& what) { return what.substr(0, what.find('\n')); }
+
+void write_checkpoint_files(const fs::path& tmp, MeshLMImpl& model, torch::optim::Optimizer& optimizer, const TrainState& state) {
   save_model(model, (tmp / "model.safetensors").string());
-  torch::save(optimizer, (tmp / "optimizer.pt").string());
-  torch::save(at::detail::getDefaultCPUGenerator().get_state(), (tmp / "rng.pt").string());
+  // Serialized in memory, then written with checks: LibTorch's file writer
+  // finishes its zip in a destructor, and a full disk there is a throw from
+  // a destructor (std::terminate, exit 134) instead of an error.
+  std::ostringstream optimizer_bytes, rng_bytes;
+  torch::save(optimizer, optimizer_bytes);
+  torch::save(at::detail::getDefaultCPUGenerator().get_state(), rng_bytes);
+  write_file_atomically(tmp / "optimizer.pt", optimizer_bytes.str());
+  write_file_atomically(tmp / "rng.pt", rng_bytes.str());
   nlohmann::json s = {{"format", kCheckpointFormat}, {"step", state.step}, {"epoch", state.epoch}, {"position_in_epoch", state.position_in_epoch},
                       {"best_val_loss", state.best_val_loss}, {"best_step", state.best_step},
                       {"tokens", state.tokens}};
   write_file_atomically(tmp / "state.json", s.dump(2) + "\n");
   write_manifest(tmp.string(), {"model.safetensors", "optimizer.pt", "rng.pt", "state.json"});
-  move_into_place(tmp, final_dir);
+}
+
+}  // namespace
+
+std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer,
+                            const TrainState& state) {
+  const fs::path root = fs::path(run_dir) / "checkpoints";
+  const fs::path final_dir = root / ("step_" + std::to_string(state.step));
+  const fs::path tmp = root / ("step_" + std::to_string(state.step) + ".tmp");
+  // The size of the checkpoint before, for the message when this one fails.
+  const std::string previous = latest_checkpoint(run_dir);
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp, ec);
+  MESHLM_CHECK(!ec, tmp.string() << ": cannot create checkpoint folder: " << ec.message() << free_space_note(root));
+  try {
+    write_checkpoint_files(tmp, model, optimizer, state);
+    move_into_place(tmp, final_dir);
+  } catch (const std::exception& e) {
+    // A full disk (or any failed write): no partial folder stays behind to
+    // be taken for a checkpoint, and the message says how to go on.
+    const std::uintmax_t written = folder_bytes(tmp.string());
+    fs::remove_all(tmp, ec);
+    const std::uintmax_t needed = previous.empty() ? written : std::max(written, folder_bytes(previous));
+    std::ostringstream size;
+    size.precision(2);
+    size << std::fixed << static_cast<double>(needed) / 1e6;
+    MESHLM_FAIL(final_dir.string() << ": writing the checkpoint of step " << state.step << " failed: " << first_line(e.what())
+                                   << "; a checkpoint of this run takes about " << size.str() << " MB, and after removing the partial folder there are"
+                                   << free_space_note(root) << ". "
+                                   << (previous.empty() ? std::string("there is no earlier checkpoint")
+                                                        : "the newest complete checkpoint is " + previous)
+                                   << ": free space, then rerun with --resume");
+  }
   return final_dir.string();
 }
 

@@ -98,6 +98,9 @@ void MetricsLog::append(const MetricsLine& m) {
   lines_.push_back(m);
   std::ofstream out(path_, std::ios::app);
   out << to_json_line(m) << "\n";
+  out.flush();
+  MESHLM_CHECK(out.good(), path_ << ": cannot append step " << m.step << free_space_note(path_)
+                                 << "; the newest checkpoint is kept: free space, then rerun with --resume");
   events_->scalars(m.step, tensorboard_scalars(m), wall_seconds());
   events_->flush();
 }

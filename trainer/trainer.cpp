@@ -122,7 +122,16 @@ std::string choose_start(const TrainRunOptions& o) {
   if (!latest.empty()) {
     MESHLM_CHECK(o.resume, o.run_dir << ": already holds a run (newest checkpoint " << latest
                                      << "); pass --resume to continue it or choose another --run-dir");
-    return latest;
+    // A flipped bit or a truncated file in the newest checkpoint: go back to
+    // the newest one that verifies, and say so.
+    std::vector<std::string> refused;
+    const std::string verified = newest_verified_checkpoint(o.run_dir, &refused);
+    std::string list;
+    for (const auto& r : refused) list += "\n  " + r;
+    MESHLM_CHECK(!verified.empty(), o.run_dir << ": no checkpoint verifies:" << list);
+    for (const auto& r : refused)
+      std::fprintf(stderr, "%s\n  skipped: resuming from %s, the newest checkpoint that verifies\n", r.c_str(), verified.c_str());
+    return verified;
   }
   const bool started = fs::exists(dir / "config.yaml") || fs::exists(dir / "metrics.jsonl");
   MESHLM_CHECK(!o.resume || fs::is_directory(dir), o.run_dir << ": no run to resume (no such folder)");

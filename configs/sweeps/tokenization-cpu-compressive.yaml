@@ -14,9 +14,10 @@ sweep:
   train: [train.steps=6000, train.max_tokens=2560000]
   eval: {limit: 32, samples: 10000, seed: 0, greedy: true}
   variants:
-    - {name: amt-seen, train: [model.tokenizer=amt], eval: {data: sweep-data/tokenization-cpu/train.h5}}
-    - {name: amt-unseen, train: [model.tokenizer=amt]}
     - {name: bpt-seen, train: [model.tokenizer=bpt], eval: {data: sweep-data/tokenization-cpu/train.h5}}
     - {name: bpt-unseen, train: [model.tokenizer=bpt]}
     - {name: edgebreaker-seen, train: [model.tokenizer=edgebreaker], eval: {data: sweep-data/tokenization-cpu/train.h5}}
     - {name: edgebreaker-unseen, train: [model.tokenizer=edgebreaker]}
+    # AMT last: tokenization-cpu.yaml has its rows from an earlier machine.
+    - {name: amt-seen, train: [model.tokenizer=amt], eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: amt-unseen, train: [model.tokenizer=amt]}
