@@ -307,6 +307,9 @@ DatasetRecord DatasetReader::read(long i) const {
   MESHLM_CHECK(i >= 0 && i < impl_->count, impl_->path << ": record " << i << " outside [0, " << impl_->count << ")");
   std::lock_guard<std::mutex> lock(h5_mutex());
   DatasetRecord r;
+  // The column being read, for the message when a chunk fails its checksum
+  // or does not inflate (a flipped bit, a damaged copy).
+  const char* column = "uid";
   try {
     H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
     char* text = nullptr;
@@ -314,6 +317,7 @@ DatasetRecord DatasetReader::read(long i) const {
     r.uid = text ? text : "";
     std::free(text);
     text = nullptr;
+    column = "source";
     read_rows(impl_->file.openDataSet("source"), str, &text, i, 1);
     r.source = text ? text : "";
     std::free(text);
@@ -321,24 +325,32 @@ DatasetRecord DatasetReader::read(long i) const {
     const hsize_t f0 = impl_->face_offset[i], f1 = impl_->face_offset[i + 1];
     MESHLM_CHECK(v0 <= v1 && f0 <= f1, impl_->path << ": bad offsets at record " << i);
     Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> v(v1 - v0, 3);
+    column = "vertices";
     read_rows(impl_->file.openDataSet("vertices"), H5::PredType::NATIVE_FLOAT, v.data(), v0, v1 - v0);
     r.mesh.vertices = v.cast<double>();
     r.mesh.faces.resize(static_cast<Eigen::Index>(f1 - f0), 3);
+    column = "faces";
     read_rows(impl_->file.openDataSet("faces"), H5::PredType::NATIVE_INT, r.mesh.faces.data(), f0, f1 - f0);
     MESHLM_CHECK(r.mesh.faces.size() == 0 || (r.mesh.faces.minCoeff() >= 0 && r.mesh.faces.maxCoeff() < r.mesh.vertices.rows()),
                  impl_->path << ": record " << i << " (" << r.uid << ") has face indices outside its vertices");
     r.points.resize(impl_->points, 6);
+    column = "points";
     read_rows(impl_->file.openDataSet("points"), H5::PredType::NATIVE_FLOAT, r.points.data(), i, 1);
+    column = "sdf_chamfer";
     read_rows(impl_->file.openDataSet("sdf_chamfer"), H5::PredType::NATIVE_FLOAT, &r.sdf_chamfer, i, 1);
+    column = "duplicates";
     read_rows(impl_->file.openDataSet("duplicates"), H5::PredType::NATIVE_INT, &r.duplicates, i, 1);
     if (impl_->queries > 0) {
       r.occupancy.points.resize(impl_->queries, 3);
       r.occupancy.labels.resize(static_cast<std::size_t>(impl_->queries));
+      column = "occupancy_points";
       read_rows(impl_->file.openDataSet("occupancy_points"), H5::PredType::NATIVE_FLOAT, r.occupancy.points.data(), i, 1);
+      column = "occupancy_labels";
       read_rows(impl_->file.openDataSet("occupancy_labels"), H5::PredType::NATIVE_UINT8, r.occupancy.labels.data(), i, 1);
     }
   } catch (const H5::Exception& e) {
-    MESHLM_FAIL(impl_->path << ": cannot read record " << i << ": " << e.getDetailMsg());
+    MESHLM_FAIL(impl_->path << ": cannot read record " << i << (r.uid.empty() ? "" : " (" + r.uid + ")") << ", column '" << column
+                            << "': " << e.getDetailMsg() << " (the file is damaged: prepare it again or restore a copy)");
   }
   return r;
 }

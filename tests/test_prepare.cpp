@@ -2,6 +2,8 @@
 // resume, shards, and the loader.
 #include <catch2/catch.hpp>
 
+#include <H5Cpp.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -285,6 +287,34 @@ static std::string prepared_train_split(TempDir& dir) {
   c.eval_size = 0;
   run_prepare(c);
   return dir.path("out/train.h5");
+}
+
+// A flipped byte inside a compressed chunk: deflate's checksum (adler32)
+// catches it on read, and the reader names the record and the column.
+TEST_CASE("a flipped byte in a dataset's points: reading that record names it", "[prepare][corrupt]") {
+  TempDir dir;
+  const std::string path = prepared_train_split(dir);
+  REQUIRE(DatasetReader(path).size() >= 1);
+  haddr_t address = 0;
+  hsize_t bytes = 0;
+  {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    const H5::DataSet points = file.openDataSet("points");
+    hsize_t offset[3] = {0, 0, 0};
+    unsigned mask = 0;
+    REQUIRE(H5Dget_chunk_info_by_coord(points.getId(), offset, &mask, &address, &bytes) >= 0);
+  }
+  REQUIRE(bytes > 16);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(address + bytes / 2));
+    const char byte = static_cast<char>(f.get());
+    f.seekp(static_cast<std::streamoff>(address + bytes / 2));
+    f.put(static_cast<char>(byte ^ 0x04));
+  }
+  const DatasetReader reader(path);
+  CHECK_THROWS_WITH(reader.read(0), Catch::Contains(path + ": cannot read record 0 (") && Catch::Contains("column 'points'") &&
+                                        Catch::Contains("damaged"));
 }
 
 TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint", "[loader]") {
