@@ -141,7 +141,7 @@ DatasetWriter::DatasetWriter(const std::string& path, const DatasetLayout& layou
     append_rows(ds["vertex_offset"], H5::PredType::NATIVE_INT64, &zero, 1);
     append_rows(ds["face_offset"], H5::PredType::NATIVE_INT64, &zero, 1);
   } catch (const H5::Exception& e) {
-    MESHLM_FAIL(path << ": cannot create dataset file: " << e.getDetailMsg());
+    MESHLM_FAIL(path << ": cannot create dataset file: " << e.getDetailMsg() << free_space_note(path));
   }
 }
 
@@ -195,7 +195,7 @@ void DatasetWriter::append(const DatasetRecord& r) {
     append_rows(ds["sdf_chamfer"], H5::PredType::NATIVE_FLOAT, &r.sdf_chamfer, 1);
     append_rows(ds["duplicates"], H5::PredType::NATIVE_INT, &r.duplicates, 1);
   } catch (const H5::Exception& e) {
-    MESHLM_FAIL(impl_->path << ": cannot append " << r.uid << ": " << e.getDetailMsg());
+    MESHLM_FAIL(impl_->path << ": cannot append " << r.uid << ": " << e.getDetailMsg() << free_space_note(impl_->path));
   }
   ++impl_->count;
 }
@@ -223,7 +223,7 @@ void DatasetWriter::close() {
       impl_->ds.clear();
       impl_->file->close();
     } catch (const H5::Exception& e) {
-      MESHLM_FAIL(impl_->path << ": cannot finish dataset file: " << e.getDetailMsg());
+      MESHLM_FAIL(impl_->path << ": cannot finish dataset file: " << e.getDetailMsg() << free_space_note(impl_->path));
     }
   }
   move_into_place(impl_->tmp, impl_->path);

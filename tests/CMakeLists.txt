@@ -73,6 +73,9 @@ set_tests_properties(netns-two-hosts:data-parallel-losses,dead-or-silent-host-st
 add_test(NAME small-tmpfs:full-disk-checkpoint-fails-by-name-and-resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh smallfs $<TARGET_FILE:meshlm_model_tests> [smallfs])
 set_tests_properties(small-tmpfs:full-disk-checkpoint-fails-by-name-and-resumes PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME small-tmpfs:full-disk-prepare-fails-by-name-and-reruns-identically
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh smallfs $<TARGET_FILE:meshlm_tests> [smallfs])
+set_tests_properties(small-tmpfs:full-disk-prepare-fails-by-name-and-reruns-identically PROPERTIES SKIP_RETURN_CODE 77)
 
 # README.md and docs/ point only at paths that exist.
 add_test(NAME docs:every-path-and-link-resolves

@@ -4,6 +4,7 @@
 
 #include <H5Cpp.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -315,6 +316,44 @@ TEST_CASE("a flipped byte in a dataset's points: reading that record names it", 
   const DatasetReader reader(path);
   CHECK_THROWS_WITH(reader.read(0), Catch::Contains(path + ": cannot read record 0 (") && Catch::Contains("column 'points'") &&
                                         Catch::Contains("damaged"));
+}
+
+// Hidden: tests/run_or_skip.sh smallfs runs it with a small tmpfs at
+// $MESHLM_SMALL_FS, which it fills.
+TEST_CASE("prepare on a disk that fills up fails by name; the rerun after freeing space writes the same datasets", "[.][smallfs]") {
+  const char* small = std::getenv("MESHLM_SMALL_FS");
+  REQUIRE(small != nullptr);
+  TempDir dir;
+  write_assets(dir);
+  const PrepareReport want = run_prepare(small_config(dir.path("assets"), dir.path("uninterrupted")));
+  std::uintmax_t bytes = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path("uninterrupted")))
+    if (e.is_regular_file()) bytes += std::max<std::uintmax_t>(4096, e.file_size());  // tmpfs counts pages
+  const std::string out = std::string(small) + "/out", filler = std::string(small) + "/filler";
+  {
+    std::ofstream f(filler, std::ios::binary);
+    const std::string block(4096, 'x');
+    for (std::uintmax_t left = std::filesystem::space(small).available - bytes / 2; left >= block.size(); left -= block.size())
+      f.write(block.data(), static_cast<std::streamsize>(block.size()));
+  }
+  CHECK_THROWS_WITH(run_prepare(small_config(dir.path("assets"), out)), Catch::Contains(out) && Catch::Contains("MB free in"));
+  CHECK_FALSE(std::filesystem::exists(out + "/train.h5"));
+  std::filesystem::remove(filler);
+  const PrepareReport got = run_prepare(small_config(dir.path("assets"), out));
+  CHECK(got.kept == want.kept);
+  CHECK(got.rejected == want.rejected);
+  for (const char* split : {"train.h5", "eval.h5"}) {
+    INFO(split);
+    const DatasetReader a(dir.path("uninterrupted/") + split), b(out + "/" + split);
+    REQUIRE(a.size() == b.size());
+    for (long i = 0; i < a.size(); ++i) {
+      const DatasetRecord x = a.read(i), y = b.read(i);
+      CHECK(x.uid == y.uid);
+      CHECK(x.mesh.vertices == y.mesh.vertices);
+      CHECK(x.mesh.faces == y.mesh.faces);
+      CHECK(x.points == y.points);
+    }
+  }
 }
 
 TEST_CASE("loader: augmentation stays in the box, deterministic, ranks disjoint", "[loader]") {
