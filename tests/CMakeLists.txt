@@ -70,9 +70,9 @@ add_test(NAME netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh netns $<TARGET_FILE:meshlm_model_tests> [netns])
 set_tests_properties(netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the-other
                      PROPERTIES SKIP_RETURN_CODE 77)
-add_test(NAME small-tmpfs:full-disk-checkpoint-fails-by-name-and-resumes
+add_test(NAME small-tmpfs:full-disk-checkpoint-and-eval-fail-by-name-and-rerun
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh smallfs $<TARGET_FILE:meshlm_model_tests> [smallfs])
-set_tests_properties(small-tmpfs:full-disk-checkpoint-fails-by-name-and-resumes PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(small-tmpfs:full-disk-checkpoint-and-eval-fail-by-name-and-rerun PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME small-tmpfs:full-disk-prepare-fails-by-name-and-reruns-identically
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh smallfs $<TARGET_FILE:meshlm_tests> [smallfs])
 set_tests_properties(small-tmpfs:full-disk-prepare-fails-by-name-and-reruns-identically PROPERTIES SKIP_RETURN_CODE 77)

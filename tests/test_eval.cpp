@@ -19,6 +19,7 @@
 #include "sweep/sweep.hpp"
 #include "sweep/sweep_table.hpp"
 #include "tests/capture_stdout.hpp"
+#include "tests/fill_disk.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/trainer.hpp"
@@ -363,4 +364,33 @@ TEST_CASE("meshlm sweep: SIGTERM stops the children with a checkpoint, the rerun
   for (const auto& m : read_metrics(metrics)) steps.push_back(m.step);
   CHECK(steps.back() == 150);
   CHECK(std::adjacent_find(steps.begin(), steps.end(), [](long a, long b) { return b <= a; }) == steps.end());
+}
+
+// Hidden: tests/run_or_skip.sh smallfs, with a small tmpfs to fill.
+TEST_CASE("eval onto a disk that fills up fails by name; the rerun after freeing space writes the same meshes", "[.][smallfs]") {
+  const std::string small = test::small_fs();
+  TempDir dir;
+  test::prepare_data(dir);
+  run_training({test::write_config(dir), dir.path("run"), false, {"train.steps=4"}, true, 0});
+  EvalOptions o;
+  o.checkpoint = dir.path("run");
+  o.data = dir.path("data/eval.h5");
+  o.out = dir.path("uninterrupted");
+  o.samples = 500;
+  o.progress = false;
+  o.sampling.max_tokens = 60;
+  const EvalSummary want = run_evaluation(o);
+  o.out = small + "/eval";
+  test::fill_leaving(small + "/filler", 8192);
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains(o.out) && Catch::Contains("MB free in"));
+  fs::remove(small + "/filler");
+  const EvalSummary got = run_evaluation(o);
+  REQUIRE(got.rows.size() == want.rows.size());
+  for (std::size_t i = 0; i < got.rows.size(); ++i) {
+    INFO(got.rows[i].uid);
+    CHECK(got.rows[i].generated_tokens == want.rows[i].generated_tokens);
+    CHECK(got.rows[i].metrics.cd == want.rows[i].metrics.cd);
+  }
+  for (const auto& e : fs::directory_iterator(dir.path("uninterrupted/meshes")))
+    CHECK(slurp(e.path()) == slurp(o.out + "/meshes/" + e.path().filename().string()));
 }

@@ -18,6 +18,7 @@
 #include "data/loader.hpp"
 #include "data/mesh/watertight.hpp"
 #include "data/prepare/prepare.hpp"
+#include "tests/fill_disk.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_assets.hpp"
@@ -321,21 +322,15 @@ TEST_CASE("a flipped byte in a dataset's points: reading that record names it", 
 // Hidden: tests/run_or_skip.sh smallfs runs it with a small tmpfs at
 // $MESHLM_SMALL_FS, which it fills.
 TEST_CASE("prepare on a disk that fills up fails by name; the rerun after freeing space writes the same datasets", "[.][smallfs]") {
-  const char* small = std::getenv("MESHLM_SMALL_FS");
-  REQUIRE(small != nullptr);
+  const std::string small = test::small_fs();
   TempDir dir;
   write_assets(dir);
   const PrepareReport want = run_prepare(small_config(dir.path("assets"), dir.path("uninterrupted")));
   std::uintmax_t bytes = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path("uninterrupted")))
     if (e.is_regular_file()) bytes += std::max<std::uintmax_t>(4096, e.file_size());  // tmpfs counts pages
-  const std::string out = std::string(small) + "/out", filler = std::string(small) + "/filler";
-  {
-    std::ofstream f(filler, std::ios::binary);
-    const std::string block(4096, 'x');
-    for (std::uintmax_t left = std::filesystem::space(small).available - bytes / 2; left >= block.size(); left -= block.size())
-      f.write(block.data(), static_cast<std::streamsize>(block.size()));
-  }
+  const std::string out = small + "/out", filler = small + "/filler";
+  test::fill_leaving(filler, bytes / 2);
   CHECK_THROWS_WITH(run_prepare(small_config(dir.path("assets"), out)), Catch::Contains(out) && Catch::Contains("MB free in"));
   CHECK_FALSE(std::filesystem::exists(out + "/train.h5"));
   std::filesystem::remove(filler);

@@ -21,6 +21,7 @@
 #include "core/checkpoint_folder.hpp"
 #include "core/child_process.hpp"
 #include "data/loader.hpp"
+#include "tests/fill_disk.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/trainer.hpp"
@@ -235,8 +236,7 @@ TEST_CASE("a corrupt newest checkpoint: resume names it and goes on from the one
 // with a small tmpfs at $MESHLM_SMALL_FS.
 TEST_CASE("a checkpoint that fills the disk fails by name, leaves no partial folder, and --resume goes on once space is freed",
           "[.][smallfs]") {
-  const char* small = std::getenv("MESHLM_SMALL_FS");
-  REQUIRE(small != nullptr);
+  const std::string small = test::small_fs();
   TempDir dir;
   test::prepare_data(dir);
   const std::string config = test::write_config(dir);
@@ -247,18 +247,8 @@ TEST_CASE("a checkpoint that fills the disk fails by name, leaves no partial fol
   INFO("a checkpoint takes " << checkpoint << " bytes");
   REQUIRE(checkpoint > 2 * margin);
   // Room for the first checkpoint and half of the second.
-  const std::string run = std::string(small) + "/run", filler = std::string(small) + "/filler";
-  const std::uintmax_t room = checkpoint + checkpoint / 2 + margin;
-  REQUIRE(fs::space(small).available > room);
-  {
-    std::ofstream f(filler, std::ios::binary);
-    const std::string block(1 << 16, 'x');
-    for (std::uintmax_t left = fs::space(small).available - room; left > 0;) {
-      const std::uintmax_t n = std::min<std::uintmax_t>(left, block.size());
-      f.write(block.data(), static_cast<std::streamsize>(n));
-      left -= n;
-    }
-  }
+  const std::string run = small + "/run", filler = small + "/filler";
+  test::fill_leaving(filler, checkpoint + checkpoint / 2 + margin);
   CHECK_THROWS_WITH(run_training({config, run, false, {}, true, 0}),
                     Catch::Contains(run + "/checkpoints/step_10: writing the checkpoint of step 10 failed") &&
                         Catch::Contains("MB free in " + run + "/checkpoints)") && Catch::Contains("after removing the partial folder") &&
