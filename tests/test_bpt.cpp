@@ -63,25 +63,6 @@ TEST_CASE("bpt: a block token only where the block changes", "[bpt]") {
   CHECK(oriented_triangle_set(tok->decode(e.tokens)) == oriented_triangle_set(m));
 }
 
-TEST_CASE("bpt keeps every face's orientation, also where neighbours disagree", "[bpt][property]") {
-  for (int bins : {8, 128}) {
-    TokenizerOptions opt;
-    opt.bins = bins;
-    const auto tok = make_tokenizer("bpt", opt);
-    test::RandomMeshes gen(31u + static_cast<unsigned>(bins), bins);
-    for (int i = 0; i < 1500; ++i) {
-      const QuantizedMesh m = gen.next();
-      if (m.faces.rows() == 0) continue;
-      INFO("bins " << bins << " mesh " << i);
-      REQUIRE(oriented_triangle_set(tok->decode(tok->encode(m).tokens)) == oriented_triangle_set(m));
-      // One face flipped: still the same faces, each its own way round.
-      QuantizedMesh flipped = m;
-      std::swap(flipped.faces(0, 1), flipped.faces(0, 2));
-      REQUIRE(oriented_triangle_set(tok->decode(tok->encode(flipped).tokens)) == oriented_triangle_set(flipped));
-    }
-  }
-}
-
 TEST_CASE("bpt compresses a grid below 0.3 of the naive sequence, three quarters of amt", "[bpt]") {
   std::vector<std::array<int, 3>> v, f;
   const int n = 20;

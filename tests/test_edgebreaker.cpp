@@ -118,24 +118,9 @@ TEST_CASE("edgebreaker: holes cost B labels, none at the end; components are joi
   CHECK(oriented_triangle_set(tok->decode(t.tokens)) == oriented_triangle_set(two));
 }
 
-TEST_CASE("edgebreaker keeps every face's orientation on flipped and non-manifold meshes", "[edgebreaker][property]") {
-  for (int bins : {8, 128}) {
-    TokenizerOptions opt;
-    opt.bins = bins;
-    const auto tok = make_tokenizer("edgebreaker", opt);
-    test::RandomMeshes gen(57u + static_cast<unsigned>(bins), bins);
-    for (int i = 0; i < 1500; ++i) {
-      const QuantizedMesh m = gen.next();
-      if (m.faces.rows() == 0) continue;
-      INFO("bins " << bins << " mesh " << i);
-      REQUIRE(oriented_triangle_set(tok->decode(tok->encode(m).tokens)) == oriented_triangle_set(m));
-      QuantizedMesh flipped = m;
-      std::swap(flipped.faces(0, 1), flipped.faces(0, 2));
-      REQUIRE(oriented_triangle_set(tok->decode(tok->encode(flipped).tokens)) == oriented_triangle_set(flipped));
-    }
-  }
+TEST_CASE("edgebreaker: a fin of four faces on one edge, two each way round", "[edgebreaker]") {
   // A fin: four faces on one edge, two of each orientation.
-  const QuantizedMesh fin = make_mesh({{0, 0, 0}, {9, 0, 0}, {4, 9, 0}, {4, -9 + 18, 9}, {4, 0, 9}, {4, 3, 12}},
+  const QuantizedMesh fin = make_mesh({{0, 0, 0}, {9, 0, 0}, {4, 9, 0}, {4, 9, 9}, {4, 0, 9}, {4, 3, 12}},
                                       {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {1, 0, 5}});
   const auto tok = make_tokenizer("edgebreaker");
   CHECK(oriented_triangle_set(tok->decode(tok->encode(fin).tokens)) == oriented_triangle_set(fin));

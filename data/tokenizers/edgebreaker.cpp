@@ -196,18 +196,13 @@ class EdgebreakerTokenizer : public Tokenizer {
   std::unique_ptr<GrammarState> grammar() const override { return std::make_unique<EdgebreakerGrammar>(L_); }
 
   Encoded encode(const QuantizedMesh& mesh) const override {
-    const Eigen::Index nv = mesh.vertices.rows(), nf = mesh.faces.rows();
+    const Eigen::Index nf = mesh.faces.rows();
     // Vertices numbered in sort order, so that one mesh gives one sequence
     // however its file numbers it; faces keep their orientation.
-    std::vector<std::array<int, 3>> xyz(static_cast<std::size_t>(nv));
-    for (Eigen::Index v = 0; v < nv; ++v) xyz[v] = {mesh.vertices(v, 0), mesh.vertices(v, 1), mesh.vertices(v, 2)};
-    std::vector<int> order(static_cast<std::size_t>(nv));
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      return sort_rank(xyz[a], options().axes, bins()) < sort_rank(xyz[b], options().axes, bins());
-    });
-    std::vector<int> rank(static_cast<std::size_t>(nv));
-    for (Eigen::Index i = 0; i < nv; ++i) rank[order[i]] = static_cast<int>(i);
+    const SortedVertices sorted = sort_vertices(mesh, options().axes, bins());
+    const auto& xyz = sorted.xyz;
+    const auto& order = sorted.order;
+    const auto& rank = sorted.rank;
     std::vector<std::array<int, 3>> faces(static_cast<std::size_t>(nf));
     // (directed edge, face holding it), sorted: the faces across a gate.
     std::vector<std::pair<std::uint64_t, int>> with_edge;

@@ -3,8 +3,13 @@
 // whose place in the sort order lies in a given range?
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <numeric>
+#include <vector>
+
+#include "data/mesh/mesh.hpp"
 
 #include "data/mesh/sort.hpp"
 
@@ -16,6 +21,29 @@ inline std::int64_t sort_rank(const std::array<int, 3>& xyz, const AxisOrder& ax
   std::int64_t r = 0;
   for (int axis : axes) r = r * bins + xyz[axis];
   return r;
+}
+
+// A mesh's vertices numbered in sort order, for the encoders that walk
+// faces (bpt, edgebreaker): ties then go the same way however a file
+// numbers the vertices. order[i] is the mesh vertex at place i, rank[v] the
+// place of mesh vertex v, xyz[v] its coordinates.
+struct SortedVertices {
+  std::vector<std::array<int, 3>> xyz;
+  std::vector<int> order, rank;
+};
+
+inline SortedVertices sort_vertices(const QuantizedMesh& mesh, const AxisOrder& axes, int bins) {
+  const Eigen::Index nv = mesh.vertices.rows();
+  SortedVertices s;
+  s.xyz.resize(static_cast<std::size_t>(nv));
+  for (Eigen::Index v = 0; v < nv; ++v) s.xyz[v] = {mesh.vertices(v, 0), mesh.vertices(v, 1), mesh.vertices(v, 2)};
+  s.order.resize(static_cast<std::size_t>(nv));
+  std::iota(s.order.begin(), s.order.end(), 0);
+  std::sort(s.order.begin(), s.order.end(),
+            [&](int a, int b) { return sort_rank(s.xyz[a], axes, bins) < sort_rank(s.xyz[b], axes, bins); });
+  s.rank.resize(static_cast<std::size_t>(nv));
+  for (Eigen::Index i = 0; i < nv; ++i) s.rank[s.order[i]] = static_cast<int>(i);
+  return s;
 }
 
 inline std::int64_t num_ranks(int bins) { return static_cast<std::int64_t>(bins) * bins * bins; }
