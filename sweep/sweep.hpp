@@ -100,6 +100,7 @@ struct SweepRow {
   double retrieval_cd = 0, retrieval_ecd = 0, retrieval_nc = 0, retrieval_num_f = 0, retrieval_f_ratio = 0;
   long decode_failures = 0, samples = 0;
   double train_seconds = 0, tokens_per_s = 0, train_peak_mb = 0, eval_seconds = 0, eval_peak_mb = 0;
+  long steps = 0;  // the run's last logged step: the evaluation's step in TensorBoard
 };
 
 struct SweepResult {

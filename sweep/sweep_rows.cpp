@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/tfevents.hpp"
 #include "sweep/sweep_table.hpp"
 #include "trainer/metrics_log.hpp"
 
@@ -54,11 +55,13 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
       }
       double tps = 0;
       long n = 0;
-      for (const auto& m : read_metrics((run_dir / "metrics.jsonl").string()))
+      for (const auto& m : read_metrics((run_dir / "metrics.jsonl").string())) {
+        row.steps = m.step;
         if (m.tokens_per_s > 0) {
           tps += m.tokens_per_s;
           ++n;
         }
+      }
       row.tokens_per_s = n > 0 ? tps / static_cast<double>(n) : std::nan("");
       row.cd = json_double(s, "cd");
       row.ecd = json_double(s, "ecd");
@@ -103,6 +106,30 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
 void write_tables(const SweepConfig& c, const fs::path& out, const std::vector<SweepRow>& rows, const std::string& footer) {
   write_file_atomically(out / "results.md", sweep_table_markdown(rows, c.reference) + footer);
   write_file_atomically(out / "results.csv", sweep_table_csv(rows));
+  for (const SweepRow& row : rows)
+    if (row.ok) write_eval_events((out / "variants" / row.name).string(), row);
+}
+
+std::vector<std::pair<std::string, double>> eval_scalars(const SweepRow& row) {
+  std::vector<std::pair<std::string, double>> v = {
+      {"eval/cd", row.cd},         {"eval/ecd", row.ecd},         {"eval/nc", row.nc},
+      {"eval/f_ratio", row.f_ratio}, {"eval/s_ratio", row.s_ratio}, {"eval/condition_accuracy", row.condition_accuracy},
+      {"eval/perplexity", row.perplexity}, {"eval/floor_cd", row.floor_cd}};
+  if (row.has_retrieval) v.push_back({"eval/retrieval_cd", row.retrieval_cd});
+  std::vector<std::pair<std::string, double>> finite;
+  for (const auto& tv : v)
+    if (std::isfinite(tv.second)) finite.push_back(tv);
+  return finite;
+}
+
+void write_eval_events(const std::string& eval_dir, const SweepRow& row) {
+  // One file per variant, replaced whole: the sweep rewrites its tables
+  // after every job, and TensorBoard reads every file it finds.
+  for (const auto& e : fs::directory_iterator(eval_dir))
+    if (e.path().filename().string().rfind("events.out.tfevents.", 0) == 0) fs::remove(e.path());
+  EventFileWriter events(eval_dir);
+  events.scalars(row.steps, eval_scalars(row), wall_seconds());
+  events.flush();
 }
 
 }  // namespace meshlm

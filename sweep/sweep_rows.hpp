@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sweep/sweep.hpp"
@@ -16,8 +17,18 @@ namespace meshlm {
 std::vector<SweepRow> collect_rows(const SweepConfig& c, const std::filesystem::path& out,
                                    const std::vector<std::string>& run_of_variant, std::vector<std::string>* failures);
 
-// results.md (the table, then `footer`) and results.csv in `out`.
+// results.md (the table, then `footer`) and results.csv in `out`, and each
+// evaluated variant's TensorBoard scalars (write_eval_events).
 void write_tables(const SweepConfig& c, const std::filesystem::path& out, const std::vector<SweepRow>& rows,
                   const std::string& footer);
+
+// A row's evaluation as TensorBoard scalars (eval/cd, eval/condition_accuracy,
+// ...), the finite ones.
+std::vector<std::pair<std::string, double>> eval_scalars(const SweepRow& row);
+
+// variants/<name>/events.out.tfevents.*: the row's eval_scalars at the run's
+// last step, so `tensorboard --logdir OUT` shows each variant's training
+// curves (runs/<run>) beside its evaluation (variants/<name>).
+void write_eval_events(const std::string& eval_dir, const SweepRow& row);
 
 }  // namespace meshlm

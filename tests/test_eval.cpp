@@ -20,6 +20,7 @@
 #include "sweep/sweep_table.hpp"
 #include "tests/capture_stdout.hpp"
 #include "tests/fill_disk.hpp"
+#include "tests/read_events.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/trainer.hpp"
@@ -250,6 +251,17 @@ TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns ski
   CHECK(r.rows[0].s_ratio < r.rows[1].s_ratio);  // AMT compresses, naive does not
   CHECK(r.rows[1].s_ratio == Approx(1.0));
   CHECK(lines_of(dir.path("out/results.csv")) == 4);
+  // Each variant's evaluation in TensorBoard, at its run's last step.
+  for (const auto& row : r.rows) {
+    INFO(row.name);
+    const auto files = test::event_files(dir.path("out/variants/" + row.name));
+    REQUIRE(files.size() == 1);
+    const auto events = test::read_events(files[0]);
+    REQUIRE(events.size() == 2);
+    CHECK(events[1]["step"] == 4);
+    CHECK(events[1]["values"]["eval/cd"].get<double>() == Approx(row.cd).epsilon(1e-6));
+    CHECK(events[1]["values"]["eval/condition_accuracy"].get<double>() == Approx(row.condition_accuracy).epsilon(1e-6));
+  }
   // The floor row (all three variants evaluate the same meshes) and the
   // reference row with its blank columns, under the variants.
   const std::string md = slurp(dir.path("out/results.md"));

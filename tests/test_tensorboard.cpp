@@ -3,11 +3,11 @@
 // holds exactly what metrics.jsonl holds, also after a resume.
 #include <catch2/catch.hpp>
 
-#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "core/tfevents.hpp"
+#include "tests/read_events.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/metrics_log.hpp"
@@ -18,28 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> event_files(const std::string& run) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(run))
-    if (e.path().filename().string().rfind("events.out.tfevents.", 0) == 0) out.push_back(e.path().string());
-  return out;
-}
-
-std::vector<nlohmann::json> read_events(const std::string& path) {
-  const std::string cmd = "/usr/bin/python3 " MESHLM_SOURCE_DIR "/tests/read_tfevents.py '" + path + "' 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string text;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) text += buffer;
-  const int status = pclose(pipe);
-  INFO(text);
-  REQUIRE(status == 0);
-  std::vector<nlohmann::json> out;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
+using test::event_files;
+using test::read_events;
 
 void check_events_match_metrics(const std::string& run) {
   const std::vector<std::string> files = event_files(run);
