@@ -12,6 +12,9 @@ add_executable(bench_data bench_data.cpp)
 target_link_libraries(bench_data PRIVATE meshlm_prepare)
 target_compile_definitions(bench_data PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_executable(bench_large_dataset bench_large_dataset.cpp)
+target_link_libraries(bench_large_dataset PRIVATE meshlm_prepare)
+
 add_executable(bench_attention bench_attention.cpp)
 target_link_libraries(bench_attention PRIVATE meshlm_model)
 target_include_directories(bench_attention PRIVATE ${PROJECT_SOURCE_DIR})
