@@ -77,6 +77,11 @@ add_test(NAME small-tmpfs:full-disk-prepare-fails-by-name-and-reruns-identically
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh smallfs $<TARGET_FILE:meshlm_tests> [smallfs])
 set_tests_properties(small-tmpfs:full-disk-prepare-fails-by-name-and-reruns-identically PROPERTIES SKIP_RETURN_CODE 77)
 
+# ctest splits a discovered name at ';', and Catch2 v2 passes a name that
+# matches nothing: a test name with ';' would pass without running.
+add_test(NAME tests:no-semicolon-in-a-test-name
+         COMMAND sh -c "! grep -n 'TEST_CASE(\"[^\"]*;' ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+
 # README.md and docs/ point only at paths that exist.
 add_test(NAME docs:every-path-and-link-resolves
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs.sh ${PROJECT_SOURCE_DIR})

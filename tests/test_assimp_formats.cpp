@@ -234,7 +234,7 @@ std::string pmd(std::uint32_t version, std::uint32_t uv_sets) {
 
 }  // namespace
 
-TEST_CASE("0 A.D. PMD models: positions and triangles of versions 3 and 4; damage refused", "[mesh_io][pmd]") {
+TEST_CASE("0 A.D. PMD models: positions and triangles of versions 3 and 4, damage refused", "[mesh_io][pmd]") {
   TempDir dir;
   const std::multiset<Triangle> want = {tri({0, 0, 0, 1, 0, 0, 0, 2, 0}), tri({1, 0, 0, 1, 2, 3, 0, 2, 0})};
   for (const auto& [version, uvs] : {std::pair<std::uint32_t, std::uint32_t>{3, 1}, {4, 2}}) {

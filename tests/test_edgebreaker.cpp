@@ -98,7 +98,7 @@ TEST_CASE("edgebreaker: a torus (a handle) round-trips with every face's orienta
   CHECK(oriented_triangle_set(short_reach->decode(n.tokens)) == oriented_triangle_set(t));
 }
 
-TEST_CASE("edgebreaker: holes cost B labels, none at the end; components are joined by '&'", "[edgebreaker]") {
+TEST_CASE("edgebreaker: holes cost B labels, none at the end, components are joined by '&'", "[edgebreaker]") {
   const auto tok = make_tokenizer("edgebreaker");
   const QuantizedMesh g = grid(9);
   const Encoded e = tok->encode(g);

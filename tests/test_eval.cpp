@@ -379,7 +379,7 @@ TEST_CASE("meshlm sweep: SIGTERM stops the children with a checkpoint, the rerun
 }
 
 // Hidden: tests/run_or_skip.sh smallfs, with a small tmpfs to fill.
-TEST_CASE("eval onto a disk that fills up fails by name; the rerun after freeing space writes the same meshes", "[.][smallfs]") {
+TEST_CASE("eval onto a disk that fills up fails by name, the rerun after freeing space writes the same meshes", "[.][smallfs]") {
   const std::string small = test::small_fs();
   TempDir dir;
   test::prepare_data(dir);

@@ -72,7 +72,7 @@ TEST_CASE("greedy generation is the same with and without the KV cache", "[gener
   for (int b = 0; b < 2; ++b) CHECK(cached[b].tokens == uncached[b].tokens);
 }
 
-TEST_CASE("a seed fixes the samples; without masking invalid tokens are reported", "[generation]") {
+TEST_CASE("a seed fixes the samples, without masking invalid tokens are reported", "[generation]") {
   Setup s = random_amt_setup(6, 4);
   auto& model = s.model;
   const auto& tok = s.tokenizer;

@@ -148,7 +148,7 @@ std::string prepare_spheres(const TempDir& dir, bool occupancy) {
 
 }  // namespace
 
-TEST_CASE("dataset schema 2: occupancy and sampling settings stored; labels those of the watertight volume", "[occupancy][prepare]") {
+TEST_CASE("dataset schema 2: occupancy and sampling settings stored, labels those of the watertight volume", "[occupancy][prepare]") {
   TempDir dir;
   const DatasetReader reader(prepare_spheres(dir, true));
   REQUIRE(reader.size() == 4);

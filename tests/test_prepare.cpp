@@ -180,7 +180,7 @@ TEST_CASE("prepare: an SDF failure is rejected with its distance", "[prepare][sd
   CHECK_THAT(report["rejected_assets"][0]["detail"].get<std::string>(), Catch::Contains("chamfer"));
 }
 
-TEST_CASE("prepare: a rerun reuses finished assets; shards merge to the same result", "[prepare][resume]") {
+TEST_CASE("prepare: a rerun reuses finished assets, shards merge to the same result", "[prepare][resume]") {
   TempDir dir;
   write_assets(dir);
   const PrepareConfig c = small_config(dir.path("assets"), dir.path("out"));
@@ -321,7 +321,7 @@ TEST_CASE("a flipped byte in a dataset's points: reading that record names it", 
 
 // Hidden: tests/run_or_skip.sh smallfs runs it with a small tmpfs at
 // $MESHLM_SMALL_FS, which it fills.
-TEST_CASE("prepare on a disk that fills up fails by name; the rerun after freeing space writes the same datasets", "[.][smallfs]") {
+TEST_CASE("prepare on a disk that fills up fails by name, the rerun after freeing space writes the same datasets", "[.][smallfs]") {
   const std::string small = test::small_fs();
   TempDir dir;
   write_assets(dir);

@@ -202,7 +202,7 @@ TEST_CASE("a start that fails leaves the run folder byte for byte as it was", "[
   CHECK(test::losses(run).size() == 8);
 }
 
-TEST_CASE("a corrupt newest checkpoint: resume names it and goes on from the one before; eval refuses it", "[trainer][corrupt]") {
+TEST_CASE("a corrupt newest checkpoint: resume names it and goes on from the one before, eval refuses it", "[trainer][corrupt]") {
   TempDir dir;
   test::prepare_data(dir);
   const std::string config = test::write_config(dir);
