@@ -34,32 +34,32 @@ long checkpoint_step(const std::string& dir) {
   return std::regex_match(name, m, re) ? std::stol(m[1]) : -1;
 }
 
-std::string latest_checkpoint(const std::string& run_dir) {
+namespace {
+
+// The run's complete checkpoints (a manifest written), newest first.
+std::vector<std::string> complete_checkpoints(const std::string& run_dir) {
   const fs::path root = fs::path(run_dir) / "checkpoints";
+  std::vector<std::pair<long, std::string>> found;
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) return "";
-  long best = -1;
-  std::string path;
   for (const auto& e : fs::directory_iterator(root, ec)) {
     const long s = checkpoint_step(e.path().string());
-    if (s > best && fs::exists(e.path() / "manifest.json")) {
-      best = s;
-      path = e.path().string();
-    }
+    if (s >= 0 && fs::exists(e.path() / "manifest.json")) found.emplace_back(s, e.path().string());
   }
-  return path;
+  std::sort(found.rbegin(), found.rend());
+  std::vector<std::string> out;
+  for (auto& [step, dir] : found) out.push_back(std::move(dir));
+  return out;
+}
+
+}  // namespace
+
+std::string latest_checkpoint(const std::string& run_dir) {
+  const std::vector<std::string> all = complete_checkpoints(run_dir);
+  return all.empty() ? "" : all.front();
 }
 
 std::string newest_verified_checkpoint(const std::string& run_dir, std::vector<std::string>* refused) {
-  const fs::path root = fs::path(run_dir) / "checkpoints";
-  std::vector<std::pair<long, std::string>> complete;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(root, ec)) {
-    const long s = checkpoint_step(e.path().string());
-    if (s >= 0 && fs::exists(e.path() / "manifest.json")) complete.emplace_back(s, e.path().string());
-  }
-  std::sort(complete.rbegin(), complete.rend());
-  for (const auto& [step, dir] : complete) {
+  for (const std::string& dir : complete_checkpoints(run_dir)) {
     try {
       verify_manifest(dir);
       return dir;

@@ -47,8 +47,6 @@ std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch
   const fs::path root = fs::path(run_dir) / "checkpoints";
   const fs::path final_dir = root / ("step_" + std::to_string(state.step));
   const fs::path tmp = root / ("step_" + std::to_string(state.step) + ".tmp");
-  // The size of the checkpoint before, for the message when this one fails.
-  const std::string previous = latest_checkpoint(run_dir);
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp, ec);
@@ -61,6 +59,7 @@ std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch
     // be taken for a checkpoint, and the message says how to go on.
     const std::uintmax_t written = folder_bytes(tmp.string());
     fs::remove_all(tmp, ec);
+    const std::string previous = latest_checkpoint(run_dir);  // the size to expect, and where to resume
     const std::uintmax_t needed = previous.empty() ? written : std::max(written, folder_bytes(previous));
     std::ostringstream size;
     size.precision(2);
