@@ -42,3 +42,6 @@ add_executable(bench_generation bench_generation.cpp)
 target_link_libraries(bench_generation PRIVATE meshlm_model)
 target_precompile_headers(bench_generation REUSE_FROM meshlm_model)
 target_compile_definitions(bench_generation PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(scale_inputs scale_inputs.cpp)
+target_link_libraries(scale_inputs PRIVATE meshlm_prepare)

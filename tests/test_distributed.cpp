@@ -1,7 +1,7 @@
 // Data parallelism: two processes with per-rank batch b follow the losses of
 // one process with batch 2b, on 127.0.0.1 and across two network namespaces
-// (two hosts as far as the network goes), where a host that dies stops the
-// other.
+// (two hosts as far as the network goes, with one or two processes each),
+// where a host that dies stops the other.
 #include <catch2/catch.hpp>
 
 #include <signal.h>
@@ -34,15 +34,16 @@ namespace {
 
 int run(const std::string& args) { return std::system((std::string(MESHLM_BINARY) + " " + args + " > /dev/null 2>&1").c_str()); }
 
-// A training set of an even size: two ranks split an epoch evenly only then
-// (one process would otherwise see a last half batch that they leave out).
-void prepare_even(const TempDir& dir) {
-  test::prepare_data(dir, 8);
-  if (DatasetReader(dir.path("data/train.h5")).size() % 2 != 0) {
+// A training set whose size `ranks` divides: ranks split an epoch evenly
+// only then (one process would otherwise see a last partial batch that they
+// leave out).
+void prepare_divisible(const TempDir& dir, long ranks) {
+  for (int count = 8; count < 8 + 2 * ranks; ++count) {
     std::filesystem::remove_all(dir.path("data"));
-    test::prepare_data(dir, 9);
+    test::prepare_data(dir, count);
+    if (DatasetReader(dir.path("data/train.h5")).size() % ranks == 0) return;
   }
-  REQUIRE(DatasetReader(dir.path("data/train.h5")).size() % 2 == 0);
+  FAIL("no mesh count from 8 gives a training set divisible by " << ranks);
 }
 
 bool sh(const std::string& command) { return std::system((command + " > /dev/null 2>&1").c_str()) == 0; }
@@ -67,9 +68,10 @@ struct TwoHosts {
   ~TwoHosts() {
     for (int h = 0; h < 2; ++h) sh("ip netns del " + ns[h]);  // takes the veth pair along
   }
-  // `meshlm launch` for host h (one process each), the command after `--`.
-  ChildProcess launch(int h, const std::string& port, const std::vector<std::string>& command, const std::string& log) const {
-    std::vector<std::string> args = {"/usr/bin/env", "ip", "netns", "exec", ns[h], MESHLM_BINARY, "launch", "--nproc", "1",
+  // `meshlm launch` for host h (`nproc` processes each), the command after `--`.
+  ChildProcess launch(int h, const std::string& port, const std::vector<std::string>& command, const std::string& log,
+                      int nproc = 1) const {
+    std::vector<std::string> args = {"/usr/bin/env", "ip", "netns", "exec", ns[h], MESHLM_BINARY, "launch", "--nproc", std::to_string(nproc),
                                      "--nnodes", "2", "--node-rank", std::to_string(h), "--master-addr", "192.0.2.1",
                                      "--master-port", port, "--"};
     args.insert(args.end(), command.begin(), command.end());
@@ -103,7 +105,7 @@ pid_t child_of(pid_t parent) {
 
 TEST_CASE("two processes with batch b give the losses of one process with batch 2b", "[distributed]") {
   TempDir dir;
-  prepare_even(dir);
+  prepare_divisible(dir, 2);
   const std::string config = test::write_config(dir);
   const std::string common = " train.steps=5 train.log_every=1 train.eval_every=100 model.decoder.dropout=0 train.threads=1";
   REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one") + common + " train.batch_size=2") == 0);
@@ -147,7 +149,7 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
   TwoHosts hosts;
   REQUIRE(hosts.ok);
   TempDir dir;
-  prepare_even(dir);
+  prepare_divisible(dir, 4);
   const std::string config = test::write_config(dir);
   const std::vector<std::string> common = {"train.log_every=1", "train.eval_every=100", "model.decoder.dropout=0",
                                            "train.threads=1"};
@@ -172,6 +174,25 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
     REQUIRE(eb == 0);
   }
   test::check_curves_match(losses(dir.path("two")), losses(dir.path("one")), 5, 1e-5);
+
+  // Four processes, two on each host, batch 1 each: the losses of one process
+  // with batch 4 (which two processes, or one per host, would not give).
+  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one-b4") + " train.steps=5 train.batch_size=4 " +
+              "train.log_every=1 train.eval_every=100 model.decoder.dropout=0 train.threads=1") == 0);
+  {
+    const auto cmd4 = train(dir.path("four"), {"train.steps=5", "train.batch_size=1"});
+    const ChildProcess a4 = hosts.launch(0, port, cmd4, dir.path("a4.log"), 2),
+                       b4 = hosts.launch(1, port, cmd4, dir.path("b4.log"), 2);
+    const int e4a = wait_for(a4.pid, 300), e4b = wait_for(b4.pid, 60);
+    std::ifstream la(dir.path("a4.log")), lb(dir.path("b4.log"));
+    INFO("host a: " << std::string(std::istreambuf_iterator<char>(la), {}) << "\nhost b: "
+                    << std::string(std::istreambuf_iterator<char>(lb), {}));
+    REQUIRE(e4a == 0);
+    REQUIRE(e4b == 0);
+  }
+  const auto one_b4 = losses(dir.path("one-b4"));
+  test::check_curves_match(losses(dir.path("four")), one_b4, 5, 1e-5);
+  CHECK(one_b4[0] != one_b4[4]);
 
   // A long run; host b's training process is killed after a few steps.
   const auto long_cmd = train(dir.path("long"), {"train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000"});

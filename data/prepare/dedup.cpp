@@ -40,24 +40,30 @@ std::uint64_t geometry_key(const Mesh& normalized, int bins) {
   return h.value();
 }
 
-DedupResult find_duplicates(const std::vector<DedupItem>& items, double tolerance) {
+DedupEntry dedup_entry(const std::string& uid, const Mesh& normalized) {
+  return {uid, geometry_key(normalized), normalized.vertices.rows(), normalized.faces.rows()};
+}
+
+DedupResult find_duplicates(const std::vector<DedupEntry>& items, double tolerance,
+                            const std::function<Mesh(int)>& mesh_of) {
   const int n = static_cast<int>(items.size());
   UnionFind uf(n);
   std::map<std::uint64_t, int> by_key;
   std::map<std::pair<Eigen::Index, Eigen::Index>, std::vector<int>> by_counts;
-  std::vector<std::vector<std::array<double, 3>>> sorted(n);
   for (int i = 0; i < n; ++i) {
-    auto [it, inserted] = by_key.emplace(geometry_key(items[i].normalized), i);
+    auto [it, inserted] = by_key.emplace(items[i].key, i);
     if (!inserted) uf.unite(i, it->second);
-    by_counts[{items[i].normalized.vertices.rows(), items[i].normalized.faces.rows()}].push_back(i);
-    sorted[i] = sorted_vertices(items[i].normalized);
+    by_counts[{items[i].vertices, items[i].faces}].push_back(i);
   }
   for (const auto& [counts, members] : by_counts) {
+    if (members.size() < 2) continue;
+    std::vector<std::vector<std::array<double, 3>>> sorted;
+    for (int m : members) sorted.push_back(sorted_vertices(mesh_of(m)));
     for (std::size_t a = 0; a < members.size(); ++a) {
       for (std::size_t b = a + 1; b < members.size(); ++b) {
-        const auto& va = sorted[members[a]];
-        const auto& vb = sorted[members[b]];
-        bool close = true;
+        const auto& va = sorted[a];
+        const auto& vb = sorted[b];
+        bool close = va.size() == vb.size();
         for (std::size_t k = 0; k < va.size() && close; ++k)
           for (int c = 0; c < 3; ++c) close = close && std::abs(va[k][c] - vb[k][c]) <= tolerance;
         if (close) uf.unite(members[a], members[b]);

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -236,17 +238,23 @@ void write_report(const std::string& dir, const PrepareReport& r, const nlohmann
   write_file_atomically(path, j.dump(2) + "\n");
 }
 
-// Dedup, split and write: shared by prepare (in memory) and merge-datasets.
-void assemble(std::vector<DatasetRecord> records, const std::string& output, int eval_size, double eval_max_fraction,
-              std::uint64_t seed, double tolerance, const DatasetLayout& layout, PrepareReport* report) {
-  std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.uid < b.uid; });
-  std::vector<DedupItem> items;
-  for (const auto& r : records) items.push_back({r.uid, r.mesh});
-  const DedupResult dedup = find_duplicates(items, tolerance);
-  std::vector<int> kept;
-  for (int i = 0; i < static_cast<int>(records.size()); ++i) {
+// Dedup, split and write: shared by prepare and merge-datasets. Records are
+// loaded one at a time by `load(i)` as they are written, so memory stays flat
+// however many there are.
+void assemble(const std::vector<DedupEntry>& entries, const std::function<DatasetRecord(int)>& load,
+              const std::string& output, int eval_size, double eval_max_fraction, std::uint64_t seed, double tolerance,
+              const DatasetLayout& layout, PrepareReport* report) {
+  std::vector<int> by_uid(entries.size());
+  std::iota(by_uid.begin(), by_uid.end(), 0);
+  std::stable_sort(by_uid.begin(), by_uid.end(), [&](int a, int b) { return entries[a].uid < entries[b].uid; });
+  std::vector<DedupEntry> items;
+  items.reserve(entries.size());
+  for (int i : by_uid) items.push_back(entries[i]);
+  const DedupResult dedup = find_duplicates(items, tolerance, [&](int i) { return load(by_uid[i]).mesh; });
+  std::vector<int> kept, duplicates(items.size(), 0);
+  for (int i = 0; i < static_cast<int>(items.size()); ++i) {
     if (dedup.group[i] == i) kept.push_back(i);
-    else ++records[dedup.group[i]].duplicates;
+    else ++duplicates[dedup.group[i]];
   }
   report->duplicates.insert(report->duplicates.end(), dedup.pairs.begin(), dedup.pairs.end());
   report->rejected["duplicate"] += static_cast<long>(dedup.pairs.size());
@@ -257,13 +265,35 @@ void assemble(std::vector<DatasetRecord> records, const std::string& output, int
       eval_size, static_cast<std::size_t>(std::floor(eval_max_fraction * static_cast<double>(order.size()) + 1e-9)));
   std::set<int> eval(order.begin(), order.begin() + static_cast<long>(n_eval));
   DatasetWriter train((fs::path(output) / "train.h5").string(), layout), val((fs::path(output) / "eval.h5").string(), layout);
-  for (int i : kept) (eval.count(i) ? val : train).append(records[i]);
+  for (int i : kept) {
+    DatasetRecord record = load(by_uid[i]);
+    record.duplicates += duplicates[i];  // merge-datasets keeps the counts its inputs carry
+    (eval.count(i) ? val : train).append(record);
+  }
   report->train = train.size();
   report->eval = val.size();
   train.close();
   val.close();
   report->kept = static_cast<long>(kept.size());
   report->outputs = {(fs::path(output) / "train.h5").string(), (fs::path(output) / "eval.h5").string()};
+}
+
+// What prepare keeps of an asset between processing it and writing it: all
+// but its arrays, which wait in its work file.
+struct AssetSummary {
+  std::string uid, source, work, reason, detail;
+  bool kept = false, sdf_checked = false;
+  float sdf_chamfer = -1;
+  DedupEntry dedup;
+};
+
+DatasetRecord load_record(const AssetSummary& s) {
+  AssetResult r;
+  MESHLM_CHECK(read_asset_result(s.work, &r) && r.source == s.source && r.kept,
+               s.work << ": the result for " << s.source
+                      << " cannot be read back (removed or changed while prepare ran); run prepare again");
+  return {r.uid, r.source, std::move(r.mesh), std::move(r.points), r.sdf_checked ? r.sdf_chamfer : -1.0f, 0,
+          std::move(r.occupancy)};
 }
 
 }  // namespace
@@ -304,16 +334,20 @@ PrepareReport run_prepare(const PrepareConfig& c) {
   for (std::size_t i = 0; i < files.size(); ++i)
     if (static_cast<int>(i % c.shard_count) == c.shard_index) mine.push_back(files[i]);
 
-  std::vector<AssetResult> results(mine.size());
+  std::vector<AssetSummary> results(mine.size());
   std::atomic<long> done{0};
   std::mutex progress_mutex;
   parallel_for(mine.size(), c.workers, [&](std::size_t i) {
     const std::string work = work_file(c.output, mine[i]);
     // Resume: a result written by an earlier run (atomically) is reused.
-    if (!read_asset_result(work, &results[i]) || results[i].source != mine[i]) {
-      results[i] = process_asset(mine[i], c);
-      write_asset_result(work, results[i]);
+    AssetResult r;
+    if (!read_asset_result(work, &r) || r.source != mine[i]) {
+      r = process_asset(mine[i], c);
+      write_asset_result(work, r);
     }
+    AssetSummary& s = results[i];
+    s = {r.uid, r.source, work, r.reason, r.detail, r.kept, r.sdf_checked, r.sdf_chamfer, {}};
+    if (r.kept) s.dedup = dedup_entry(r.uid, r.mesh);
     const long d = ++done;
     if (c.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
@@ -325,26 +359,28 @@ PrepareReport run_prepare(const PrepareConfig& c) {
   PrepareReport report;
   report.seen = static_cast<long>(mine.size());
   nlohmann::json rejected_assets = nlohmann::json::array();
-  std::vector<DatasetRecord> records;
-  for (auto& r : results) {
+  std::vector<const AssetSummary*> kept;
+  for (const auto& r : results) {
     if (r.sdf_checked) report.sdf_chamfer.push_back(r.sdf_chamfer);
     if (!r.kept) {
       ++report.rejected[r.reason];
       rejected_assets.push_back({{"uid", r.uid}, {"source", r.source}, {"reason", r.reason}, {"detail", r.detail}});
       continue;
     }
-    records.push_back({r.uid, r.source, std::move(r.mesh), std::move(r.points), r.sdf_checked ? r.sdf_chamfer : -1.0f, 0,
-                       std::move(r.occupancy)});
+    kept.push_back(&r);
   }
   if (c.shard_count > 1) {
     const std::string name = "shard-" + std::to_string(c.shard_index) + "-of-" + std::to_string(c.shard_count) + ".h5";
     DatasetWriter shard((fs::path(c.output) / name).string(), c.layout());
-    for (const auto& r : records) shard.append(r);
+    for (const AssetSummary* r : kept) shard.append(load_record(*r));
     shard.close();
-    report.kept = static_cast<long>(records.size());
+    report.kept = static_cast<long>(kept.size());
     report.outputs = {(fs::path(c.output) / name).string()};
   } else {
-    assemble(std::move(records), c.output, c.eval_size, c.eval_max_fraction, c.seed, c.dedup_tolerance, c.layout(), &report);
+    std::vector<DedupEntry> entries;
+    for (const AssetSummary* r : kept) entries.push_back(r->dedup);
+    assemble(entries, [&](int i) { return load_record(*kept[i]); }, c.output, c.eval_size, c.eval_max_fraction, c.seed,
+             c.dedup_tolerance, c.layout(), &report);
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report(c.output, report, rejected_assets);
@@ -358,23 +394,30 @@ PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::
   std::error_code ec;
   fs::create_directories(output, ec);
   MESHLM_CHECK(!ec, output << ": cannot create the output folder: " << ec.message());
-  std::vector<DatasetRecord> records;
+  std::vector<std::unique_ptr<DatasetReader>> readers;
+  std::vector<std::pair<int, long>> where;  // (reader, record) of each entry
+  std::vector<DedupEntry> entries;
+  PrepareReport report;
   std::optional<DatasetLayout> layout;
   for (const auto& path : inputs) {
-    DatasetReader reader(path);
+    readers.push_back(std::make_unique<DatasetReader>(path));
+    const DatasetReader& reader = *readers.back();
     MESHLM_CHECK(!layout || reader.layout() == *layout,
                  path << ": made with other sampling settings than " << inputs.front() << " (points "
                       << reader.points_per_mesh() << " vs " << layout->sampling.points << ", occupancy queries "
                       << reader.layout().occupancy_per_mesh() << " vs " << layout->occupancy_per_mesh() << ")");
     layout = reader.layout();
-    for (long i = 0; i < reader.size(); ++i) records.push_back(reader.read(i));
+    for (long i = 0; i < reader.size(); ++i) {
+      const DatasetRecord r = reader.read(i);
+      if (r.sdf_chamfer >= 0) report.sdf_chamfer.push_back(r.sdf_chamfer);
+      entries.push_back(dedup_entry(r.uid, r.mesh));
+      where.emplace_back(static_cast<int>(readers.size()) - 1, i);
+    }
   }
-  PrepareReport report;
-  report.seen = static_cast<long>(records.size());
-  for (const auto& r : records)
-    if (r.sdf_chamfer >= 0) report.sdf_chamfer.push_back(r.sdf_chamfer);
+  report.seen = static_cast<long>(entries.size());
   MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5, "merge-datasets: eval_max_fraction must be in [0, 0.5]");
-  assemble(std::move(records), output, eval_size, eval_max_fraction, seed, dedup_tolerance, *layout, &report);
+  assemble(entries, [&](int i) { return readers[where[i].first]->read(where[i].second); }, output, eval_size,
+           eval_max_fraction, seed, dedup_tolerance, *layout, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report(output, report, nlohmann::json::array());
   return report;
