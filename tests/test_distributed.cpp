@@ -159,40 +159,31 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
     c.insert(c.end(), extra.begin(), extra.end());
     return c;
   };
-  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one") + " train.steps=5 train.batch_size=2 " +
-              "train.log_every=1 train.eval_every=100 model.decoder.dropout=0 train.threads=1") == 0);
   const std::string port = std::to_string(31500 + getpid() % 2000);
-  // Both hosts' processes see the same folder, as machines sharing a file system would.
-  const auto cmd = train(dir.path("two"), {"train.steps=5", "train.batch_size=1"});
-  const ChildProcess a = hosts.launch(0, port, cmd, dir.path("a.log")), b = hosts.launch(1, port, cmd, dir.path("b.log"));
-  const int ea = wait_for(a.pid, 300), eb = wait_for(b.pid, 60);
-  {
-    std::ifstream la(dir.path("a.log")), lb(dir.path("b.log"));
-    INFO("host a: " << std::string(std::istreambuf_iterator<char>(la), {}) << "\nhost b: "
-                    << std::string(std::istreambuf_iterator<char>(lb), {}));
-    REQUIRE(ea == 0);
-    REQUIRE(eb == 0);
+  // One process per host with batch 1, then two per host (four ranks, which
+  // two ranks would not match): the losses of one process with the combined
+  // batch. Both hosts' processes see the same folder, as machines sharing a
+  // file system would.
+  for (const int per_host : {1, 2}) {
+    const std::string batch = std::to_string(2 * per_host), name = "hosts-x" + std::to_string(per_host);
+    INFO(per_host << " processes per host");
+    REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one-" + name) + " train.steps=5 " +
+                "train.batch_size=" + batch + " train.log_every=1 train.eval_every=100 model.decoder.dropout=0 train.threads=1") == 0);
+    const auto cmd = train(dir.path(name), {"train.steps=5", "train.batch_size=1"});
+    const ChildProcess a = hosts.launch(0, port, cmd, dir.path(name + "-a.log"), per_host),
+                       b = hosts.launch(1, port, cmd, dir.path(name + "-b.log"), per_host);
+    const int ea = wait_for(a.pid, 300), eb = wait_for(b.pid, 60);
+    {
+      std::ifstream la(dir.path(name + "-a.log")), lb(dir.path(name + "-b.log"));
+      INFO("host a: " << std::string(std::istreambuf_iterator<char>(la), {}) << "\nhost b: "
+                      << std::string(std::istreambuf_iterator<char>(lb), {}));
+      REQUIRE(ea == 0);
+      REQUIRE(eb == 0);
+    }
+    const auto one = losses(dir.path("one-" + name));
+    test::check_curves_match(losses(dir.path(name)), one, 5, 1e-5);
+    CHECK(one[0] != one[4]);
   }
-  test::check_curves_match(losses(dir.path("two")), losses(dir.path("one")), 5, 1e-5);
-
-  // Four processes, two on each host, batch 1 each: the losses of one process
-  // with batch 4 (which two processes, or one per host, would not give).
-  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one-b4") + " train.steps=5 train.batch_size=4 " +
-              "train.log_every=1 train.eval_every=100 model.decoder.dropout=0 train.threads=1") == 0);
-  {
-    const auto cmd4 = train(dir.path("four"), {"train.steps=5", "train.batch_size=1"});
-    const ChildProcess a4 = hosts.launch(0, port, cmd4, dir.path("a4.log"), 2),
-                       b4 = hosts.launch(1, port, cmd4, dir.path("b4.log"), 2);
-    const int e4a = wait_for(a4.pid, 300), e4b = wait_for(b4.pid, 60);
-    std::ifstream la(dir.path("a4.log")), lb(dir.path("b4.log"));
-    INFO("host a: " << std::string(std::istreambuf_iterator<char>(la), {}) << "\nhost b: "
-                    << std::string(std::istreambuf_iterator<char>(lb), {}));
-    REQUIRE(e4a == 0);
-    REQUIRE(e4b == 0);
-  }
-  const auto one_b4 = losses(dir.path("one-b4"));
-  test::check_curves_match(losses(dir.path("four")), one_b4, 5, 1e-5);
-  CHECK(one_b4[0] != one_b4[4]);
 
   // A long run; host b's training process is killed after a few steps.
   const auto long_cmd = train(dir.path("long"), {"train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000"});

@@ -241,7 +241,7 @@ void write_report(const std::string& dir, const PrepareReport& r, const nlohmann
 // Dedup, split and write: shared by prepare and merge-datasets. Records are
 // loaded one at a time by `load(i)` as they are written, so memory stays flat
 // however many there are.
-void assemble(const std::vector<DedupEntry>& entries, const std::function<DatasetRecord(int)>& load,
+void assemble(std::vector<DedupEntry> entries, const std::function<DatasetRecord(int)>& load,
               const std::string& output, int eval_size, double eval_max_fraction, std::uint64_t seed, double tolerance,
               const DatasetLayout& layout, PrepareReport* report) {
   std::vector<int> by_uid(entries.size());
@@ -249,7 +249,7 @@ void assemble(const std::vector<DedupEntry>& entries, const std::function<Datase
   std::stable_sort(by_uid.begin(), by_uid.end(), [&](int a, int b) { return entries[a].uid < entries[b].uid; });
   std::vector<DedupEntry> items;
   items.reserve(entries.size());
-  for (int i : by_uid) items.push_back(entries[i]);
+  for (int i : by_uid) items.push_back(std::move(entries[i]));
   const DedupResult dedup = find_duplicates(items, tolerance, [&](int i) { return load(by_uid[i]).mesh; });
   std::vector<int> kept, duplicates(items.size(), 0);
   for (int i = 0; i < static_cast<int>(items.size()); ++i) {
@@ -280,17 +280,20 @@ void assemble(const std::vector<DedupEntry>& entries, const std::function<Datase
 
 // What prepare keeps of an asset between processing it and writing it: all
 // but its arrays, which wait in its work file.
+// Its names and a few numbers: memory grows by well under a kilobyte per
+// input (docs/data.md, "Memory and time at scale").
 struct AssetSummary {
-  std::string uid, source, work, reason, detail;
+  std::string source, reason, detail;
   bool kept = false, sdf_checked = false;
   float sdf_chamfer = -1;
-  DedupEntry dedup;
+  DedupEntry dedup;  // its uid also for rejected assets
 };
 
-DatasetRecord load_record(const AssetSummary& s) {
+DatasetRecord load_record(const AssetSummary& s, const std::string& output) {
   AssetResult r;
-  MESHLM_CHECK(read_asset_result(s.work, &r) && r.source == s.source && r.kept,
-               s.work << ": the result for " << s.source
+  const std::string work = work_file(output, s.source);
+  MESHLM_CHECK(read_asset_result(work, &r) && r.source == s.source && r.kept,
+               work << ": the result for " << s.source
                       << " cannot be read back (removed or changed while prepare ran); run prepare again");
   return {r.uid, r.source, std::move(r.mesh), std::move(r.points), r.sdf_checked ? r.sdf_chamfer : -1.0f, 0,
           std::move(r.occupancy)};
@@ -332,7 +335,8 @@ PrepareReport run_prepare(const PrepareConfig& c) {
   }
   std::vector<std::string> mine;
   for (std::size_t i = 0; i < files.size(); ++i)
-    if (static_cast<int>(i % c.shard_count) == c.shard_index) mine.push_back(files[i]);
+    if (static_cast<int>(i % c.shard_count) == c.shard_index) mine.push_back(std::move(files[i]));
+  files = {};
 
   std::vector<AssetSummary> results(mine.size());
   std::atomic<long> done{0};
@@ -346,7 +350,7 @@ PrepareReport run_prepare(const PrepareConfig& c) {
       write_asset_result(work, r);
     }
     AssetSummary& s = results[i];
-    s = {r.uid, r.source, work, r.reason, r.detail, r.kept, r.sdf_checked, r.sdf_chamfer, {}};
+    s = {r.source, r.reason, r.detail, r.kept, r.sdf_checked, r.sdf_chamfer, {r.uid, 0, 0, 0}};
     if (r.kept) s.dedup = dedup_entry(r.uid, r.mesh);
     const long d = ++done;
     if (c.progress) {
@@ -364,7 +368,7 @@ PrepareReport run_prepare(const PrepareConfig& c) {
     if (r.sdf_checked) report.sdf_chamfer.push_back(r.sdf_chamfer);
     if (!r.kept) {
       ++report.rejected[r.reason];
-      rejected_assets.push_back({{"uid", r.uid}, {"source", r.source}, {"reason", r.reason}, {"detail", r.detail}});
+      rejected_assets.push_back({{"uid", r.dedup.uid}, {"source", r.source}, {"reason", r.reason}, {"detail", r.detail}});
       continue;
     }
     kept.push_back(&r);
@@ -372,14 +376,14 @@ PrepareReport run_prepare(const PrepareConfig& c) {
   if (c.shard_count > 1) {
     const std::string name = "shard-" + std::to_string(c.shard_index) + "-of-" + std::to_string(c.shard_count) + ".h5";
     DatasetWriter shard((fs::path(c.output) / name).string(), c.layout());
-    for (const AssetSummary* r : kept) shard.append(load_record(*r));
+    for (const AssetSummary* r : kept) shard.append(load_record(*r, c.output));
     shard.close();
     report.kept = static_cast<long>(kept.size());
     report.outputs = {(fs::path(c.output) / name).string()};
   } else {
     std::vector<DedupEntry> entries;
     for (const AssetSummary* r : kept) entries.push_back(r->dedup);
-    assemble(entries, [&](int i) { return load_record(*kept[i]); }, c.output, c.eval_size, c.eval_max_fraction, c.seed,
+    assemble(std::move(entries), [&](int i) { return load_record(*kept[i], c.output); }, c.output, c.eval_size, c.eval_max_fraction, c.seed,
              c.dedup_tolerance, c.layout(), &report);
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -416,7 +420,7 @@ PrepareReport merge_datasets(const std::vector<std::string>& inputs, const std::
   }
   report.seen = static_cast<long>(entries.size());
   MESHLM_CHECK(eval_max_fraction >= 0 && eval_max_fraction <= 0.5, "merge-datasets: eval_max_fraction must be in [0, 0.5]");
-  assemble(entries, [&](int i) { return readers[where[i].first]->read(where[i].second); }, output, eval_size,
+  assemble(std::move(entries), [&](int i) { return readers[where[i].first]->read(where[i].second); }, output, eval_size,
            eval_max_fraction, seed, dedup_tolerance, *layout, &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report(output, report, nlohmann::json::array());
