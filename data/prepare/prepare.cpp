@@ -280,10 +280,9 @@ void assemble(std::vector<DedupEntry> entries, const std::function<DatasetRecord
   report->outputs = {(fs::path(output) / "train.h5").string(), (fs::path(output) / "eval.h5").string()};
 }
 
-// What prepare keeps of an asset between processing it and writing it: all
-// but its arrays, which wait in its work file.
-// Its names and a few numbers: memory grows by well under a kilobyte per
-// input (docs/data.md, "Memory and time at scale").
+// What prepare keeps of an asset between processing it and writing it: its
+// names and a few numbers, under a kilobyte (docs/data.md, "Memory and time
+// at scale"); its arrays wait in its work file.
 struct AssetSummary {
   std::string source, reason, detail;
   bool kept = false, sdf_checked = false;
