@@ -45,8 +45,10 @@ std::function<int()> add_eval_command(CLI::App& app) {
                 s.samples, s.decode_failures, s.cd * 100, s.floor_cd * 100, s.ecd * 100, s.nc, s.condition_accuracy,
                 s.perplexity, s.exact, s.first_token_wrong);
     if (s.has_retrieval)
-      std::printf("retrieval baseline: CD %.3fe-2  ECD %.3fe-2  NC %.3f; generations' nearest training mesh: CD %.3fe-2\n",
-                  s.retrieval_cd * 100, s.retrieval_ecd * 100, s.retrieval_nc, s.nearest_train_cd * 100);
+      std::printf("retrieval baseline: CD %.3fe-2  ECD %.3fe-2  NC %.3f; generations' nearest training mesh: CD %.3fe-2 "
+                  "(a copy of it: %.3fe-2)\n",
+                  s.retrieval_cd * 100, s.retrieval_ecd * 100, s.retrieval_nc, s.nearest_train_cd * 100,
+                  s.nearest_train_floor * 100);
     const std::filesystem::path out(o->out);
     std::printf("report: %s\n", (out / "report.html").string().c_str());
     std::printf("summary: %s, per sample: %s\n", (out / "summary.json").string().c_str(), (out / "samples.csv").string().c_str());

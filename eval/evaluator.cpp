@@ -108,6 +108,8 @@ void summarize(EvalSummary* s, const BootstrapOptions& b) {
     s->retrieval_f_ratio = mean_with_interval(
         s, "retrieval_f_ratio", s->rows, [](R r) { return static_cast<double>(r.retrieved_faces) / r.gt_faces; }, b);
     s->nearest_train_cd = mean_with_interval(s, "nearest_train_cd", decoded, [](R r) { return r.nearest_train_cd; }, b);
+    s->nearest_train_floor =
+        mean_with_interval(s, "nearest_train_floor", decoded, [](R r) { return r.nearest_train_floor; }, b);
   }
 }
 
@@ -284,6 +286,7 @@ SampleResult finish_sample(PendingSample& p, const MeshGenerationResult& g, cons
       const RetrievalMatch copy = retrieval->nearest_mesh(generated);
       row.nearest_train_uid = copy.uid;
       row.nearest_train_cd = copy.distance;
+      row.nearest_train_floor = retrieval->copy_floor(copy.index);
     }
     *generation = generated;
     write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);

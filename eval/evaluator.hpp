@@ -73,7 +73,8 @@ struct SampleResult {
   long first_difference = -2;
   // With EvalOptions::retrieval: the training mesh retrieved for this cloud
   // and its metrics against the target; and the training mesh nearest to the
-  // generation (a copy when that distance is near the sampling floor).
+  // generation (a copy when that distance is near nearest_train_floor, what a
+  // copy of that mesh scores at the same sampling).
   bool has_retrieval = false;
   std::string retrieved_uid;
   double retrieval_distance = 0;
@@ -81,6 +82,7 @@ struct SampleResult {
   MeshMetrics retrieval;
   std::string nearest_train_uid;
   double nearest_train_cd = std::numeric_limits<double>::quiet_NaN();
+  double nearest_train_floor = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct EvalSummary {
@@ -88,10 +90,11 @@ struct EvalSummary {
   double cd = 0, ecd = 0, nc = 0, num_v = 0, num_f = 0, v_ratio = 0, f_ratio = 0, s_ratio = 0, perplexity = 0;
   double floor_cd = 0, floor_ecd = 0, floor_nc = 0;
   // The retrieval row (has_retrieval): the retrieved training meshes against
-  // the targets; nearest_train_cd: generations against their nearest training mesh.
+  // the targets; nearest_train_cd: generations against their nearest training
+  // mesh, nearest_train_floor: what copies of those meshes would score.
   bool has_retrieval = false;
   double retrieval_cd = 0, retrieval_ecd = 0, retrieval_nc = 0, retrieval_f_ratio = 0, retrieval_num_f = 0;
-  double nearest_train_cd = 0;
+  double nearest_train_cd = 0, nearest_train_floor = 0;
   std::string retrieval_data;
   // Share of samples whose generation is nearer its own target than any other
   // evaluated ground truth (a failed generation counts as not following).

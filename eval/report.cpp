@@ -33,7 +33,7 @@ std::string samples_csv(const EvalSummary& s) {
   out << "uid,gt_vertices,gt_faces,gt_tokens,s_ratio,num_v,num_f,v_ratio,f_ratio,cd,ecd,nc,floor_cd,floor_ecd,floor_nc,"
          "generated_tokens,status,decoded,decode_error,gt_note,seconds,nearest_uid,own_distance,nearest_distance,"
          "condition_correct,first_difference,retrieved_uid,retrieved_faces,retrieval_cd,retrieval_ecd,retrieval_nc,"
-         "nearest_train_uid,nearest_train_cd\n";
+         "nearest_train_uid,nearest_train_cd,nearest_train_floor\n";
   for (const auto& r : s.rows) {
     out << csv_field(r.uid) << "," << r.gt_vertices << "," << r.gt_faces << "," << r.gt_tokens << "," << format_fixed(r.s_ratio, 4) << ","
         << r.num_v << "," << r.num_f << ","
@@ -49,7 +49,8 @@ std::string samples_csv(const EvalSummary& s) {
         << (r.has_retrieval ? std::to_string(r.retrieved_faces) : "") << ","
         << (r.has_retrieval ? format_fixed(r.retrieval.cd, 6) : "") << "," << (r.has_retrieval ? format_fixed(r.retrieval.ecd, 6) : "")
         << "," << (r.has_retrieval ? format_fixed(r.retrieval.nc, 6) : "") << "," << csv_field(r.nearest_train_uid) << ","
-        << (std::isfinite(r.nearest_train_cd) ? format_fixed(r.nearest_train_cd, 6) : "") << "\n";
+        << (std::isfinite(r.nearest_train_cd) ? format_fixed(r.nearest_train_cd, 6) : "") << ","
+        << (std::isfinite(r.nearest_train_floor) ? format_fixed(r.nearest_train_floor, 6) : "") << "\n";
   }
   return out.str();
 }
@@ -97,6 +98,7 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
                       {"num_f", json_number(s.retrieval_num_f)},
                       {"f_ratio", json_number(s.retrieval_f_ratio)},
                       {"nearest_train_cd", json_number(s.nearest_train_cd)},
+                      {"nearest_train_floor", json_number(s.nearest_train_floor)},
                       {"train_data", s.retrieval_data},
                       {"method", "the training mesh whose stored cloud is nearest the evaluated cloud (Chamfer on " +
                                      std::to_string(o.retrieval_points) + " points), quantized and cleaned as a generation"}};
@@ -159,7 +161,10 @@ void write_eval_report(const EvalSummary& s, const EvalOptions& o) {
   md += "\n";
   if (s.has_retrieval)
     md += "Generations against their nearest training mesh: CD " + summary_cell(s, "nearest_train_cd", s.nearest_train_cd, 100, 3) +
-          " x10^-2 (near the sampling floor: a copy of a training mesh).\n\n";
+          " x10^-2; an exact copy of those meshes would score " +
+          summary_cell(s, "nearest_train_floor", s.nearest_train_floor, 100, 3) +
+          " at the same sampling (fewer points than the metrics, so above their floor): near that, the model copied a "
+          "training mesh.\n\n";
   md += std::to_string(s.samples) + " samples, " + std::to_string(s.decode_failures) + " decode failures, " +
         std::to_string(s.length_limited) + " without eos before the limit, " + std::to_string(s.not_encodable) +
         " ground truths not encodable. Brackets: 95% bootstrap intervals over samples (" +

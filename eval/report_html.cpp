@@ -67,7 +67,10 @@ std::string report_html(const EvalSummary& s, const EvalOptions& o) {
   if (any_failure) out << "</ul>";
   if (s.has_retrieval)
     out << "<p>Generations against their nearest training mesh: CD " << summary_cell(s, "nearest_train_cd", s.nearest_train_cd, 100, 3)
-        << " x10<sup>-2</sup>; near the sampling floor, the model copied a training mesh.</p>";
+        << " x10<sup>-2</sup>; an exact copy of those meshes would score "
+        << summary_cell(s, "nearest_train_floor", s.nearest_train_floor, 100, 3)
+        << " at the same sampling (fewer points than the metrics, so above their floor): near that, the model copied a "
+           "training mesh.</p>";
   out << "<h2>Ground truth | generation" << (s.has_retrieval ? " | retrieval" : "")
       << "</h2><p>All of a row from the same view; drag any to turn them all.</p>";
   meshes << "const MESHES = {";
@@ -88,7 +91,8 @@ std::string report_html(const EvalSummary& s, const EvalOptions& o) {
     if (r.has_retrieval)
       out << "<div>retrieved " << html_escape(r.retrieved_uid) << ": CD " << format_fixed(r.retrieval.cd * 100) << "e-2"
           << (r.decoded ? "; generation's nearest training mesh " + html_escape(r.nearest_train_uid) + " at " +
-                              format_fixed(r.nearest_train_cd * 100) + "e-2"
+                              format_fixed(r.nearest_train_cd * 100) + "e-2 (a copy: " +
+                              format_fixed(r.nearest_train_floor * 100) + "e-2)"
                         : "")
           << "</div>";
     out << "<canvas width=260 height=260 data-mesh='gt" << i << "'></canvas><canvas width=260 height=260 data-mesh='gen" << i

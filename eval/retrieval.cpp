@@ -75,6 +75,14 @@ RetrievalMatch RetrievalIndex::nearest_cloud(const PointCloud& cloud) const {
   return nearest(first_points(cloud, options_.points), true);
 }
 
+double RetrievalIndex::copy_floor(long index) const {
+  const Mesh& m = mesh(index);
+  const Points3 a = sample_surface(m, options_.points, options_.seed + 7777777).leftCols<3>();
+  const Points3 b = sample_surface(m, options_.points, options_.seed + 8888888).leftCols<3>();
+  const PointIndex ia(a), ib(b);
+  return mean_nearest_distance(a, ib) + mean_nearest_distance(b, ia);
+}
+
 RetrievalMatch RetrievalIndex::nearest_mesh(const Mesh& mesh) const {
   return nearest(sample_surface(mesh, options_.points, options_.seed + 7777777).leftCols<3>(), false);
 }

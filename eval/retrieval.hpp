@@ -38,6 +38,10 @@ class RetrievalIndex {
   RetrievalMatch nearest_cloud(const PointCloud& cloud) const;
   // The training mesh whose surface is nearest to `mesh`'s.
   RetrievalMatch nearest_mesh(const Mesh& mesh) const;
+  // What an exact copy of training mesh `index` scores in nearest_mesh: the
+  // same distance between two other samplings of its surface. nearest_mesh
+  // samples fewer points than the metrics, so its floor is higher than theirs.
+  double copy_floor(long index) const;
   const Mesh& mesh(long index) const;
 
  private:
