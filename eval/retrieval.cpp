@@ -52,14 +52,21 @@ long RetrievalIndex::size() const { return static_cast<long>(entries_.size()); }
 
 const Mesh& RetrievalIndex::mesh(long index) const { return entries_.at(static_cast<std::size_t>(index)).mesh; }
 
+double RetrievalIndex::distance(const Points3& query, const PointIndex& query_index, std::size_t entry, bool clouds) const {
+  const Entry& e = entries_[entry];
+  return mean_nearest_distance(query, clouds ? *e.cloud : *e.surface) +
+         mean_nearest_distance(clouds ? e.cloud_points : e.surface_points, query_index);
+}
+
+Points3 RetrievalIndex::query_surface(const Mesh& mesh) const {
+  return sample_surface(mesh, options_.points, options_.seed + 7777777).leftCols<3>();
+}
+
 RetrievalMatch RetrievalIndex::nearest(const Points3& query, bool clouds) const {
   const PointIndex query_index(query);
   std::vector<double> distance(entries_.size());
-  parallel_for(entries_.size(), options_.threads, [&](std::size_t i) {
-    const Entry& e = entries_[i];
-    distance[i] = mean_nearest_distance(query, clouds ? *e.cloud : *e.surface) +
-                  mean_nearest_distance(clouds ? e.cloud_points : e.surface_points, query_index);
-  });
+  parallel_for(entries_.size(), options_.threads,
+               [&](std::size_t i) { distance[i] = this->distance(query, query_index, i, clouds); });
   RetrievalMatch best;
   best.distance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < distance.size(); ++i)
@@ -76,15 +83,10 @@ RetrievalMatch RetrievalIndex::nearest_cloud(const PointCloud& cloud) const {
 }
 
 double RetrievalIndex::copy_floor(long index) const {
-  const Mesh& m = mesh(index);
-  const Points3 a = sample_surface(m, options_.points, options_.seed + 7777777).leftCols<3>();
-  const Points3 b = sample_surface(m, options_.points, options_.seed + 8888888).leftCols<3>();
-  const PointIndex ia(a), ib(b);
-  return mean_nearest_distance(a, ib) + mean_nearest_distance(b, ia);
+  const Points3 query = query_surface(mesh(index));
+  return distance(query, PointIndex(query), static_cast<std::size_t>(index), false);
 }
 
-RetrievalMatch RetrievalIndex::nearest_mesh(const Mesh& mesh) const {
-  return nearest(sample_surface(mesh, options_.points, options_.seed + 7777777).leftCols<3>(), false);
-}
+RetrievalMatch RetrievalIndex::nearest_mesh(const Mesh& mesh) const { return nearest(query_surface(mesh), false); }
 
 }  // namespace meshlm

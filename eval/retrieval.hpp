@@ -38,14 +38,16 @@ class RetrievalIndex {
   RetrievalMatch nearest_cloud(const PointCloud& cloud) const;
   // The training mesh whose surface is nearest to `mesh`'s.
   RetrievalMatch nearest_mesh(const Mesh& mesh) const;
-  // What an exact copy of training mesh `index` scores in nearest_mesh: the
-  // same distance between two other samplings of its surface. nearest_mesh
-  // samples fewer points than the metrics, so its floor is higher than theirs.
+  // What an exact copy of training mesh `index` scores in nearest_mesh (the
+  // distance nearest_mesh gives that mesh itself). nearest_mesh samples fewer
+  // points than the metrics, so this floor is higher than theirs.
   double copy_floor(long index) const;
   const Mesh& mesh(long index) const;
 
  private:
   RetrievalMatch nearest(const Points3& query, bool clouds) const;
+  double distance(const Points3& query, const PointIndex& query_index, std::size_t entry, bool clouds) const;
+  Points3 query_surface(const Mesh& mesh) const;  // nearest_mesh's sampling of a mesh
   struct Entry;
   std::vector<Entry> entries_;
   RetrievalOptions options_;

@@ -61,7 +61,7 @@ TEST_CASE("retrieval finds a planted copy of a training mesh, by cloud and by su
     const RetrievalMatch by_surface = index.nearest_mesh(r.mesh);
     CHECK(by_surface.uid == want);
     CHECK(index.mesh(by_surface.index).faces.rows() == r.mesh.faces.rows());
-    // A copy scores about its floor: two other samplings of the same surface.
+    // A copy scores about its floor (what the training mesh itself scores).
     const double floor = index.copy_floor(by_surface.index);
     CHECK(by_surface.distance > 0.5 * floor);
     CHECK(by_surface.distance < 1.5 * floor);
