@@ -5,6 +5,7 @@
 #include <set>
 
 #include "apps/commands.hpp"
+#include "apps/tokenizer_flags.hpp"
 #include "core/error.hpp"
 #include "data/io/mesh_io.hpp"
 #include "data/io/token_jsonl.hpp"
@@ -16,7 +17,7 @@ namespace {
 
 struct Options {
   std::string method = "amt";
-  int bins = 128;
+  TokenizerOptions tokenizer;
   std::string out_dir;
   std::string input;
   bool strict = false;
@@ -24,9 +25,7 @@ struct Options {
 
 int run(const Options& opt) {
   namespace fs = std::filesystem;
-  TokenizerOptions topt;
-  topt.bins = opt.bins;
-  const auto tokenizer = make_tokenizer(opt.method, topt);
+  const auto tokenizer = make_tokenizer(opt.method, opt.tokenizer);
   std::error_code ec;
   fs::create_directories(opt.out_dir, ec);
   MESHLM_CHECK(!ec && fs::is_directory(opt.out_dir), opt.out_dir << ": cannot create output folder: " << ec.message());
@@ -63,7 +62,7 @@ std::function<int()> add_detokenize_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("detokenize", "Decode tokens.jsonl lines into OBJ meshes");
   sub->add_option("--method", opt->method, joined_tokenizer_names(" | "))->capture_default_str();
-  sub->add_option("--bins", opt->bins, "quantization bins per axis")->capture_default_str()->check(CLI::Range(2, 1 << 20));
+  add_tokenizer_flags(sub, &opt->tokenizer);
   sub->add_option("--out", opt->out_dir, "output folder")->required();
   sub->add_flag("--strict", opt->strict, "exit 1 if any line fails to decode");
   sub->add_option("tokens", opt->input, "tokens.jsonl")->required();

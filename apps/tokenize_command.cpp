@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "apps/commands.hpp"
+#include "apps/tokenizer_flags.hpp"
 #include "core/statistics.hpp"
 #include "data/prepare/tokenize_files.hpp"
 
@@ -12,7 +13,7 @@ namespace {
 
 struct Options {
   std::string method = "amt";
-  int bins = 128;
+  TokenizerOptions tokenizer;
   std::string axes = "zyx";
   std::string output;
   bool strict = false;
@@ -27,7 +28,7 @@ int run(const Options& opt) {
   TokenizeFilesOptions o;
   o.paths = opt.paths;
   o.methods = opt.method == "all" ? tokenizer_names() : std::vector<std::string>{opt.method};
-  o.tokenizer.bins = opt.bins;
+  o.tokenizer = opt.tokenizer;
   o.tokenizer.axes = parse_axis_order(opt.axes);
   o.output = opt.output;
   o.warn = [](const std::string& message) { std::cerr << "meshlm tokenize: " << message << "\n"; };
@@ -55,7 +56,7 @@ std::function<int()> add_tokenize_command(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("tokenize", "Tokenize meshes (files or folders, recursive) and report S_Ratio");
   sub->add_option("--method", opt->method, joined_tokenizer_names(" | ") + " | all")->capture_default_str();
-  sub->add_option("--bins", opt->bins, "quantization bins per axis")->capture_default_str()->check(CLI::Range(2, 1 << 20));
+  add_tokenizer_flags(sub, &opt->tokenizer);
   sub->add_option("--axes", opt->axes, "vertex sort keys, primary first (reference: zyx)")->capture_default_str();
   sub->add_option("--output", opt->output, "write one JSON object per mesh per line to this file");
   sub->add_flag("--strict", opt->strict, "exit 1 on any failed mesh or round trip");

@@ -92,9 +92,7 @@ int main(int argc, char** argv) {
   torch::manual_seed(0);
   MeshLM model(c);
   model->eval();
-  TokenizerOptions topt;
-  topt.bins = c.bins;
-  const auto tokenizer = make_tokenizer(c.tokenizer, topt);
+  const auto tokenizer = make_tokenizer(c.tokenizer, c.tokenizer_options());
   // No eos: every row decodes `tokens` tokens, so a batch is b x tokens.
   model->transformer->lm_head->weight[kEos].fill_(-1e3);
 

@@ -43,9 +43,7 @@ void LoaderConfig::validate() const {
 Loader::Loader(const std::string& dataset, const LoaderConfig& config)
     : config_(config), reader_(std::make_unique<DatasetReader>(dataset)) {
   config_.validate();
-  TokenizerOptions topt;
-  topt.bins = config.bins;
-  tokenizer_ = make_tokenizer(config.tokenizer, topt);
+  tokenizer_ = make_tokenizer(config.tokenizer, config.tokenizer_options);
 }
 
 Loader::~Loader() { stop(); }
@@ -113,7 +111,7 @@ bool Loader::make_sample(long index, int epoch, Sample* out) const {
   Encoded e;
   if (!config_.occupancy) {
     m = normalize_to_unit_box(m);
-    const QuantizedMesh q = clean(quantize(m, config_.bins));
+    const QuantizedMesh q = clean(quantize(m, config_.tokenizer_options.bins));
     if (q.faces.rows() == 0) return false;
     e = tokenizer_->encode(q);
     const double ratio = static_cast<double>(e.tokens.size()) / (9.0 * static_cast<double>(q.faces.rows()));

@@ -21,7 +21,7 @@ namespace meshlm {
 
 struct LoaderConfig {
   std::string tokenizer = "amt";
-  int bins = 128;
+  TokenizerOptions tokenizer_options;  // bins, and bpt's and edgebreaker's knobs
   int batch_size = 1;
   // > 0: a batch is as many samples as fit this many positions (each costs
   // prefix_tokens + its tokens + bos and eos; at least one per batch), the

@@ -310,7 +310,7 @@ void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const 
   MeshLM model(generator.model());
   LoaderConfig lc;
   lc.tokenizer = config.tokenizer;
-  lc.bins = config.bins;
+  lc.tokenizer_options = config.tokenizer_options();
   lc.batch_size = 1;
   // Every sample the positions hold counts; the training-time ratio filter
   // (which uncompressed tokenizers raise above 1) does not apply here.
@@ -340,9 +340,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   torch::set_num_threads(o.threads > 0 ? o.threads : share->threads());
 
   MeshGenerator generator(model_file, o.model_config);
-  TokenizerOptions topt;
-  topt.bins = generator.config().bins;
-  const auto tokenizer = make_tokenizer(generator.config().tokenizer, topt);
+  const auto tokenizer = make_tokenizer(generator.config().tokenizer, generator.config().tokenizer_options());
 
   std::unique_ptr<RetrievalIndex> retrieval;
   if (!o.retrieval.empty()) {

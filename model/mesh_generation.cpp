@@ -15,9 +15,7 @@ struct MeshGenerator::State {
 MeshGenerator::MeshGenerator(const std::string& weights, const std::string& config_path)
     : state_(std::make_unique<State>()) {
   state_->model = load_model(weights, config_path);
-  TokenizerOptions topt;
-  topt.bins = state_->model->config().bins;
-  state_->tokenizer = make_tokenizer(state_->model->config().tokenizer, topt);
+  state_->tokenizer = make_tokenizer(state_->model->config().tokenizer, state_->model->config().tokenizer_options());
 }
 
 MeshGenerator::~MeshGenerator() = default;

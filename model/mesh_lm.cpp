@@ -66,7 +66,7 @@ PackedTokens make_packed_tokens(const std::vector<Encoded>& sequences) {
 
 MeshLMImpl::MeshLMImpl(const ModelConfig& config) : config_(config) {
   config_.validate();
-  const auto tokenizer = make_tokenizer(config.tokenizer, TokenizerOptions{config.bins});
+  const auto tokenizer = make_tokenizer(config.tokenizer, config.tokenizer_options());
   vocab_size_ = tokenizer->alphabet_size() + kTokenShift;
   num_roles_ = tokenizer->num_roles();
   const int hidden = config.decoder.hidden, width = config.encoder.width;

@@ -31,6 +31,10 @@ ModelConfig ModelConfig::read(ConfigReader r) {
   c.encoder.init = e.get("init", c.encoder.init);
   c.tokenizer = r.get("tokenizer", c.tokenizer);
   c.bins = r.get("bins", c.bins);
+  c.bpt_block = r.get("bpt_block", c.bpt_block);
+  c.bpt_refs = r.get("bpt_refs", c.bpt_refs);
+  c.bpt_centre = r.get("bpt_centre", c.bpt_centre);
+  c.edgebreaker_reach = r.get("edgebreaker_reach", c.edgebreaker_reach);
   c.max_faces = r.get("max_faces", c.max_faces);
   c.max_seq_ratio = r.get("max_seq_ratio", c.max_seq_ratio);
   c.face_count_condition = r.get("face_count_condition", c.face_count_condition);
@@ -51,6 +55,9 @@ std::string ModelConfig::to_yaml() const {
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "tokenizer" << YAML::Value << tokenizer << YAML::Key << "bins" << YAML::Value << bins;
+  out << YAML::Key << "bpt_block" << YAML::Value << bpt_block << YAML::Key << "bpt_refs" << YAML::Value << bpt_refs;
+  out << YAML::Key << "bpt_centre" << YAML::Value << bpt_centre;
+  out << YAML::Key << "edgebreaker_reach" << YAML::Value << edgebreaker_reach;
   out << YAML::Key << "max_faces" << YAML::Value << max_faces << YAML::Key << "max_seq_ratio" << YAML::Value << max_seq_ratio;
   out << YAML::Key << "face_count_condition" << YAML::Value << face_count_condition;
   out << YAML::Key << "face_count_drop_prob" << YAML::Value << face_count_drop_prob;
@@ -83,6 +90,15 @@ ModelConfig ModelConfig::from_yaml_text(const std::string& text, const std::stri
   return c;
 }
 
+ModelConfig ModelConfig::from_model_file_text(const std::string& text, const std::string& source) {
+  ModelConfig c = from_yaml_text(text, source);
+  if (!YAML::Load(text)["model"]["bpt_block"]) {
+    c.bpt_refs = 0;
+    c.bpt_centre = "most_faces";
+  }
+  return c;
+}
+
 void ModelConfig::validate() const {
   auto positive = [](int v, const char* key) { MESHLM_CHECK(v > 0, "model." << key << " must be positive, got " << v); };
   positive(decoder.layers, "decoder.layers");
@@ -101,7 +117,26 @@ void ModelConfig::validate() const {
   MESHLM_CHECK(max_seq_ratio > 0 && max_seq_ratio <= 1.5, "model.max_seq_ratio must be in (0, 1.5]");
   positive(max_faces, "max_faces");
   MESHLM_CHECK(face_count_drop_prob >= 0 && face_count_drop_prob <= 1, "model.face_count_drop_prob must be in [0, 1]");
-  make_tokenizer(tokenizer, TokenizerOptions{bins});  // throws for an unknown name
+  positive(bins, "bins");
+  positive(bpt_block, "bpt_block");
+  positive(edgebreaker_reach, "edgebreaker_reach");
+  MESHLM_CHECK(bpt_refs >= 0, "model.bpt_refs must not be negative, got " << bpt_refs);
+  try {
+    parse_bpt_centre(bpt_centre);
+  } catch (const Error& e) {
+    MESHLM_FAIL("model.bpt_centre: " << e.what());
+  }
+  make_tokenizer(tokenizer, tokenizer_options());  // throws for an unknown name
+}
+
+TokenizerOptions ModelConfig::tokenizer_options() const {
+  TokenizerOptions o;
+  o.bins = bins;
+  o.bpt_block = bpt_block;
+  o.bpt_refs = bpt_refs;
+  o.bpt_centre = parse_bpt_centre(bpt_centre);
+  o.edgebreaker_reach = edgebreaker_reach;
+  return o;
 }
 
 }  // namespace meshlm

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/config_reader.hpp"
+#include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
 
@@ -47,6 +48,13 @@ struct ModelConfig {
   EncoderConfig encoder;
   std::string tokenizer = "amt";
   int bins = 128;
+  // bpt's and edgebreaker's knobs (TokenizerOptions, whose defaults these
+  // are); the other tokenizers ignore them. Block, references and reach
+  // change the alphabet, so a checkpoint keeps them.
+  int bpt_block = 16;
+  int bpt_refs = 32;
+  std::string bpt_centre = "ring_most_faces";  // most_faces | ring_most_faces | lowest
+  int edgebreaker_reach = 32;
   int max_faces = 1600;
   double max_seq_ratio = 0.70;
   // Face-count condition (paper, not in the public code): one embedded token
@@ -55,6 +63,8 @@ struct ModelConfig {
   double face_count_drop_prob = 0.1;
   double face_count_noise = 0.1;  // relative std-dev of the count's noise in training
 
+  // What every tokenizer of this model is made with.
+  TokenizerOptions tokenizer_options() const;
   int cond_length() const { return encoder.num_latents + 1; }
   int prefix_length() const { return cond_length() + (face_count_condition ? 1 : 0); }
   // Longest mesh-token sequence (bos ... eos) the positions allow.
@@ -68,6 +78,10 @@ struct ModelConfig {
   // The `model:` section as YAML text, and back (checkpoints carry it).
   std::string to_yaml() const;
   static ModelConfig from_yaml_text(const std::string& text, const std::string& source);
+  // A model file's config written before the tokenizer knobs existed (no
+  // bpt_block key) was trained with the bpt of then: no references, the
+  // most-faces centre.
+  static ModelConfig from_model_file_text(const std::string& text, const std::string& source);
   void validate() const;
 };
 

@@ -23,7 +23,7 @@ MeshLM load_model(const std::string& path, const std::string& config_path) {
     auto it = file.metadata.find(kConfigKey);
     MESHLM_CHECK(it != file.metadata.end(),
                  path << ": no model config inside (not written by meshlm); pass its config with --model-config");
-    config = ModelConfig::from_yaml_text(it->second, path + " [" + kConfigKey + "]");
+    config = ModelConfig::from_model_file_text(it->second, path + " [" + kConfigKey + "]");
   }
   MeshLM model(config);
   // The official checkpoint has no face-count book: it stays initialised.

@@ -97,7 +97,7 @@ TEST_CASE("bpt decode errors name the position and the reason", "[bpt][decode]")
   CHECK(error_position(*tok, {b, c, 1, b, 2}) == 3);                 // block 0 again
   CHECK(error_position(*tok, {b, c, 1, b + 1}) == 4);                // ends after a block token
   CHECK(error_position(*tok, {b, c, 1}) == 3);                       // ends with one ring vertex
-  CHECK(error_position(*tok, {b, c, 1, 16, L.alphabet_size()}) == 4);  // outside the alphabet
+  CHECK(error_position(*tok, {b, c, 1, 16, tok->alphabet_size()}) == 4);  // outside the alphabet
   CHECK_THROWS_WITH(tok->decode({b, c, 1, 1}), Catch::Contains("repeats"));
   TokenizerOptions partial;
   partial.bins = 20;
@@ -107,4 +107,54 @@ TEST_CASE("bpt decode errors name the position and the reason", "[bpt][decode]")
                     Catch::Contains("token 1") && Catch::Contains("outside the grid"));
   // (0,0,1) (0,1,0) (1,0,0) around (0,0,0): two faces.
   CHECK(tok->decode({b, c, 1, 16, 256}).faces.rows() == 2);
+}
+
+TEST_CASE("bpt references: a recent vertex in another block is one token, and each saves one", "[bpt]") {
+  // A grid across many blocks (6 bins apart), so fans keep returning to
+  // vertices of earlier rings in other blocks.
+  std::vector<std::array<int, 3>> v, f;
+  const int n = 12;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) v.push_back({i * 11, j * 11, (i + j) % 5});
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i;
+      f.push_back({a, a + 1, a + n + 1});
+      f.push_back({a, a + n + 1, a + n});
+    }
+  const QuantizedMesh grid = make_mesh(v, f);
+  TokenizerOptions none;
+  none.bpt_refs = 0;
+  const auto with = make_tokenizer("bpt"), without = make_tokenizer("bpt", none);
+  const BptLayout L(128, 16, TokenizerOptions{}.bpt_refs);
+  const Encoded e = with->encode(grid), e0 = without->encode(grid);
+  const long refs = std::count_if(e.tokens.begin(), e.tokens.end(), [&](int t) { return t >= L.first_ring_ref(); });
+  CHECK(refs > 0);
+  // The same vertices in the same order: a reference stands for a block and
+  // an offset, nothing else changes.
+  CHECK(static_cast<long>(e0.tokens.size()) - static_cast<long>(e.tokens.size()) == refs);
+  CHECK(oriented_triangle_set(with->decode(e.tokens)) == oriented_triangle_set(grid));
+  CHECK(oriented_triangle_set(without->decode(e0.tokens)) == oriented_triangle_set(grid));
+}
+
+TEST_CASE("bpt references decode by hand, and bad ones name their position", "[bpt][decode]") {
+  const auto tok = make_tokenizer("bpt");
+  const BptLayout L(128, 16, TokenizerOptions{}.bpt_refs);
+  const int b = L.first_block(), c = L.first_centre_offset(), r = L.first_ring_ref(), cr = L.first_centre_ref();
+  // Centre (0,0,0), ring (16,0,0) (16,0,1) in block 64; then centre (0,0,0)
+  // again by reference (the third most recent), ring (0,0,1) and (16,0,0),
+  // the latter by reference: recent is (16,0,0) (16,0,1) (0,0,0) (0,0,1).
+  const std::vector<int> tokens = {b, c, b + 64, 0, 1, cr + 2, 1, r + 3};
+  const QuantizedMesh m = tok->decode(tokens);
+  CHECK(oriented_triangle_set(m) ==
+        oriented_triangle_set(make_mesh({{0, 0, 0}, {16, 0, 0}, {16, 0, 1}, {0, 0, 1}}, {{0, 1, 2}, {0, 3, 1}})));
+  const auto grammar = tok->grammar();
+  for (int t : tokens) grammar->advance(t);  // throws for a token it masks
+  CHECK(grammar->can_end());
+  CHECK(error_position(*tok, {b, c, r}) == 2);           // (0,0,0) is in the current block
+  CHECK(error_position(*tok, {b, c, r + 5}) == 2);       // only one vertex written
+  CHECK(error_position(*tok, {b, c, b + 64, r}) == 3);   // a block is followed by an offset
+  CHECK(error_position(*tok, {b, c, b + 64, 0, r}) == 4);  // ref 0 is (16,0,0), the vertex before
+  CHECK(error_position(*tok, {b, c, b + 64, 0, r + 1}) == 4);  // ref 1 is the centre
+  CHECK_THROWS_WITH(tok->decode({b, c, r + 5}), Catch::Contains("not written"));
 }

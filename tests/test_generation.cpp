@@ -35,9 +35,7 @@ TEST_CASE("with masking, every sampled sequence decodes (random weights, all tok
     ModelConfig c = tiny(name);
     MeshLM model(c);
     model->eval();
-    TokenizerOptions topt;
-    topt.bins = c.bins;
-    const auto tok = make_tokenizer(name, topt);
+    const auto tok = make_tokenizer(name, c.tokenizer_options());
     torch::NoGradGuard no_grad;
     const torch::Tensor prefix = model->encode_prefix(torch::rand({6, 16, 6}) - 0.5);
     int decoded = 0;
@@ -215,4 +213,42 @@ TEST_CASE("face-count condition: one more prefix token, counts clamped into the 
   PointCloud cloud = PointCloud::Random(64, 6);
   CHECK(generator.generate(cloud, 20, opt).mesh.has_value());
   CHECK(generator.generate(cloud, -1, opt).mesh.has_value());
+}
+
+TEST_CASE("the model config carries bpt's and edgebreaker's knobs into the vocabulary and the model file",
+          "[generation][model-file][config]") {
+  test::TempDir dir;
+  ModelConfig c = tiny("bpt");
+  c.bpt_block = 4;
+  c.bpt_refs = 3;
+  c.bpt_centre = "lowest";
+  c.edgebreaker_reach = 5;
+  {
+    torch::manual_seed(3);
+    MeshLM model(c);
+    // 16 bins in blocks of 4: 2 x 64 offsets, 64 blocks, 2 x 3 references.
+    CHECK(model->vocab_size() == 2 * 64 + 64 + 2 * 3 + 3);
+    save_model(*model, dir.path("bpt.safetensors"));
+  }
+  MeshGenerator generator(dir.path("bpt.safetensors"));
+  CHECK(generator.config().bpt_block == 4);
+  CHECK(generator.config().bpt_refs == 3);
+  CHECK(generator.config().bpt_centre == "lowest");
+  CHECK(generator.config().edgebreaker_reach == 5);
+  SamplingOptions opt;
+  opt.max_tokens = 120;
+  opt.seed = 2;
+  const MeshGenerationResult r = generator.generate(PointCloud::Random(64, 6), -1, opt);
+  CHECK(r.decode_error.empty());  // sampled under the grammar of blocks of 4 with 3 references
+  CHECK(r.mesh.has_value());
+
+  // A model file from before the knobs (no bpt_block key) was trained with
+  // the bpt of then; a config file without them gets today's defaults.
+  const std::string old_text = "model:\n  tokenizer: bpt\n  bins: 128\n";
+  CHECK(ModelConfig::from_model_file_text(old_text, "old").bpt_refs == 0);
+  CHECK(ModelConfig::from_model_file_text(old_text, "old").bpt_centre == "most_faces");
+  CHECK(ModelConfig::from_yaml_text(old_text, "new").bpt_refs == TokenizerOptions{}.bpt_refs);
+  CHECK(ModelConfig::from_model_file_text(c.to_yaml(), "now").bpt_refs == 3);
+  CHECK_THROWS_WITH(ModelConfig::from_yaml_text("model:\n  bpt_centre: middle\n", "bad.yaml"),
+                    Catch::Contains("model.bpt_centre") && Catch::Contains("ring_most_faces"));
 }

@@ -68,7 +68,7 @@ TEST_CASE("registry: every name, alphabet sizes, unknown names listed", "[tokeni
   CHECK(make_tokenizer("amt")->alphabet_size() == 129);  // model vocabulary 129 + 3 = 132
   CHECK(make_tokenizer("amt_swap")->alphabet_size() == 130);
   CHECK(make_tokenizer("naive")->alphabet_size() == 128);
-  CHECK(make_tokenizer("bpt")->alphabet_size() == 2 * 4096 + 512);
+  CHECK(make_tokenizer("bpt")->alphabet_size() == 2 * 4096 + 512 + 2 * 32);  // offsets, centre offsets, blocks, references
   CHECK_THROWS_WITH(make_tokenizer("amt-swap"), Catch::Contains("unknown tokenizer 'amt-swap'") && Catch::Contains("amt_swap"));
 }
 

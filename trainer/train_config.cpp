@@ -87,7 +87,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
   c.loader.occupancy = c.train.occupancy();
   c.loader.occupancy_queries = c.train.occupancy_queries;
   c.loader.tokenizer = c.model.tokenizer;
-  c.loader.bins = c.model.bins;
+  c.loader.tokenizer_options = c.model.tokenizer_options();
   c.loader.batch_size = c.train.batch_size;
   c.loader.tokens_per_batch = c.train.tokens_per_batch;
   c.loader.prefix_tokens = c.model.prefix_length();

@@ -14,10 +14,14 @@ sweep:
   train: [train.steps=6000, train.max_tokens=2560000]
   eval: {limit: 32, samples: 10000, seed: 0, greedy: true}
   variants:
-    - {name: bpt-seen, train: [model.tokenizer=bpt], eval: {data: sweep-data/tokenization-cpu/train.h5}}
-    - {name: bpt-unseen, train: [model.tokenizer=bpt]}
+    # bpt as it was first measured (no references, the most-faces centre),
+    # then today's default (32 references, the previous ring's centre).
+    - {name: bpt-seen, train: [model.tokenizer=bpt, model.bpt_refs=0, model.bpt_centre=most_faces], eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: bpt-unseen, train: [model.tokenizer=bpt, model.bpt_refs=0, model.bpt_centre=most_faces]}
     - {name: edgebreaker-seen, train: [model.tokenizer=edgebreaker], eval: {data: sweep-data/tokenization-cpu/train.h5}}
     - {name: edgebreaker-unseen, train: [model.tokenizer=edgebreaker]}
     # AMT last: tokenization-cpu.yaml has its rows from an earlier machine.
     - {name: amt-seen, train: [model.tokenizer=amt], eval: {data: sweep-data/tokenization-cpu/train.h5}}
     - {name: amt-unseen, train: [model.tokenizer=amt]}
+    - {name: bpt-refs-seen, train: [model.tokenizer=bpt, model.bpt_refs=32], eval: {data: sweep-data/tokenization-cpu/train.h5}}
+    - {name: bpt-refs-unseen, train: [model.tokenizer=bpt, model.bpt_refs=32]}

@@ -13,8 +13,9 @@
 
 namespace meshlm {
 
-BptLayout::BptLayout(int bins_, int block_size) : bins(bins_), block(std::min(block_size, bins_)) {
+BptLayout::BptLayout(int bins_, int block_size, int refs_) : bins(bins_), block(std::min(block_size, bins_)), refs(refs_) {
   MESHLM_CHECK(block_size >= 1, "bpt block size must be positive, got " << block_size);
+  MESHLM_CHECK(refs >= 0, "bpt reference count must not be negative, got " << refs);
   blocks = (bins + block - 1) / block;
 }
 
@@ -115,26 +116,27 @@ class CentreChooser {
   }
   int next(const std::vector<int>& last_ring) {
     using Rule = TokenizerOptions::BptCentre;
-    if (rule_ == Rule::kMostFaces) {
-      for (;; --top_) {
-        auto& b = buckets_[static_cast<std::size_t>(top_)];
-        while (!b.empty() && remaining_[b.front()] != top_) {
-          std::pop_heap(b.begin(), b.end(), std::greater<int>());
-          b.pop_back();
-        }
-        if (!b.empty()) break;
-      }
-      for (int v : last_ring)
-        if (remaining_[v] == top_) return v;
-      return buckets_[static_cast<std::size_t>(top_)].front();
+    if (rule_ == Rule::kLowest) {
+      while (remaining_[lowest_] == 0) ++lowest_;
+      return lowest_;
     }
-    int c = -1;
-    if (rule_ == Rule::kRingMostFaces)
+    if (rule_ == Rule::kRingMostFaces) {
+      int c = -1;
       for (int v : last_ring)
         if (remaining_[v] > 0 && (c < 0 || remaining_[v] > remaining_[c])) c = v;
-    if (c >= 0) return c;
-    while (remaining_[lowest_] == 0) ++lowest_;
-    return lowest_;
+      if (c >= 0) return c;
+    }
+    for (;; --top_) {
+      auto& b = buckets_[static_cast<std::size_t>(top_)];
+      while (!b.empty() && remaining_[b.front()] != top_) {
+        std::pop_heap(b.begin(), b.end(), std::greater<int>());
+        b.pop_back();
+      }
+      if (!b.empty()) break;
+    }
+    for (int v : last_ring)
+      if (remaining_[v] == top_) return v;
+    return buckets_[static_cast<std::size_t>(top_)].front();
   }
 
  private:
@@ -148,7 +150,7 @@ std::unique_ptr<GrammarState> bpt_grammar(const TokenizerOptions& options);
 
 class BptTokenizer : public Tokenizer {
  public:
-  explicit BptTokenizer(const TokenizerOptions& o) : Tokenizer(o), layout_(o.bins, o.bpt_block) {}
+  explicit BptTokenizer(const TokenizerOptions& o) : Tokenizer(o), layout_(o.bins, o.bpt_block, o.bpt_refs) {}
   std::string name() const override { return "bpt"; }
   int alphabet_size() const override { return layout_.alphabet_size(); }
   int num_roles() const override { return 7; }
@@ -176,15 +178,25 @@ class BptTokenizer : public Tokenizer {
 
     Encoded out;
     int current = -1;  // the block of the vertex written last
+    RecentVertices<std::array<int, 3>> recent(layout_.refs);
     auto put_vertex = [&](int v, bool centre) {
       const std::array<int, 3>& p = xyz[order[v]];
-      if (layout_.block_of(p) != current) {
-        current = layout_.block_of(p);
-        out.tokens.push_back(layout_.first_block() + current);
-        out.roles.push_back(bpt_role::kBlock);
+      const int role = centre ? bpt_role::kCentreOffset : bpt_role::kOffset;
+      const int block = layout_.block_of(p);
+      const int ref = block != current ? recent.find(p) : -1;
+      if (ref >= 0) {
+        out.tokens.push_back((centre ? layout_.first_centre_ref() : layout_.first_ring_ref()) + ref);
+        out.roles.push_back(role);
+      } else {
+        if (block != current) {
+          out.tokens.push_back(layout_.first_block() + block);
+          out.roles.push_back(bpt_role::kBlock);
+        }
+        out.tokens.push_back((centre ? layout_.first_centre_offset() : 0) + layout_.offset_of(p));
+        out.roles.push_back(role);
       }
-      out.tokens.push_back((centre ? layout_.first_centre_offset() : 0) + layout_.offset_of(p));
-      out.roles.push_back(centre ? bpt_role::kCentreOffset : bpt_role::kOffset);
+      current = block;
+      recent.written(p);
     };
     Eigen::Index left = nf;
     CentreChooser chooser(options().bpt_centre, remaining);
@@ -228,27 +240,43 @@ class BptTokenizer : public Tokenizer {
     int current = -1, ring = -1, centre_id = -1, prev_id = -1;  // ring: -1 before the first centre
     bool pending = false;  // a block token waits for its vertex
     std::array<int, 3> centre{}, prev{};
+    RecentVertices<std::array<int, 3>> recent(L.refs);
     for (std::size_t i = 0; i < tokens.size(); ++i) {
       const int t = tokens[i];
       if (t < 0 || t >= L.alphabet_size())
         throw DecodeError(i, "token " + std::to_string(t) + " is outside bpt's alphabet [0, " +
                                  std::to_string(L.alphabet_size()) + ")");
-      if (t >= L.first_block()) {
+      bool is_centre;
+      std::array<int, 3> p;
+      if (t >= L.first_ring_ref()) {
+        if (pending) throw DecodeError(i, "a reference follows a block token (a block is followed by an offset)");
+        is_centre = t >= L.first_centre_ref();
+        const int ref = L.ref_of(t);
+        if (ref >= recent.count())
+          throw DecodeError(i, "reference " + std::to_string(ref) + " names a vertex not written (" +
+                                   std::to_string(recent.count()) + " distinct vertices so far)");
+        p = recent.at(ref);
+        if (L.block_of(p) == current)
+          throw DecodeError(i, "reference " + std::to_string(ref) + " names a vertex of the current block (written as its offset)");
+        current = L.block_of(p);
+      } else if (t >= L.first_block()) {
         if (pending) throw DecodeError(i, "a block token follows a block token");
         if (t - L.first_block() == current) throw DecodeError(i, "block token " + std::to_string(t) + " repeats the current block");
         current = t - L.first_block();
         pending = true;
         continue;
+      } else {
+        if (current < 0)
+          throw DecodeError(i, "a vertex before any block token (the sequence starts with a block, " +
+                                   std::to_string(L.first_block()) + ".." + std::to_string(L.first_ring_ref() - 1) + ")");
+        is_centre = t >= L.first_centre_offset();
+        p = L.vertex(current, t % L.offsets());
+        if (!L.valid(p))
+          throw DecodeError(i, "offset " + std::to_string(t % L.offsets()) + " in block " + std::to_string(current) +
+                                   " lies outside the grid of " + std::to_string(bins()) + " bins");
+        pending = false;
       }
-      if (current < 0)
-        throw DecodeError(i, "a vertex before any block token (the sequence starts with a block, " +
-                                 std::to_string(L.first_block()) + ".." + std::to_string(L.alphabet_size() - 1) + ")");
-      const bool is_centre = t >= L.first_centre_offset();
-      const std::array<int, 3> p = L.vertex(current, t % L.offsets());
-      if (!L.valid(p))
-        throw DecodeError(i, "offset " + std::to_string(t % L.offsets()) + " in block " + std::to_string(current) +
-                                 " lies outside the grid of " + std::to_string(bins()) + " bins");
-      pending = false;
+      recent.written(p);
       if (is_centre) {
         if (ring >= 0 && ring < 2)
           throw DecodeError(i, "a new patch starts after a ring of " + std::to_string(ring) + " vertex (needs 2 for a face)");
@@ -278,7 +306,7 @@ class BptTokenizer : public Tokenizer {
 // The decoder's checks as masks: see bpt.hpp's grammar.
 class BptGrammar : public GrammarState {
  public:
-  explicit BptGrammar(const TokenizerOptions& o) : L_(o.bins, o.bpt_block) {}
+  explicit BptGrammar(const TokenizerOptions& o) : L_(o.bins, o.bpt_block, o.bpt_refs), recent_(o.bpt_refs) {}
 
   void allowed(std::vector<char>* allowed) const override {
     allowed->resize(static_cast<std::size_t>(L_.alphabet_size()));
@@ -286,19 +314,26 @@ class BptGrammar : public GrammarState {
   }
   bool can_end() const override { return ring_ >= 2 && !pending_; }
   int role_of(int token) const override {
+    if (token >= L_.first_centre_ref()) return bpt_role::kCentreOffset;
+    if (token >= L_.first_ring_ref()) return bpt_role::kOffset;
     if (token >= L_.first_block()) return bpt_role::kBlock;
     return token >= L_.first_centre_offset() ? bpt_role::kCentreOffset : bpt_role::kOffset;
   }
   void advance(int token) override {
     MESHLM_CHECK(ok(token), "token " << token << " is not allowed here by the grammar");
-    if (token >= L_.first_block()) {
+    if (token >= L_.first_ring_ref()) {
+      prev_ = recent_.at(L_.ref_of(token));
+      current_ = L_.block_of(prev_);
+    } else if (token >= L_.first_block()) {
       current_ = token - L_.first_block();
       pending_ = true;
       return;
+    } else {
+      prev_ = L_.vertex(current_, token % L_.offsets());
     }
     pending_ = false;
-    prev_ = L_.vertex(current_, token % L_.offsets());
-    if (token >= L_.first_centre_offset()) {
+    recent_.written(prev_);
+    if (token >= L_.first_centre_ref() || (token >= L_.first_centre_offset() && token < L_.first_block())) {
       centre_ = prev_;
       ring_ = 0;
     } else {
@@ -311,6 +346,14 @@ class BptGrammar : public GrammarState {
   bool ok(int t) const {
     if (t < 0 || t >= L_.alphabet_size()) return false;
     const bool centre_ok = ring_ < 0 || ring_ >= 2;
+    if (t >= L_.first_ring_ref()) {
+      const int ref = L_.ref_of(t);
+      if (pending_ || ref >= recent_.count()) return false;
+      const std::array<int, 3>& p = recent_.at(ref);
+      if (L_.block_of(p) == current_) return false;
+      if (t >= L_.first_centre_ref()) return centre_ok;
+      return ring_ >= 0 && p != centre_ && p != prev_;
+    }
     if (t >= L_.first_block()) {
       const int b = t - L_.first_block();
       return !pending_ && b != current_ && (centre_ok || has_ring_cell(b));
@@ -331,6 +374,7 @@ class BptGrammar : public GrammarState {
   }
 
   BptLayout L_;
+  RecentVertices<std::array<int, 3>> recent_;
   int current_ = -1, ring_ = -1;
   bool pending_ = false;
   std::array<int, 3> centre_{}, prev_{};

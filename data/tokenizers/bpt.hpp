@@ -17,19 +17,30 @@
 // several patches with the same centre. bench/bpt_choices measures these
 // choices against the others.
 //
+// References: a vertex outside the current block that is among the last R
+// distinct vertices written (R = TokenizerOptions::bpt_refs) is one token,
+// its place in that list (0 = the most recent), instead of a block and an
+// offset; the current block becomes its block. Meshes revisit the vertices
+// of the previous rings, and on the corpus the references take S_Ratio from
+// 0.317 to below 0.30 (docs/tokenizers.md).
+//
 // Token values: ring offsets 0..S^3-1 (offset = (ox * S + oy) * S + oz),
 // centre offsets S^3..2S^3-1, blocks 2S^3..2S^3+K^3-1, K = blocks per axis,
-// a block index (bx * K + by) * K + bz. Roles: 4 block, 5 centre, 6 ring
-// vertex.
+// a block index (bx * K + by) * K + bz, then R ring references and R centre
+// references. Roles: 4 block, 5 centre, 6 ring vertex (a reference has its
+// vertex's role).
 //
 // Grammar: a block first (and later only a block other than the current
-// one, never two in a row); a centre first; ring vertices unequal to their
-// centre and to the ring vertex before them; a new centre, or the end, only
-// after a ring of at least two vertices. Coordinates stay below `bins` (the
-// last block of an axis may be partial).
+// one, never two in a row, and always followed by an offset); a centre
+// first; ring vertices unequal to their centre and to the ring vertex before
+// them; a new centre, or the end, only after a ring of at least two
+// vertices; a reference only to a vertex written and outside the current
+// block. Coordinates stay below `bins` (the last block of an axis may be
+// partial).
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "data/tokenizers/tokenizer.hpp"
 
@@ -39,13 +50,18 @@ namespace meshlm {
 // encoder, the decoder and the grammar.
 struct BptLayout {
   int bins, block, blocks;  // blocks per axis = ceil(bins / block)
-  BptLayout(int bins, int block_size);
+  int refs;                 // reference tokens of each kind
+  BptLayout(int bins, int block_size, int refs = 0);
 
   int offsets() const { return block * block * block; }
   int block_count() const { return blocks * blocks * blocks; }
   int first_centre_offset() const { return offsets(); }
   int first_block() const { return 2 * offsets(); }
-  int alphabet_size() const { return 2 * offsets() + block_count(); }
+  int first_ring_ref() const { return first_block() + block_count(); }
+  int first_centre_ref() const { return first_ring_ref() + refs; }
+  int alphabet_size() const { return first_centre_ref() + refs; }
+  // The place in the recent vertices that reference token t names.
+  int ref_of(int t) const { return t - (t >= first_centre_ref() ? first_centre_ref() : first_ring_ref()); }
 
   int block_of(const std::array<int, 3>& xyz) const {
     return ((xyz[0] / block) * blocks + xyz[1] / block) * blocks + xyz[2] / block;
@@ -57,6 +73,33 @@ struct BptLayout {
   // bins - 1 in a partial last block (see valid()).
   std::array<int, 3> vertex(int b, int offset) const;
   bool valid(const std::array<int, 3>& xyz) const { return xyz[0] < bins && xyz[1] < bins && xyz[2] < bins; }
+};
+
+// The last `size` distinct vertices written, most recent last: what bpt's
+// reference tokens index, kept alike by the encoder, decoder and grammar.
+template <typename Vertex>
+class RecentVertices {
+ public:
+  explicit RecentVertices(int size) : size_(static_cast<std::size_t>(size)) {}
+  // The reference to v (0 = most recent), or -1 when v is not among them.
+  int find(const Vertex& v) const {
+    for (std::size_t k = 0; k < list_.size(); ++k)
+      if (list_[list_.size() - 1 - k] == v) return static_cast<int>(k);
+    return -1;
+  }
+  int count() const { return static_cast<int>(list_.size()); }
+  const Vertex& at(int ref) const { return list_[list_.size() - 1 - static_cast<std::size_t>(ref)]; }
+  void written(const Vertex& v) {
+    if (size_ == 0) return;
+    const int k = find(v);
+    if (k >= 0) list_.erase(list_.end() - 1 - k);
+    else if (list_.size() == size_) list_.erase(list_.begin());
+    list_.push_back(v);
+  }
+
+ private:
+  std::size_t size_;
+  std::vector<Vertex> list_;
 };
 
 namespace bpt_role {

@@ -34,6 +34,27 @@ std::string joined_tokenizer_names(const std::string& separator) {
   return out;
 }
 
+namespace {
+const std::vector<std::pair<TokenizerOptions::BptCentre, std::string>>& bpt_centre_names() {
+  using Rule = TokenizerOptions::BptCentre;
+  static const std::vector<std::pair<Rule, std::string>> names = {
+      {Rule::kMostFaces, "most_faces"}, {Rule::kRingMostFaces, "ring_most_faces"}, {Rule::kLowest, "lowest"}};
+  return names;
+}
+}  // namespace
+
+TokenizerOptions::BptCentre parse_bpt_centre(const std::string& name) {
+  for (const auto& [rule, n] : bpt_centre_names())
+    if (n == name) return rule;
+  MESHLM_FAIL("unknown bpt centre rule '" << name << "' (valid: most_faces, ring_most_faces, lowest)");
+}
+
+std::string bpt_centre_name(TokenizerOptions::BptCentre rule) {
+  for (const auto& [r, n] : bpt_centre_names())
+    if (r == rule) return n;
+  MESHLM_FAIL("bpt centre rule " << static_cast<int>(rule) << " has no name");
+}
+
 std::unique_ptr<Tokenizer> make_tokenizer(const std::string& name, const TokenizerOptions& options) {
   auto it = registry().find(name);
   if (it == registry().end()) MESHLM_FAIL("unknown tokenizer '" << name << "' (valid: " << joined_tokenizer_names(", ") << ")");

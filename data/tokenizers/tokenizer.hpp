@@ -25,8 +25,12 @@ struct TokenizerOptions {
   // of a block, how the next patch centre is chosen, whether fans follow the
   // faces' orientation (and keep it) or ignore it.
   int bpt_block = 16;
-  enum class BptCentre { kMostFaces, kRingMostFaces, kLowest } bpt_centre = BptCentre::kMostFaces;
+  enum class BptCentre { kMostFaces, kRingMostFaces, kLowest } bpt_centre = BptCentre::kRingMostFaces;
   bool bpt_oriented = true;
+  // bpt: how many recently written vertices a reference token can name (0:
+  // none). A vertex in another block than the current one costs a block and
+  // an offset token, or one reference when it was written recently.
+  int bpt_refs = 32;
   // edgebreaker (edgebreaker.hpp): how many border places an S label can
   // reach in either direction; a tip further away is written as a vertex.
   // Its vertices use bpt_block's blocks.
@@ -90,6 +94,11 @@ class Tokenizer {
 const std::vector<std::string>& tokenizer_names();
 // The names joined by `separator`, for help texts and error messages.
 std::string joined_tokenizer_names(const std::string& separator);
+
+// bpt's centre rules by their config names (most_faces, ring_most_faces,
+// lowest); throws Error listing them for another name.
+TokenizerOptions::BptCentre parse_bpt_centre(const std::string& name);
+std::string bpt_centre_name(TokenizerOptions::BptCentre rule);
 
 // Throws Error listing the valid names when `name` is unknown.
 std::unique_ptr<Tokenizer> make_tokenizer(const std::string& name, const TokenizerOptions& options = {});
