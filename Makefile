@@ -11,7 +11,7 @@ FUZZ_SECONDS ?= 60
 CMAKE_ARGS ?=
 SANITIZE_DIR ?= build-sanitize
 
-.PHONY: all deps configure build test test-sanitize check-docs demo bench fuzz clean sweep-cpu-data sweep-cpu corpus pretrain-data pretrain
+.PHONY: all deps configure build test test-sanitize check-docs demo bench fuzz clean sweep-cpu-data sweep-cpu corpus pretrain-data pretrain generalization-data
 
 all: build
 
@@ -68,6 +68,21 @@ pretrain: pretrain-data
 	$(BUILD_DIR)/meshlm train --config configs/train/pretrain-occupancy.yaml --run-dir $(PRETRAIN_DIR) \
 	  $$([ -d $(PRETRAIN_DIR)/checkpoints ] && echo --resume)
 	$(BUILD_DIR)/meshlm eval-occupancy --checkpoint $(PRETRAIN_DIR) --data pretrain-data/corpus/eval.h5 --out $(PRETRAIN_DIR)-eval
+
+# Issue 21's generalization study (configs/sweeps/generalization-cpu.yaml):
+# make corpus's shapes with occupancy labels at 32^3 (20% held out), the
+# tiny encoder pretrained on them, and the meshes of 40..100 faces of each
+# split, so that a held-out mesh is unseen by the encoder as well.
+GEN_DIR ?= generalization-data
+generalization-data: build
+	@if [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
+	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input corpus/meshes --output $(GEN_DIR)/shapes \
+	  data.occupancy.resolution=32
+	$(BUILD_DIR)/meshlm select-records --input $(GEN_DIR)/shapes/train.h5 --output $(GEN_DIR)/meshes/train.h5 --min-faces 40 --max-faces 100
+	$(BUILD_DIR)/meshlm select-records --input $(GEN_DIR)/shapes/eval.h5 --output $(GEN_DIR)/meshes/eval.h5 --min-faces 40 --max-faces 100
+	$(BUILD_DIR)/meshlm train --config configs/train/pretrain-occupancy.yaml --run-dir $(GEN_DIR)/encoder \
+	  train.train_data=$(GEN_DIR)/shapes/train.h5 train.eval_data=$(GEN_DIR)/shapes/eval.h5 \
+	  $$([ -d $(GEN_DIR)/encoder/checkpoints ] && echo --resume)
 
 sweep-cpu: sweep-cpu-data
 	$(BUILD_DIR)/meshlm sweep --config configs/sweeps/tokenization-cpu.yaml

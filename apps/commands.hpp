@@ -14,6 +14,7 @@ std::function<int()> add_generate_command(CLI::App& app);
 std::function<int()> add_init_model_command(CLI::App& app);
 std::function<int()> add_prepare_command(CLI::App& app);
 std::function<int()> add_merge_datasets_command(CLI::App& app);
+std::function<int()> add_select_records_command(CLI::App& app);
 std::function<int()> add_train_command(CLI::App& app);
 std::function<int()> add_eval_command(CLI::App& app);
 std::function<int()> add_eval_occupancy_command(CLI::App& app);

@@ -6,6 +6,7 @@
 #include "apps/commands.hpp"
 #include "core/error.hpp"
 #include "data/prepare/prepare.hpp"
+#include "data/prepare/select_records.hpp"
 
 namespace meshlm::cli {
 namespace {
@@ -67,6 +68,25 @@ std::function<int()> add_merge_datasets_command(CLI::App& app) {
   sub->add_option("inputs", o->inputs, "shard .h5 files")->required();
   return [o] {
     print_summary(merge_datasets(o->inputs, o->output, o->eval_size, o->seed, o->tolerance));
+    return 0;
+  };
+}
+
+std::function<int()> add_select_records_command(CLI::App& app) {
+  struct Options {
+    std::string input, output;
+    RecordFilter filter;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("select-records", "Copy a prepared file's records within a face-count range (its split kept)");
+  sub->add_option("--input", o->input, "prepared .h5 (train.h5 or eval.h5)")->required();
+  sub->add_option("--output", o->output, "new .h5")->required();
+  sub->add_option("--min-faces", o->filter.min_faces, "fewest faces kept")->capture_default_str();
+  sub->add_option("--max-faces", o->filter.max_faces, "most faces kept (0: no bound)")->capture_default_str();
+  sub->add_option("--limit", o->filter.limit, "keep at most this many, in file order (0: all)")->capture_default_str();
+  return [o] {
+    const SelectReport r = select_records(o->input, o->output, o->filter);
+    std::printf("kept %ld of %ld records: %s\n", r.kept, r.read, o->output.c_str());
     return 0;
   };
 }

@@ -3,6 +3,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/torch_commands.hpp"
+#include "eval/training_probe.hpp"
 #include "trainer/trainer.hpp"
 
 namespace meshlm::cli {
@@ -17,7 +18,8 @@ std::function<int()> add_train_command(CLI::App& app) {
   sub->add_option("--stop-after", o->stop_after, "stop with a checkpoint after N steps of this invocation (resume later)");
   sub->add_option("overrides", o->overrides, "section.key=value settings, e.g. train.steps=50");
   return [o] {
-    const TrainSummary s = run_training(*o);
+    // train.probe.*: the generations on held-out shapes, scored as eval scores them.
+    const TrainSummary s = run_training(*o, run_probe);
     std::printf("%s after %ld steps: last loss %.4f%s\n", s.interrupted ? "interrupted" : "finished", s.steps, s.last_loss,
                 s.best_val_loss >= 0 ? (", best val loss " + std::to_string(s.best_val_loss)).c_str() : "");
     std::printf("run folder %s (metrics.jsonl, loss.svg), last checkpoint %s\n", s.run_dir.c_str(), s.last_checkpoint.c_str());

@@ -10,6 +10,7 @@ add_library(meshlm_core
   safetensors_header.cpp
   child_process.cpp
   tfevents.cpp
+  svg_plot.cpp
 )
 target_include_directories(meshlm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meshlm_core PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json)

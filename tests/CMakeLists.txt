@@ -22,6 +22,7 @@ add_executable(meshlm_tests
   test_core_helpers.cpp
   test_occupancy_data.cpp
   test_retrieval.cpp
+  test_select_records.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_prepare meshlm_io meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json
                       ${HDF5_LIBRARIES})
@@ -57,6 +58,7 @@ add_executable(meshlm_model_tests
   test_run_folder.cpp
   test_packing.cpp
   test_pretraining.cpp
+  test_training_probe.cpp
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep meshlm_prepare Catch2::Catch2
                       nlohmann_json::nlohmann_json)

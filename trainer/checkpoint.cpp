@@ -35,7 +35,7 @@ void write_checkpoint_files(const fs::path& tmp, MeshLMImpl& model, torch::optim
   write_file_atomically(tmp / "rng.pt", rng_bytes.str());
   nlohmann::json s = {{"format", kCheckpointFormat}, {"step", state.step}, {"epoch", state.epoch}, {"position_in_epoch", state.position_in_epoch},
                       {"best_val_loss", state.best_val_loss}, {"best_step", state.best_step},
-                      {"tokens", state.tokens}};
+                      {"tokens", state.tokens}, {"train_seconds", state.train_seconds}};
   write_file_atomically(tmp / "state.json", s.dump(2) + "\n");
   write_manifest(tmp.string(), {"model.safetensors", "optimizer.pt", "rng.pt", "state.json"});
 }
@@ -96,6 +96,7 @@ TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::opt
   state.best_val_loss = s.at("best_val_loss");
   state.best_step = s.at("best_step");
   state.tokens = s.at("tokens");
+  state.train_seconds = s.value("train_seconds", 0.0);  // absent before the probe existed
   return state;
 }
 

@@ -25,6 +25,7 @@ struct TrainState {
   double best_val_loss = -1;
   long best_step = -1;
   long tokens = 0;  // predicted training tokens so far (train.max_tokens counts these)
+  double train_seconds = 0;  // wall time in training steps and validation, over every resume
 };
 
 std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer,

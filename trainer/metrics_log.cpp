@@ -1,13 +1,12 @@
 #include "trainer/metrics_log.hpp"
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/svg_plot.hpp"
 
 namespace meshlm {
 
@@ -107,37 +106,17 @@ void MetricsLog::append(const MetricsLine& m) {
 
 void MetricsLog::write_curve() const {
   if (lines_.empty()) return;
-  const double w = 640, h = 360, pad = 48;
-  double max_step = 1, lo = 1e300, hi = -1e300;
+  PlotSeries train{"train", "steelblue"}, val{"validation", "darkorange"};
+  val.width = 2;
   for (const auto& m : lines_) {
-    max_step = std::max(max_step, static_cast<double>(m.step));
-    lo = std::min(lo, m.loss);
-    hi = std::max(hi, m.loss);
+    train.x.push_back(static_cast<double>(m.step));
+    train.y.push_back(m.loss);
     if (m.has_val) {
-      lo = std::min(lo, m.val_loss);
-      hi = std::max(hi, m.val_loss);
+      val.x.push_back(static_cast<double>(m.step));
+      val.y.push_back(m.val_loss);
     }
   }
-  if (hi <= lo) hi = lo + 1;
-  auto x = [&](double s) { return pad + (w - 2 * pad) * s / max_step; };
-  auto y = [&](double v) { return h - pad - (h - 2 * pad) * (v - lo) / (hi - lo); };
-  std::ostringstream train, val;
-  for (const auto& m : lines_) {
-    train << x(m.step) << ',' << y(m.loss) << ' ';
-    if (m.has_val) val << x(m.step) << ',' << y(m.val_loss) << ' ';
-  }
-  write_file_atomically(svg_, [&](std::ostream& out) {
-    out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' font-family='sans-serif' font-size='12'>\n"
-        << "<rect width='100%' height='100%' fill='white'/>\n"
-        << "<line x1='" << pad << "' y1='" << h - pad << "' x2='" << w - pad << "' y2='" << h - pad << "' stroke='black'/>\n"
-        << "<line x1='" << pad << "' y1='" << pad << "' x2='" << pad << "' y2='" << h - pad << "' stroke='black'/>\n"
-        << "<text x='" << pad << "' y='" << pad - 10 << "'>loss (" << hi << " top, " << lo << " bottom)</text>\n"
-        << "<text x='" << w - pad - 80 << "' y='" << h - pad + 30 << "'>step " << max_step << "</text>\n"
-        << "<polyline fill='none' stroke='steelblue' stroke-width='1.5' points='" << train.str() << "'/>\n"
-        << "<polyline fill='none' stroke='darkorange' stroke-width='2' points='" << val.str() << "'/>\n"
-        << "<text x='" << w - 200 << "' y='" << pad << "' fill='steelblue'>train</text>\n"
-        << "<text x='" << w - 140 << "' y='" << pad << "' fill='darkorange'>validation</text>\n</svg>\n";
-  });
+  write_file_atomically(svg_, svg_line_plot("loss", "step", {train, val}));
 }
 
 }  // namespace meshlm

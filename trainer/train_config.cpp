@@ -40,6 +40,11 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.occupancy_kl_weight = occupancy.get("kl_weight", c.occupancy_kl_weight);
   c.occupancy_queries = occupancy.get("queries", c.occupancy_queries);
   c.occupancy_sample_posterior = occupancy.get("sample_posterior", c.occupancy_sample_posterior);
+  ConfigReader probe = r.child("probe");
+  c.probe_data = probe.get("data", c.probe_data);
+  c.probe_shapes = probe.get("shapes", c.probe_shapes);
+  c.probe_every = probe.get("every", c.probe_every);
+  c.probe_samples = probe.get("samples", c.probe_samples);
   c.validate();
   return c;
 }
@@ -61,6 +66,9 @@ void TrainConfig::validate() const {
                "train.objective must be mesh or occupancy, got '" << objective << "'");
   MESHLM_CHECK(occupancy_near_weight >= 0 && occupancy_kl_weight >= 0 && occupancy_queries >= 0,
                "train.occupancy weights and queries must not be negative");
+  MESHLM_CHECK(probe_shapes > 0 && probe_every >= 0 && probe_samples > 0,
+               "train.probe.shapes and samples must be positive, train.probe.every not negative (0: every checkpoint)");
+  MESHLM_CHECK(probe_data.empty() || !occupancy(), "train.probe generates meshes; train.objective occupancy has no decoder to run");
   MESHLM_CHECK(!occupancy() || !packed(), "train.objective occupancy does not pack (train.pack, train.tokens_per_batch)");
 }
 

@@ -55,6 +55,13 @@ struct TrainConfig {
   // decoder read: measured on 8 corpus shapes, 600 steps, samples left the
   // mean's IoU at 0.50 while the mean reached 0.91 (docs/results/pretraining.md).
   bool occupancy_sample_posterior = false;
+  // train.probe.*: after a checkpoint, generate from the first `shapes` of a
+  // held-out dataset and record their CD against training hours
+  // (RUN/probe.jsonl, RUN/probe.svg), every `every` steps (0: at every
+  // checkpoint) and after the last step.
+  std::string probe_data;
+  long probe_shapes = 16, probe_every = 0;
+  int probe_samples = 2048;
   bool bfloat16() const { return precision == "bfloat16"; }
   bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 

@@ -258,7 +258,7 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
 
 }  // namespace
 
-TrainSummary run_training(const TrainRunOptions& o) {
+TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   MESHLM_CHECK(!o.run_dir.empty(), "train: no run folder (--run-dir)");
   // Everything that can be wrong is checked before anything in the run
   // folder is written: a start that fails leaves an earlier run as it was.
@@ -266,6 +266,10 @@ TrainSummary run_training(const TrainRunOptions& o) {
   check_dataset("train.train_data", c.train.train_data);
   if (!c.train.eval_data.empty()) check_dataset("train.eval_data", c.train.eval_data);
   check_against_data(c);
+  if (!c.train.probe_data.empty()) {
+    check_dataset("train.probe.data", c.train.probe_data);
+    MESHLM_CHECK(probe, "train.probe.data is set, but this trainer was started without a probe (meshlm train has one)");
+  }
   const DistributedEnv env = DistributedEnv::from_environment();
   // Rank 0 alone owns the run folder: config, metrics, checkpoints.
   const bool main_rank = env.rank == 0;
@@ -319,6 +323,7 @@ TrainSummary run_training(const TrainRunOptions& o) {
   const long start_step = state.step;
   bool stop = false;
   while (!c.train.budget_spent(state.step, state.tokens) && !stop) {
+    const auto step_start = std::chrono::steady_clock::now();
     if (share) {
       const int now = share->threads();  // one look at the registry per step
       if (now != threads) torch::set_num_threads(threads = now);
@@ -331,9 +336,26 @@ TrainSummary run_training(const TrainRunOptions& o) {
     stop = dist.all_reduce_sum({local_stop ? 1.0 : 0.0})[0] > 0;
     if (!main_rank) continue;
     record_step(r, state, last_step, model, c, o.quiet, *metrics, log);
-    if (state.step % c.train.checkpoint_every == 0 || last_step || stop) {
+    state.train_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
+    const bool probe_now = !c.train.probe_data.empty() &&
+                           (last_step || state.step % (c.train.probe_every > 0 ? c.train.probe_every : c.train.checkpoint_every) == 0);
+    if (state.step % c.train.checkpoint_every == 0 || last_step || stop || probe_now) {
       summary.last_checkpoint = save_checkpoint(o.run_dir, *model, optimizer, state);
       prune_checkpoints(o.run_dir, c.train.keep_last, state.best_step);
+    }
+    if (probe_now) {
+      ProbeRequest p;
+      p.run_dir = o.run_dir;
+      p.checkpoint = summary.last_checkpoint;
+      p.data = c.train.probe_data;
+      p.step = state.step;
+      p.train_seconds = state.train_seconds;
+      p.shapes = c.train.probe_shapes;
+      p.samples = c.train.probe_samples;
+      p.threads = threads;
+      probe(p);
+      torch::set_num_threads(threads);  // the probe may have set its own
+      model->train();
     }
   }
   std::signal(SIGINT, old_int);

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "core/training_probe.hpp"
+
 namespace meshlm {
 
 struct TrainRunOptions {
@@ -27,6 +29,9 @@ struct TrainSummary {
 // unwritable run folder, an existing run without --resume, or a corrupt
 // checkpoint; stops with an Error at a non-finite loss, keeping the last
 // good checkpoint. SIGINT / SIGTERM: finishes the step, checkpoints, returns.
-TrainSummary run_training(const TrainRunOptions& options);
+// `probe` runs train.probe.* after its checkpoints (rank 0; the other ranks
+// wait in the next collective, so distributed.timeout_s must cover it). The
+// CLI passes eval's; a run with train.probe.data and no probe is refused.
+TrainSummary run_training(const TrainRunOptions& options, const ProbeHook& probe = {});
 
 }  // namespace meshlm

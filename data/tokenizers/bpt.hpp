@@ -10,9 +10,10 @@
 // A patch is its centre, written with the centre offsets (a second range of
 // offset tokens, which also marks that a patch starts), then the ring
 // r0 r1 ... rk of the fan: faces (centre, r_i, r_i+1), each in its own
-// orientation. A closed fan repeats r0 at its end. The next centre is the
-// vertex with the most faces not yet written (ties: the previous ring's
-// first, then the lowest in sort order); a centre's faces that do not form
+// orientation. A closed fan repeats r0 at its end. The next centre is, by
+// default (TokenizerOptions::bpt_centre), the previous ring's vertex with
+// the most faces not yet written, else the vertex with the most (ties: the
+// lowest in sort order); a centre's faces that do not form
 // one fan (a non-manifold or inconsistently oriented neighbourhood) are
 // several patches with the same centre. bench/bpt_choices measures these
 // choices against the others.

@@ -22,8 +22,9 @@ struct TokenizerOptions {
   // Largest vertex count polygen_amt can index (its vocabulary grows with it).
   int max_vertices = 4096;
   // bpt's choices (bpt.hpp; bench/bpt_choices measures them): cells per axis
-  // of a block, how the next patch centre is chosen, whether fans follow the
-  // faces' orientation (and keep it) or ignore it.
+  // of a block, how the next patch centre is chosen (kRingMostFaces: the
+  // previous ring's vertex with the most faces left, else kMostFaces'
+  // choice), whether fans follow the faces' orientation (and keep it).
   int bpt_block = 16;
   enum class BptCentre { kMostFaces, kRingMostFaces, kLowest } bpt_centre = BptCentre::kRingMostFaces;
   bool bpt_oriented = true;

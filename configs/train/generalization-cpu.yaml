@@ -1,0 +1,21 @@
+# Base run of issue 21's generalization study (configs/sweeps/
+# generalization-cpu.yaml): the tiny model on make corpus's meshes of 40..100
+# faces, with the loader's reference augmentation (its defaults), long enough
+# that the decoder can learn its whole training split, and a probe of 16
+# held-out shapes every 1000 steps (RUN/probe.svg: their CD against training
+# hours). Data and the pretrained encoder: `make generalization-data`.
+defaults: [tiny.yaml]
+train:
+  train_data: generalization-data/meshes/train.h5
+  eval_data: generalization-data/meshes/eval.h5
+  steps: 20000
+  batch_size: 4
+  lr: 1.0e-3  # the CPU tokenization study's, which learns its 41 meshes in 2000 steps
+  min_lr: 1.0e-4
+  warmup_steps: 200
+  eval_every: 1000
+  eval_batches: 8
+  checkpoint_every: 500
+  keep_last: 2
+  log_every: 50
+  probe: {data: generalization-data/meshes/eval.h5, shapes: 16, every: 1000}

@@ -1,0 +1,50 @@
+#include "core/svg_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace meshlm {
+
+std::string svg_line_plot(const std::string& y_label, const std::string& x_label, const std::vector<PlotSeries>& series) {
+  const double w = 640, h = 360, pad = 48;
+  double x_max = 0, lo = 1e300, hi = -1e300;
+  for (const PlotSeries& s : series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      x_max = std::max(x_max, s.x[i]);
+      lo = std::min(lo, s.low.empty() ? s.y[i] : s.low[i]);
+      hi = std::max(hi, s.high.empty() ? s.y[i] : s.high[i]);
+    }
+  }
+  if (x_max <= 0) x_max = 1;
+  if (!(hi > lo)) {  // no points, or one value
+    lo = lo > 1e299 ? 0 : lo;
+    hi = lo + 1;
+  }
+  auto x = [&](double v) { return pad + (w - 2 * pad) * v / x_max; };
+  auto y = [&](double v) { return h - pad - (h - 2 * pad) * (v - lo) / (hi - lo); };
+  std::ostringstream out;
+  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
+      << "' font-family='sans-serif' font-size='12'>\n"
+      << "<rect width='100%' height='100%' fill='white'/>\n"
+      << "<line x1='" << pad << "' y1='" << h - pad << "' x2='" << w - pad << "' y2='" << h - pad << "' stroke='black'/>\n"
+      << "<line x1='" << pad << "' y1='" << pad << "' x2='" << pad << "' y2='" << h - pad << "' stroke='black'/>\n"
+      << "<text x='" << pad << "' y='" << pad - 10 << "'>" << y_label << " (" << hi << " top, " << lo << " bottom)</text>\n"
+      << "<text x='" << w - pad - 160 << "' y='" << h - pad + 30 << "'>" << x_label << " " << x_max << "</text>\n";
+  double legend_x = w - pad - 70.0 * static_cast<double>(series.size());
+  for (const PlotSeries& s : series) {
+    out << "<polyline fill='none' stroke='" << s.colour << "' stroke-width='" << s.width << "'"
+        << (s.dashed ? " stroke-dasharray='6,4'" : "") << " points='";
+    for (std::size_t i = 0; i < s.x.size(); ++i) out << x(s.x[i]) << ',' << y(s.y[i]) << ' ';
+    out << "'/>\n";
+    for (std::size_t i = 0; i < s.low.size() && i < s.x.size(); ++i)
+      out << "<line x1='" << x(s.x[i]) << "' y1='" << y(s.low[i]) << "' x2='" << x(s.x[i]) << "' y2='" << y(s.high[i])
+          << "' stroke='" << s.colour << "'/>\n";
+    out << "<text x='" << legend_x << "' y='" << pad << "' fill='" << s.colour << "'>" << s.name << "</text>\n";
+    legend_x += 70;
+  }
+  out << "</svg>\n";
+  return out.str();
+}
+
+}  // namespace meshlm

@@ -1,0 +1,71 @@
+// train.probe.*: a run scores its generations on held-out shapes after its
+// checkpoints, against training hours that carry over a resume.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "eval/evaluator.hpp"
+#include "eval/training_probe.hpp"
+#include "tests/temp_dir.hpp"
+#include "tests/tiny_run.hpp"
+#include "trainer/trainer.hpp"
+
+using namespace meshlm;
+namespace fs = std::filesystem;
+
+TEST_CASE("train.probe: held-out CD at each probe against training hours, kept over a resume", "[trainer][probe]") {
+  test::TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir);
+  // The training split as probe data: it has more than 2 shapes (eval.h5 has 1).
+  const std::vector<std::string> overrides = {"train.steps=10", "train.probe.data=" + dir.path("data/train.h5"),
+                                              "train.probe.shapes=2", "train.probe.every=5", "train.probe.samples=256"};
+  TrainRunOptions o{config, dir.path("run"), false, overrides, true, 5};
+  CHECK(run_training(o, run_probe).interrupted);
+  REQUIRE(read_probe_lines(dir.path("run/probe.jsonl")).size() == 1);
+  o.resume = true;
+  o.stop_after = 0;
+  run_training(o, run_probe);
+
+  const std::vector<ProbeLine> lines = read_probe_lines(dir.path("run/probe.jsonl"));
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0].step == 5);
+  CHECK(lines[1].step == 10);
+  CHECK(lines[0].hours > 0);
+  CHECK(lines[1].hours > lines[0].hours);  // the resumed run's hours start where the first stopped
+  for (const ProbeLine& l : lines) {
+    CHECK(l.samples == 2);
+    CHECK(l.floor_cd > 0);
+    CHECK((l.decoded == 0 || std::isfinite(l.cd)));
+  }
+  CHECK(fs::exists(dir.path("run/probe.svg")));
+  CHECK(fs::exists(dir.path("run/probe/step_10/summary.json")));
+
+  // The probe is an evaluation of the checkpoint: eval with the same options
+  // gives the same CD.
+  EvalOptions e;
+  e.checkpoint = dir.path("run/checkpoints/step_10");
+  e.data = dir.path("data/train.h5");
+  e.out = dir.path("eval10");
+  e.limit = 2;
+  e.samples = 256;
+  e.condition_samples = 256;
+  e.perplexity_batches = 1;
+  e.threads = 1;
+  e.progress = false;
+  e.sampling.greedy = true;
+  const EvalSummary s = run_evaluation(e);
+  CHECK(s.samples == 2);
+  if (lines[1].decoded > 0) CHECK(s.cd == lines[1].cd);
+  CHECK(s.decoded == lines[1].decoded);
+
+  // A trainer started without a probe refuses a config that asks for one,
+  // before it writes anything.
+  TrainRunOptions bare{config, dir.path("bare"), false, overrides, true, 0};
+  CHECK_THROWS_WITH(run_training(bare), Catch::Contains("train.probe.data"));
+  CHECK_FALSE(fs::exists(dir.path("bare")));
+  CHECK_THROWS_WITH(run_training({config, dir.path("bad"), false, {"train.probe.shapes=0"}, true, 0}),
+                    Catch::Contains("train.probe.shapes"));
+}
