@@ -3,7 +3,8 @@
 # model, seed and equal training tokens as tokenization-cpu.yaml (AMT's tokens
 # for 2000 steps), so a shorter sequence buys more passes over the meshes for
 # the same compute, and the table says whether the harder grammar costs more
-# than that buys. About 70 minutes on 2 cores; a rerun resumes.
+# than that buys. About 3 hours on 2 cores (bpt twice: as first written,
+# and with references); a rerun resumes.
 #   make sweep-cpu-data CORPUS=../shared/corpus/dev   # or any mesh folder
 #   build/meshlm sweep --config configs/sweeps/tokenization-cpu-compressive.yaml
 sweep:
