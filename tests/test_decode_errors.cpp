@@ -2,9 +2,12 @@
 // DecodeError whose position lies inside the sequence (or at its end).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
+#include <tuple>
 
 #include "core/error.hpp"
+#include "data/tokenizers/bpt.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 #include "tests/decode_position.hpp"
 #include "tests/test_meshes.hpp"
@@ -106,10 +109,16 @@ TEST_CASE("every encoded sequence is accepted by its grammar, which gives the sa
 
 TEST_CASE("random walks through a grammar always decode", "[grammar][property]") {
   std::mt19937 rng(5);
-  for (int bins : {4, 128}) {
+  // The third: small blocks and few references, so that a walk takes bpt's
+  // references often (counted below).
+  long bpt_refs_taken = 0;
+  for (const auto& [bins, block, refs] : {std::tuple{4, 16, 32}, {128, 16, 32}, {16, 4, 8}}) {
     TokenizerOptions opt;
     opt.bins = bins;
     opt.max_vertices = 64;
+    opt.bpt_block = block;
+    opt.bpt_refs = refs;
+    const BptLayout bpt(bins, block, refs);
     for (const auto& name : tokenizer_names()) {
       const auto t = make_tokenizer(name, opt);
       for (int walk = 0; walk < 300; ++walk) {
@@ -127,10 +136,13 @@ TEST_CASE("random walks through a grammar always decode", "[grammar][property]")
           g->advance(tok);
           tokens.push_back(tok);
         }
-        INFO(name << " bins " << bins << " walk " << walk << " length " << tokens.size());
+        INFO(name << " bins " << bins << " block " << block << " walk " << walk << " length " << tokens.size());
         REQUIRE(g->can_end());  // never stuck with nothing allowed
         REQUIRE_NOTHROW(t->decode(tokens));
+        if (name == "bpt" && block == 4)
+          bpt_refs_taken += std::count_if(tokens.begin(), tokens.end(), [&](int k) { return k >= bpt.first_ring_ref(); });
       }
     }
   }
+  CHECK(bpt_refs_taken > 100);
 }
