@@ -17,6 +17,23 @@ using namespace meshlm;
 using test::error_position;
 using test::make_mesh;
 
+namespace {
+// An n x n grid of vertices `spacing` bins apart, height z(i, j), two
+// triangles per cell.
+QuantizedMesh grid_mesh(int n, int spacing, int (*z)(int, int)) {
+  std::vector<std::array<int, 3>> v, f;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) v.push_back({i * spacing, j * spacing, z(i, j)});
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i;
+      f.push_back({a, a + 1, a + n + 1});
+      f.push_back({a, a + n + 1, a + n});
+    }
+  return make_mesh(v, f);
+}
+}  // namespace
+
 
 TEST_CASE("bpt layout: 8^3 blocks of 16^3 cells at 128 bins, partial last blocks", "[bpt]") {
   const BptLayout L(128, 16);
@@ -64,20 +81,10 @@ TEST_CASE("bpt: a block token only where the block changes", "[bpt]") {
 }
 
 TEST_CASE("bpt compresses a grid below 0.3 of the naive sequence, three quarters of amt", "[bpt]") {
-  std::vector<std::array<int, 3>> v, f;
-  const int n = 20;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) v.push_back({i * 6, j * 6, (i * j) % 7});
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i;
-      f.push_back({a, a + 1, a + n + 1});
-      f.push_back({a, a + n + 1, a + n});
-    }
-  const QuantizedMesh grid = make_mesh(v, f);
+  const QuantizedMesh grid = grid_mesh(20, 6, [](int i, int j) { return (i * j) % 7; });
   const auto bpt = make_tokenizer("bpt");
-  const double s_ratio = static_cast<double>(bpt->encode(grid).tokens.size()) / (9.0 * static_cast<double>(f.size()));
-  const double amt = static_cast<double>(make_tokenizer("amt")->encode(grid).tokens.size()) / (9.0 * static_cast<double>(f.size()));
+  const double s_ratio = static_cast<double>(bpt->encode(grid).tokens.size()) / (9.0 * static_cast<double>(grid.faces.rows()));
+  const double amt = static_cast<double>(make_tokenizer("amt")->encode(grid).tokens.size()) / (9.0 * static_cast<double>(grid.faces.rows()));
   INFO("bpt S_Ratio " << s_ratio << ", amt " << amt);
   CHECK(s_ratio < 0.30);
   CHECK(s_ratio < 0.75 * amt);
@@ -112,17 +119,7 @@ TEST_CASE("bpt decode errors name the position and the reason", "[bpt][decode]")
 TEST_CASE("bpt references: a recent vertex in another block is one token, and each saves one", "[bpt]") {
   // A grid across many blocks (6 bins apart), so fans keep returning to
   // vertices of earlier rings in other blocks.
-  std::vector<std::array<int, 3>> v, f;
-  const int n = 12;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) v.push_back({i * 11, j * 11, (i + j) % 5});
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i;
-      f.push_back({a, a + 1, a + n + 1});
-      f.push_back({a, a + n + 1, a + n});
-    }
-  const QuantizedMesh grid = make_mesh(v, f);
+  const QuantizedMesh grid = grid_mesh(12, 11, [](int i, int j) { return (i + j) % 5; });
   TokenizerOptions none;
   none.bpt_refs = 0;
   const auto with = make_tokenizer("bpt"), without = make_tokenizer("bpt", none);
