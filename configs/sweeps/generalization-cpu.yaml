@@ -4,7 +4,8 @@
 # scratch with the decoder, and better than looking up the nearest training
 # mesh (the retrieval row)? Held-out shapes are held out of the encoder's
 # pretraining too (make generalization-data takes them from its eval split).
-# Each training is 20000 steps (about 2.5 hours on 2 cores); a rerun resumes.
+# Each training is 12000 steps (0.8 s/step here: about 2.7 hours on 2 cores,
+# under the issue's 3); a rerun resumes.
 #   make generalization-data
 #   build/meshlm sweep --config configs/sweeps/generalization-cpu.yaml
 sweep:

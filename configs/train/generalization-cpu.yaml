@@ -8,7 +8,7 @@ defaults: [tiny.yaml]
 train:
   train_data: generalization-data/meshes/train.h5
   eval_data: generalization-data/meshes/eval.h5
-  steps: 20000
+  steps: 12000
   batch_size: 4
   lr: 1.0e-3  # the CPU tokenization study's, which learns its 41 meshes in 2000 steps
   min_lr: 1.0e-4
