@@ -1,7 +1,7 @@
 # Base run of issue 21's generalization study (configs/sweeps/
 # generalization-cpu.yaml): the tiny model on make corpus's meshes of 40..100
-# faces, with the loader's reference augmentation (its defaults), long enough
-# that the decoder can learn its whole training split, and a probe of 16
+# faces, with the loader's reference augmentation (its defaults), as long as
+# the issue's 3 hours per training allow here (0.8 s/step), and a probe of 16
 # held-out shapes every 1000 steps (RUN/probe.svg: their CD against training
 # hours). Data and the pretrained encoder: `make generalization-data`.
 defaults: [tiny.yaml]
