@@ -15,24 +15,9 @@
 
 using namespace meshlm;
 using test::error_position;
+using test::grid_mesh;
 using test::make_mesh;
 
-namespace {
-// An n x n grid of vertices `spacing` bins apart, height z(i, j), two
-// triangles per cell.
-QuantizedMesh grid_mesh(int n, int spacing, int (*z)(int, int)) {
-  std::vector<std::array<int, 3>> v, f;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) v.push_back({i * spacing, j * spacing, z(i, j)});
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i;
-      f.push_back({a, a + 1, a + n + 1});
-      f.push_back({a, a + n + 1, a + n});
-    }
-  return make_mesh(v, f);
-}
-}  // namespace
 
 
 TEST_CASE("bpt layout: 8^3 blocks of 16^3 cells at 128 bins, partial last blocks", "[bpt]") {

@@ -41,16 +41,7 @@ QuantizedMesh torus(int n, int m) {
 
 // An open grid of n x n vertices: one hole, its border.
 QuantizedMesh grid(int n) {
-  std::vector<std::array<int, 3>> v, f;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) v.push_back({i * 7, j * 7, (i * j) % 5});
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i;
-      f.push_back({a, a + 1, a + n + 1});
-      f.push_back({a, a + n + 1, a + n});
-    }
-  return make_mesh(v, f);
+  return test::grid_mesh(n, 7, [](int i, int j) { return (i * j) % 5; });
 }
 
 double s_ratio(const Encoded& e, const QuantizedMesh& m) {

@@ -16,6 +16,21 @@ inline QuantizedMesh make_mesh(const std::vector<std::array<int, 3>>& v, const s
   return quantized_mesh_from_lists(v, f, bins);
 }
 
+// An open n x n grid of vertices `spacing` bins apart, height z(i, j), two
+// triangles per cell (one hole: its border).
+inline QuantizedMesh grid_mesh(int n, int spacing, int (*z)(int, int)) {
+  std::vector<std::array<int, 3>> v, f;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) v.push_back({i * spacing, j * spacing, z(i, j)});
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i;
+      f.push_back({a, a + 1, a + n + 1});
+      f.push_back({a, a + n + 1, a + n});
+    }
+  return make_mesh(v, f);
+}
+
 // Random meshes of the shapes that stress strip walks: triangle soups, bumpy
 // grids, fans, edges shared by many faces, and unions of disconnected pieces.
 // Faces come shuffled with their vertex order rotated, as files store them.
