@@ -17,6 +17,9 @@ std::string svg_line_plot(const std::string& y_label, const std::string& x_label
     }
   }
   if (x_max <= 0) x_max = 1;
+  // From 0 (losses and distances are not negative), so a floor at the
+  // lowest value stays visible above the axis.
+  lo = std::min(lo, 0.0);
   if (!(hi > lo)) {  // no points, or one value
     lo = lo > 1e299 ? 0 : lo;
     hi = lo + 1;
@@ -37,6 +40,11 @@ std::string svg_line_plot(const std::string& y_label, const std::string& x_label
         << (s.dashed ? " stroke-dasharray='6,4'" : "") << " points='";
     for (std::size_t i = 0; i < s.x.size(); ++i) out << x(s.x[i]) << ',' << y(s.y[i]) << ' ';
     out << "'/>\n";
+    // A dot per point of a series with intervals (a probe), which also shows
+    // a series of one point, where the line draws nothing.
+    if (!s.low.empty())
+      for (std::size_t i = 0; i < s.x.size(); ++i)
+        out << "<circle cx='" << x(s.x[i]) << "' cy='" << y(s.y[i]) << "' r='3' fill='" << s.colour << "'/>\n";
     for (std::size_t i = 0; i < s.low.size() && i < s.x.size(); ++i)
       out << "<line x1='" << x(s.x[i]) << "' y1='" << y(s.low[i]) << "' x2='" << x(s.x[i]) << "' y2='" << y(s.high[i])
           << "' stroke='" << s.colour << "'/>\n";

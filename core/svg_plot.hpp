@@ -17,7 +17,8 @@ struct PlotSeries {
   bool dashed = false;
 };
 
-// The plot's SVG text; axes span every series' points (and intervals).
+// The plot's SVG text; axes span every series' points (and intervals), the
+// vertical one from 0 or below.
 std::string svg_line_plot(const std::string& y_label, const std::string& x_label, const std::vector<PlotSeries>& series);
 
 }  // namespace meshlm
