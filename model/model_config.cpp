@@ -26,6 +26,7 @@ ModelConfig ModelConfig::read(ConfigReader r) {
   c.encoder.num_freqs = e.get("num_freqs", c.encoder.num_freqs);
   c.encoder.include_pi = e.get("include_pi", c.encoder.include_pi);
   c.encoder.qkv_bias = e.get("qkv_bias", c.encoder.qkv_bias);
+  c.encoder.point_queries = e.get("point_queries", c.encoder.point_queries);
   c.encoder.trainable = e.get("trainable", c.encoder.trainable);
   c.encoder.occupancy_decoder = e.get("occupancy_decoder", c.encoder.occupancy_decoder);
   c.encoder.init = e.get("init", c.encoder.init);
@@ -76,6 +77,7 @@ std::string ModelConfig::to_yaml() const {
   out << YAML::Key << "decoder_layers" << YAML::Value << encoder.decoder_layers;
   out << YAML::Key << "embed_dim" << YAML::Value << encoder.embed_dim << YAML::Key << "num_freqs" << YAML::Value << encoder.num_freqs;
   out << YAML::Key << "include_pi" << YAML::Value << encoder.include_pi << YAML::Key << "qkv_bias" << YAML::Value << encoder.qkv_bias;
+  out << YAML::Key << "point_queries" << YAML::Value << encoder.point_queries;
   out << YAML::Key << "trainable" << YAML::Value << encoder.trainable;
   out << YAML::Key << "occupancy_decoder" << YAML::Value << encoder.occupancy_decoder;
   out << YAML::Key << "init" << YAML::Value << encoder.init << YAML::EndMap;

@@ -33,6 +33,12 @@ struct EncoderConfig {
   int num_freqs = 8;
   bool include_pi = false;
   bool qkv_bias = false;
+  // 3DShape2VecSet's point queries (as CraftsMan's use_downsample): latent i
+  // starts from the embedding of the i-th farthest-point sample of the cloud
+  // plus query[i], not from query[i] alone, so each latent begins anchored
+  // to a part of the shape. No new tensors: the official checkpoint (learned
+  // queries) still loads, and a model file records which way it was trained.
+  bool point_queries = false;
   bool trainable = false;  // the released training code freezes it
   // Builds geo_decoder, the occupancy head of pretraining (train.objective:
   // occupancy); mesh training does not run it.

@@ -41,6 +41,17 @@ void load_encoder_weights(MeshLMImpl& model, const std::string& path) {
     MESHLM_FAIL("model.encoder.init: " << e.what());
   }
   const SafetensorsFile file = read_safetensors(file_path);
+  // Switches that change what the encoder computes without changing a
+  // tensor's shape; official weights carry no config and are learned-query.
+  auto meta = file.metadata.find(kConfigKey);
+  if (meta != file.metadata.end()) {
+    const EncoderConfig source = ModelConfig::from_model_file_text(meta->second, file_path + " [" + kConfigKey + "]").encoder;
+    const EncoderConfig& run = model.config().encoder;
+    MESHLM_CHECK(source.point_queries == run.point_queries && source.include_pi == run.include_pi,
+                 "model.encoder.init: " << file_path << " was trained with encoder.point_queries " << source.point_queries
+                                        << ", include_pi " << source.include_pi << "; this run has " << run.point_queries << ", "
+                                        << run.include_pi << " (set them as the pretraining run had them)");
+  }
   const std::string prefix = "point_encoder.";
   std::vector<std::pair<torch::Tensor, torch::Tensor>> copies;  // (target, source)
   for (const auto& [name, target] : module_tensors(*model.point_encoder)) {

@@ -1,6 +1,7 @@
 #include "model/point_encoder.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
 
@@ -89,7 +90,7 @@ torch::Tensor PerceiverTransformerImpl::forward(torch::Tensor x) {
 }
 
 CrossAttentionEncoderImpl::CrossAttentionEncoderImpl(const EncoderConfig& c)
-    : num_freqs_(c.num_freqs), include_pi_(c.include_pi) {
+    : num_freqs_(c.num_freqs), include_pi_(c.include_pi), point_queries_(c.point_queries) {
   query = register_parameter("query", torch::randn({c.num_latents + 1, c.width}) * 0.02);
   const int fourier_dim = 3 * (2 * c.num_freqs + 1);
   input_proj = register_module("input_proj", nn::Linear(fourier_dim + 3, c.width));
@@ -105,12 +106,36 @@ torch::Tensor fourier_features(const torch::Tensor& xyz, int num_freqs, bool inc
   return torch::cat({xyz, scaled.sin(), scaled.cos()}, -1);
 }
 
+torch::Tensor farthest_point_indices(const torch::Tensor& xyz, int64_t k) {
+  torch::NoGradGuard no_grad;
+  const int64_t b = xyz.size(0), p = xyz.size(1);
+  const torch::Tensor x = xyz.to(torch::kFloat64);  // ties broken the same in every dtype
+  torch::Tensor picked = torch::empty({b, k}, torch::kLong);
+  torch::Tensor nearest = torch::full({b, p}, std::numeric_limits<double>::infinity(), x.options());
+  torch::Tensor next = torch::zeros({b}, torch::kLong);
+  for (int64_t i = 0; i < k; ++i) {
+    picked.select(1, i).copy_(next);
+    const torch::Tensor centre = x.gather(1, next.view({b, 1, 1}).expand({b, 1, 3}));
+    nearest = torch::minimum(nearest, (x - centre).pow(2).sum(-1));
+    next = nearest.argmax(1);
+  }
+  return picked;
+}
+
 torch::Tensor CrossAttentionEncoderImpl::forward(const torch::Tensor& points) {
   using torch::indexing::Slice;
   const torch::Tensor xyz = points.index({"...", Slice(0, 3)});
   const torch::Tensor normals = points.index({"...", Slice(3, 6)});
   const torch::Tensor data = input_proj(torch::cat({fourier_features(xyz, num_freqs_, include_pi_), normals}, -1));
   torch::Tensor latents = query.unsqueeze(0).expand({points.size(0), query.size(0), query.size(1)});
+  if (point_queries_) {
+    const int64_t k = query.size(0) - 1;  // the shape-embedding query stays learned
+    MESHLM_CHECK(points.size(1) >= k, "model.encoder.point_queries needs at least num_latents (" << k << ") points, got "
+                                                                                                   << points.size(1));
+    const torch::Tensor picked = farthest_point_indices(xyz, k);
+    const torch::Tensor anchors = data.gather(1, picked.unsqueeze(-1).expand({-1, -1, data.size(2)}));
+    latents = latents + torch::cat({torch::zeros_like(anchors.narrow(1, 0, 1)), anchors}, 1);
+  }
   latents = self_attn(cross_attn(latents, data));
   return ln_post(latents);
 }

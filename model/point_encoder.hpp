@@ -89,6 +89,10 @@ TORCH_MODULE(ResidualCrossAttentionBlock);
 // [xyz, sin(all), cos(all)]: (..., 3) -> (..., 3 (2F + 1)).
 torch::Tensor fourier_features(const torch::Tensor& xyz, int num_freqs, bool include_pi);
 
+// Indices (B, k) of k farthest-point samples of xyz (B, P, 3), starting at
+// point 0: each next one is the point farthest from those taken.
+torch::Tensor farthest_point_indices(const torch::Tensor& xyz, int64_t k);
+
 // Queries attend to the embedded point cloud once, then self-attention.
 class CrossAttentionEncoderImpl : public torch::nn::Module {
  public:
@@ -99,6 +103,7 @@ class CrossAttentionEncoderImpl : public torch::nn::Module {
  private:
   int num_freqs_;
   bool include_pi_;
+  bool point_queries_;
   torch::Tensor query;
   torch::nn::Linear input_proj{nullptr};
   ResidualCrossAttentionBlock cross_attn{nullptr};

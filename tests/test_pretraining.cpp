@@ -200,3 +200,59 @@ TEST_CASE("train.occupancy.sample_posterior: the mean by default, posterior samp
   CHECK(RunConfig::from_file(dir.path("mean/config.yaml"), {}).train.occupancy_sample_posterior == false);
   CHECK(RunConfig::from_file(dir.path("sampled/config.yaml"), {}).train.occupancy_sample_posterior == true);
 }
+
+TEST_CASE("farthest-point samples: from point 0, each next the farthest from those taken, in any input order", "[pretrain][encoder]") {
+  const torch::Tensor line = torch::tensor({0.0, 0.1, 0.9, 1.0, 0.5, 0.3}).view({1, 6, 1}).expand({1, 6, 3}).contiguous();
+  // 0, then 1.0 (index 3), then 0.5 (4), then 0.3 (5): 0.2 from the nearest taken, where 0.1 and 0.9 are 0.1.
+  CHECK(farthest_point_indices(line, 4).equal(torch::tensor({0, 3, 4, 5}, torch::kLong).view({1, 4})));
+  torch::manual_seed(1);
+  const torch::Tensor cloud = torch::rand({2, 64, 3});
+  torch::Tensor order = torch::cat({torch::zeros({1}, torch::kLong), torch::randperm(63, torch::kLong) + 1});
+  const torch::Tensor shuffled = cloud.index_select(1, order);
+  const torch::Tensor a = farthest_point_indices(cloud, 16), b = farthest_point_indices(shuffled, 16);
+  for (int64_t s = 0; s < 2; ++s)
+    CHECK(cloud[s].index_select(0, a[s]).equal(shuffled[s].index_select(0, b[s])));  // the same points, the same order
+}
+
+TEST_CASE("model.encoder.point_queries: latents start at the cloud's farthest-point samples; init refuses the other way",
+          "[pretrain][encoder][init]") {
+  EncoderConfig c;
+  c.width = 16;
+  c.heads = 2;
+  c.num_latents = 4;
+  c.encoder_layers = 1;
+  c.decoder_layers = 1;
+  c.embed_dim = 4;
+  torch::manual_seed(2);
+  ShapePerceiver learned(c);
+  c.point_queries = true;
+  ShapePerceiver anchored(c);
+  torch::NoGradGuard no_grad;
+  const auto source = module_tensors(*learned);
+  for (const auto& [name, t] : module_tensors(*anchored)) t.copy_(source.at(name));
+  torch::Tensor points = torch::cat({torch::rand({1, 32, 3}) - 0.5, torch::nn::functional::normalize(torch::randn({1, 32, 3}),
+                                                                                                      torch::nn::functional::NormalizeFuncOptions().dim(-1))}, -1);
+  const torch::Tensor with_points = anchored->encode_latents(points), without = learned->encode_latents(points);
+  CHECK_FALSE(torch::allclose(with_points, without, 1e-3, 1e-3));
+  // The cross-attention reads the cloud as a set and FPS picks the same points from any order (point 0 first).
+  const torch::Tensor order = torch::cat({torch::zeros({1}, torch::kLong), torch::randperm(31, torch::kLong) + 1});
+  CHECK(torch::allclose(anchored->encode_latents(points.index_select(1, order)), with_points, 1e-5, 1e-5));
+  CHECK_THROWS_WITH(anchored->encode_latents(points.narrow(1, 0, 3)), Catch::Contains("point_queries") && Catch::Contains("3"));
+}
+
+TEST_CASE("model.encoder.init: an encoder pretrained with other point_queries is refused, naming the switch", "[pretrain][init]") {
+  TempDir dir;
+  test::prepare_data(dir, 8, true);
+  const std::string config = test::write_config(dir);
+  ModelConfig other = RunConfig::from_file(config, {}).model;
+  other.encoder.point_queries = true;
+  MeshLM anchored(other);
+  const std::string file = dir.path("anchored.safetensors");
+  save_model(*anchored, file);
+  const std::string run = dir.path("run");
+  CHECK_THROWS_WITH(run_training({config, run, false, {"model.encoder.init=" + file}, true, 0}),
+                    Catch::Contains(file) && Catch::Contains("point_queries"));
+  CHECK_FALSE(std::filesystem::exists(run));
+  run_training({config, run, false, {"model.encoder.init=" + file, "model.encoder.point_queries=true", "train.steps=2"}, true, 0});
+  CHECK(RunConfig::from_file(run + "/config.yaml", {}).model.encoder.point_queries);
+}
