@@ -59,6 +59,7 @@ add_executable(meshlm_model_tests
   test_packing.cpp
   test_pretraining.cpp
   test_training_probe.cpp
+  test_shipped_configs.cpp
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep meshlm_prepare Catch2::Catch2
                       nlohmann_json::nlohmann_json)

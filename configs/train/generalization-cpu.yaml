@@ -5,6 +5,10 @@
 # held-out shapes every 1000 steps (RUN/probe.svg: their CD against training
 # hours). Data and the pretrained encoder: `make generalization-data`.
 defaults: [tiny.yaml]
+model:
+  # As the pretrained encoder (configs/train/pretrain-occupancy.yaml), so that
+  # frozen, fine-tuned and scratch differ only in their start.
+  encoder: {point_queries: true}
 train:
   train_data: generalization-data/meshes/train.h5
   eval_data: generalization-data/meshes/eval.h5

@@ -8,7 +8,9 @@
 #   build/meshlm eval-occupancy --checkpoint runs/pretrain --data pretrain-data/corpus/eval.h5 --out runs/pretrain-eval
 defaults: [tiny.yaml]
 model:
-  encoder: {trainable: true, occupancy_decoder: true}
+  # Point queries: at 1500 steps, val IoU 0.410 against 0.389 with learned
+  # queries (docs/results/pretraining.md).
+  encoder: {trainable: true, occupancy_decoder: true, point_queries: true}
 train:
   objective: occupancy
   # 1024 of each shape's 4096 stored queries per step (512 uniform, 512 near).
@@ -22,16 +24,16 @@ train:
   occupancy: {near_weight: 1.0, kl_weight: 1.0e-3, queries: 1024, sample_posterior: false}
   train_data: pretrain-data/corpus/train.h5
   eval_data: pretrain-data/corpus/eval.h5
-  steps: 4000
+  steps: 10000  # about 70 minutes here
   batch_size: 8
   points: 1024  # as the tiny mesh runs feed
   lr: 1.0e-3  # 8 corpus shapes, mean decoded, no augmentation: 2e-3 gave IoU 0.91 at step 600
   warmup_start_lr: 1.0e-6
   min_lr: 1.0e-4
   warmup_steps: 200
-  eval_every: 250
+  eval_every: 500
   eval_batches: 16
-  checkpoint_every: 250
+  checkpoint_every: 500
   keep_last: 2
 loader:
   # The loader's reference augmentation: the encoder learns shapes, not poses.
