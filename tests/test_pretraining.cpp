@@ -44,6 +44,17 @@ std::vector<double> logged_losses(const std::string& run) {
   return out;
 }
 
+EncoderConfig small_encoder() {
+  EncoderConfig c;
+  c.width = 16;
+  c.heads = 2;
+  c.num_latents = 4;
+  c.encoder_layers = 1;
+  c.decoder_layers = 1;
+  c.embed_dim = 4;
+  return c;
+}
+
 double bce(double logit, double label) {
   // log(1 + e^-|x|) + max(x, 0) - x y, the stable form, in float64.
   return std::log1p(std::exp(-std::abs(logit))) + std::max(logit, 0.0) - logit * label;
@@ -53,13 +64,7 @@ double bce(double logit, double label) {
 
 TEST_CASE("occupancy loss: BCE on volume and near points and the KL term, as a float64 loop", "[pretrain]") {
   torch::manual_seed(3);
-  EncoderConfig c;
-  c.width = 16;
-  c.heads = 2;
-  c.num_latents = 4;
-  c.encoder_layers = 1;
-  c.decoder_layers = 1;
-  c.embed_dim = 4;
+  EncoderConfig c = small_encoder();
   c.occupancy_decoder = true;
   ShapePerceiver shape(c);
   OccupancyBatch b;
@@ -216,13 +221,7 @@ TEST_CASE("farthest-point samples: from point 0, each next the farthest from tho
 
 TEST_CASE("model.encoder.point_queries: latents start at the cloud's farthest-point samples; init refuses the other way",
           "[pretrain][encoder][init]") {
-  EncoderConfig c;
-  c.width = 16;
-  c.heads = 2;
-  c.num_latents = 4;
-  c.encoder_layers = 1;
-  c.decoder_layers = 1;
-  c.embed_dim = 4;
+  EncoderConfig c = small_encoder();
   torch::manual_seed(2);
   ShapePerceiver learned(c);
   c.point_queries = true;
