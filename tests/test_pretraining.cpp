@@ -219,7 +219,7 @@ TEST_CASE("farthest-point samples: from point 0, each next the farthest from tho
     CHECK(cloud[s].index_select(0, a[s]).equal(shuffled[s].index_select(0, b[s])));  // the same points, the same order
 }
 
-TEST_CASE("model.encoder.point_queries: latents start at the cloud's farthest-point samples; init refuses the other way",
+TEST_CASE("model.encoder.point_queries: latents start at the cloud's farthest-point samples, and read the cloud as a set",
           "[pretrain][encoder][init]") {
   EncoderConfig c = small_encoder();
   torch::manual_seed(2);
