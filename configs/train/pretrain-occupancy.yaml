@@ -24,7 +24,7 @@ train:
   occupancy: {near_weight: 1.0, kl_weight: 1.0e-3, queries: 1024, sample_posterior: false}
   train_data: pretrain-data/corpus/train.h5
   eval_data: pretrain-data/corpus/eval.h5
-  steps: 10000  # about 70 minutes here
+  steps: 10000  # 75 minutes of training here (4487 s, 2 cores)
   batch_size: 8
   points: 1024  # as the tiny mesh runs feed
   lr: 1.0e-3  # 8 corpus shapes, mean decoded, no augmentation: 2e-3 gave IoU 0.91 at step 600
