@@ -20,10 +20,7 @@ std::string svg_line_plot(const std::string& y_label, const std::string& x_label
   // From 0 (losses and distances are not negative), so a floor at the
   // lowest value stays visible above the axis.
   lo = std::min(lo, 0.0);
-  if (!(hi > lo)) {  // no points, or one value
-    lo = lo > 1e299 ? 0 : lo;
-    hi = lo + 1;
-  }
+  if (!(hi > lo)) hi = lo + 1;  // no points, or all at 0
   auto x = [&](double v) { return pad + (w - 2 * pad) * v / x_max; };
   auto y = [&](double v) { return h - pad - (h - 2 * pad) * (v - lo) / (hi - lo); };
   std::ostringstream out;

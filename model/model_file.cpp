@@ -1,5 +1,7 @@
 #include "model/model_file.hpp"
 
+#include <optional>
+
 #include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
 #include "model/weights.hpp"
@@ -8,7 +10,14 @@ namespace meshlm {
 
 namespace {
 constexpr const char* kConfigKey = "meshlm.model_config";
+
+// The model config a meshlm file carries; none in official weights.
+std::optional<ModelConfig> stored_config(const SafetensorsFile& file, const std::string& path) {
+  auto it = file.metadata.find(kConfigKey);
+  if (it == file.metadata.end()) return std::nullopt;
+  return ModelConfig::from_model_file_text(it->second, path + " [" + kConfigKey + "]");
 }
+}  // namespace
 
 void save_model(MeshLMImpl& model, const std::string& path) {
   save_weights(model, path, {{"format", "pt"}, {kConfigKey, model.config().to_yaml()}});
@@ -20,10 +29,9 @@ MeshLM load_model(const std::string& path, const std::string& config_path) {
   if (!config_path.empty()) {
     config = ModelConfig::from_file(config_path);
   } else {
-    auto it = file.metadata.find(kConfigKey);
-    MESHLM_CHECK(it != file.metadata.end(),
-                 path << ": no model config inside (not written by meshlm); pass its config with --model-config");
-    config = ModelConfig::from_model_file_text(it->second, path + " [" + kConfigKey + "]");
+    std::optional<ModelConfig> stored = stored_config(file, path);
+    MESHLM_CHECK(stored, path << ": no model config inside (not written by meshlm); pass its config with --model-config");
+    config = *stored;
   }
   MeshLM model(config);
   // The official checkpoint has no face-count book: it stays initialised.
@@ -43,9 +51,8 @@ void load_encoder_weights(MeshLMImpl& model, const std::string& path) {
   const SafetensorsFile file = read_safetensors(file_path);
   // Switches that change what the encoder computes without changing a
   // tensor's shape; official weights carry no config and are learned-query.
-  auto meta = file.metadata.find(kConfigKey);
-  if (meta != file.metadata.end()) {
-    const EncoderConfig source = ModelConfig::from_model_file_text(meta->second, file_path + " [" + kConfigKey + "]").encoder;
+  if (const std::optional<ModelConfig> stored = stored_config(file, file_path)) {
+    const EncoderConfig& source = stored->encoder;
     const EncoderConfig& run = model.config().encoder;
     MESHLM_CHECK(source.point_queries == run.point_queries && source.include_pi == run.include_pi,
                  "model.encoder.init: " << file_path << " was trained with encoder.point_queries " << source.point_queries

@@ -134,7 +134,7 @@ torch::Tensor CrossAttentionEncoderImpl::forward(const torch::Tensor& points) {
                                                                                                    << points.size(1));
     const torch::Tensor picked = farthest_point_indices(xyz, k);
     const torch::Tensor anchors = data.gather(1, picked.unsqueeze(-1).expand({-1, -1, data.size(2)}));
-    latents = latents + torch::cat({torch::zeros_like(anchors.narrow(1, 0, 1)), anchors}, 1);
+    latents = torch::cat({latents.narrow(1, 0, 1), latents.narrow(1, 1, k) + anchors}, 1);
   }
   latents = self_attn(cross_attn(latents, data));
   return ln_post(latents);

@@ -18,8 +18,6 @@ using test::error_position;
 using test::grid_mesh;
 using test::make_mesh;
 
-
-
 TEST_CASE("bpt layout: 8^3 blocks of 16^3 cells at 128 bins, partial last blocks", "[bpt]") {
   const BptLayout L(128, 16);
   CHECK(L.blocks == 8);
