@@ -9,6 +9,9 @@ model:
   # As the pretrained encoder (configs/train/pretrain-occupancy.yaml), so that
   # frozen, fine-tuned and scratch differ only in their start.
   encoder: {point_queries: true}
+  # As the paper's V2 model: the study's best variant then gives Table 3 by
+  # evaluation alone (eval.faces_scale), without another training.
+  face_count_condition: true
 train:
   train_data: generalization-data/meshes/train.h5
   eval_data: generalization-data/meshes/eval.h5
