@@ -58,6 +58,7 @@ add_executable(meshlm_model_tests
   test_run_folder.cpp
   test_packing.cpp
   test_pretraining.cpp
+  test_weight_average.cpp
   test_training_probe.cpp
   test_shipped_configs.cpp
 )

@@ -5,6 +5,7 @@ add_library(meshlm_trainer
   metrics_log.cpp
   checkpoint.cpp
   trainer.cpp
+  weight_average.cpp
   distributed.cpp
 )
 # c10d lives in libtorch_cpu; its Gloo headers need libgloo-dev.

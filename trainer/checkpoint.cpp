@@ -23,8 +23,19 @@ namespace {
 // An exception's first line: c10's carry a stack trace after it.
 std::string first_line(const std::string& what) { return what.substr(0, what.find('\n')); }
 
-void write_checkpoint_files(const fs::path& tmp, MeshLMImpl& model, torch::optim::Optimizer& optimizer, const TrainState& state) {
-  save_model(model, (tmp / "model.safetensors").string());
+constexpr const char* kLiveWeights = "training.safetensors";
+
+void write_checkpoint_files(const fs::path& tmp, MeshLMImpl& model, torch::optim::Optimizer& optimizer, const TrainState& state,
+                            WeightAverage* average) {
+  std::vector<std::string> files{"model.safetensors", "optimizer.pt", "rng.pt", "state.json"};
+  if (average) {
+    save_model(model, (tmp / kLiveWeights).string());
+    files.push_back(kLiveWeights);
+  }
+  {
+    AveragedWeights averaged(average);
+    save_model(model, (tmp / "model.safetensors").string());
+  }
   // Serialized in memory, then written with checks: LibTorch's file writer
   // finishes its zip in a destructor, and a full disk there is a throw from
   // a destructor (std::terminate, exit 134) instead of an error.
@@ -37,13 +48,13 @@ void write_checkpoint_files(const fs::path& tmp, MeshLMImpl& model, torch::optim
                       {"best_val_loss", state.best_val_loss}, {"best_step", state.best_step},
                       {"tokens", state.tokens}, {"train_seconds", state.train_seconds}};
   write_file_atomically(tmp / "state.json", s.dump(2) + "\n");
-  write_manifest(tmp.string(), {"model.safetensors", "optimizer.pt", "rng.pt", "state.json"});
+  write_manifest(tmp.string(), files);
 }
 
 }  // namespace
 
 std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer,
-                            const TrainState& state) {
+                            const TrainState& state, WeightAverage* average) {
   const fs::path root = fs::path(run_dir) / "checkpoints";
   const fs::path final_dir = root / ("step_" + std::to_string(state.step));
   const fs::path tmp = root / ("step_" + std::to_string(state.step) + ".tmp");
@@ -52,7 +63,7 @@ std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch
   fs::create_directories(tmp, ec);
   MESHLM_CHECK(!ec, tmp.string() << ": cannot create checkpoint folder: " << ec.message() << free_space_note(root));
   try {
-    write_checkpoint_files(tmp, model, optimizer, state);
+    write_checkpoint_files(tmp, model, optimizer, state, average);
     move_into_place(tmp, final_dir);
   } catch (const std::exception& e) {
     // A full disk (or any failed write): no partial folder stays behind to
@@ -74,7 +85,7 @@ std::string save_checkpoint(const std::string& run_dir, MeshLMImpl& model, torch
   return final_dir.string();
 }
 
-TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer) {
+TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::optim::Optimizer& optimizer, WeightAverage* average) {
   const fs::path d(dir);
   verify_manifest(dir);
   const nlohmann::json s = nlohmann::json::parse(std::ifstream(d / "state.json"));
@@ -82,8 +93,9 @@ TrainState load_checkpoint(const std::string& dir, MeshLMImpl& model, torch::opt
   MESHLM_CHECK(format == kCheckpointFormat, (d / "state.json").string()
                                                 << ": checkpoint format " << format << ", this meshlm reads format "
                                                 << kCheckpointFormat << " (start the run over in a new folder)");
-  const SafetensorsFile weights = read_safetensors((d / "model.safetensors").string());
-  load_weights(model, weights, (d / "model.safetensors").string());
+  load_weights(model, read_safetensors((d / "model.safetensors").string()), (d / "model.safetensors").string());
+  if (average) average->reset();
+  if (fs::exists(d / kLiveWeights)) load_weights(model, read_safetensors((d / kLiveWeights).string()), (d / kLiveWeights).string());
   torch::load(optimizer, (d / "optimizer.pt").string());
   torch::Tensor rng;
   torch::load(rng, (d / "rng.pt").string());

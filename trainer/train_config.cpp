@@ -26,6 +26,7 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   MESHLM_CHECK(betas.size() == 2, r.where("betas") << ": needs two numbers");
   c.betas = {betas[0], betas[1]};
   c.grad_clip = r.get("grad_clip", c.grad_clip);
+  c.ema_decay = r.get("ema_decay", c.ema_decay);
   c.eval_every = r.get("eval_every", c.eval_every);
   c.eval_batches = r.get("eval_batches", c.eval_batches);
   c.log_every = r.get("log_every", c.log_every);
@@ -57,6 +58,7 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(betas[0] >= 0 && betas[0] < 1 && betas[1] >= 0 && betas[1] < 1, "train.betas must be in [0, 1)");
   MESHLM_CHECK(eval_every > 0 && log_every > 0 && checkpoint_every > 0 && keep_last >= 1 && eval_batches > 0,
                "train.eval_every, log_every, checkpoint_every, eval_batches, keep_last must be positive");
+  MESHLM_CHECK(ema_decay >= 0 && ema_decay < 1, "train.ema_decay must be in [0, 1) (0: no weight average), got " << ema_decay);
   MESHLM_CHECK(threads >= 0, "train.threads must not be negative");
   MESHLM_CHECK(max_tokens >= 0, "train.max_tokens must not be negative (0: no token budget)");
   MESHLM_CHECK(tokens_per_batch >= 0, "train.tokens_per_batch must not be negative (0: batch_size samples)");
@@ -116,7 +118,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     << c.train.tokens_per_batch << "\n  grad_accum: " << c.train.grad_accum << "\n  points: " << c.train.points
     << "\n  lr: " << c.train.lr << "\n  warmup_start_lr: " << c.train.warmup_start_lr << "\n  min_lr: " << c.train.min_lr
     << "\n  warmup_steps: " << c.train.warmup_steps << "\n  weight_decay: " << c.train.weight_decay << "\n  betas: ["
-    << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  eval_every: "
+    << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  ema_decay: " << c.train.ema_decay << "\n  eval_every: "
     << c.train.eval_every << "\n  eval_batches: " << c.train.eval_batches << "\n  log_every: " << c.train.log_every
     << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
     << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision

@@ -35,6 +35,9 @@ struct TrainConfig {
   double weight_decay = 0.1;
   std::array<double, 2> betas{0.9, 0.999};
   double grad_clip = 1.0;
+  // An exponential moving average of the weights, evaluated and saved for
+  // evaluation (trainer/weight_average.hpp); 0: off.
+  double ema_decay = 0;
   long eval_every = 100, eval_batches = 8;
   long log_every = 10;
   long checkpoint_every = 100;

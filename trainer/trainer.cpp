@@ -25,6 +25,7 @@
 #include "trainer/metrics_log.hpp"
 #include "trainer/schedule.hpp"
 #include "trainer/train_config.hpp"
+#include "trainer/weight_average.hpp"
 
 namespace meshlm {
 
@@ -176,8 +177,8 @@ struct StepResult {
 
 // One optimizer step over train.grad_accum micro-batches, gradients summed
 // over the ranks.
-StepResult train_step(MeshLM& model, torch::optim::AdamW& optimizer, std::vector<torch::Tensor>& params, Loader& loader,
-                      TrainState& state, const RunConfig& c, Distributed& dist, const std::string& run_dir) {
+StepResult train_step(MeshLM& model, torch::optim::AdamW& optimizer, std::vector<torch::Tensor>& params, WeightAverage* average,
+                      Loader& loader, TrainState& state, const RunConfig& c, Distributed& dist, const std::string& run_dir) {
   StepResult r;
   r.lr = learning_rate(c.train, state.step, state.tokens);
   for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(r.lr);
@@ -195,6 +196,7 @@ StepResult train_step(MeshLM& model, torch::optim::AdamW& optimizer, std::vector
   if (c.train.grad_clip > 0) torch::nn::utils::clip_grad_norm_(params, c.train.grad_clip);
   optimizer.step();
   ++state.step;
+  if (average) average->update(state.step);
   state.tokens += r.tokens;
   return r;
 }
@@ -206,8 +208,8 @@ struct StepLog {
   long tokens = 0, steps = 0;
 };
 
-void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM& model, const RunConfig& c, bool quiet,
-                 MetricsLog& metrics, StepLog& log) {
+void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM& model, WeightAverage* average,
+                 const RunConfig& c, bool quiet, MetricsLog& metrics, StepLog& log) {
   log.tokens += r.tokens;
   ++log.steps;
   const bool log_now = state.step % c.train.log_every == 0 || last_step;
@@ -224,6 +226,7 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
   }
   if (eval_now) {
     line.has_val = true;
+    AveragedWeights averaged(average);  // validation scores what evaluation will read
     if (c.train.occupancy()) {
       const OccupancyScores scores = score_occupancy(model, c.train.eval_data, c.loader, c.train.eval_batches, c.train.points,
                                                      occupancy_weights(c.train));
@@ -300,8 +303,11 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   torch::optim::AdamW optimizer(params, torch::optim::AdamWOptions(c.train.lr)
                                             .betas({c.train.betas[0], c.train.betas[1]})
                                             .weight_decay(c.train.weight_decay));
+  std::optional<WeightAverage> average;
+  if (c.train.ema_decay > 0) average.emplace(params, c.train.ema_decay);
+  WeightAverage* avg = average ? &*average : nullptr;
   TrainState state;
-  if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer);  // the model's shape checked
+  if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer, avg);  // the model's shape checked
   if (main_rank) write_run_config(o.run_dir, c.resolved_yaml);
   dist.broadcast_parameters(params);
 
@@ -328,19 +334,19 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
       const int now = share->threads();  // one look at the registry per step
       if (now != threads) torch::set_num_threads(threads = now);
     }
-    const StepResult r = train_step(model, optimizer, params, loader, state, c, dist, o.run_dir);
+    const StepResult r = train_step(model, optimizer, params, avg, loader, state, c, dist, o.run_dir);
     const bool last_step = c.train.budget_spent(state.step, state.tokens);
     summary.last_loss = r.loss;
     // Summed over the ranks so that every rank stops after the same step.
     const bool local_stop = g_stop || (o.stop_after > 0 && state.step - start_step >= o.stop_after);
     stop = dist.all_reduce_sum({local_stop ? 1.0 : 0.0})[0] > 0;
     if (!main_rank) continue;
-    record_step(r, state, last_step, model, c, o.quiet, *metrics, log);
+    record_step(r, state, last_step, model, avg, c, o.quiet, *metrics, log);
     state.train_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
     const bool probe_now = !c.train.probe_data.empty() &&
                            (last_step || state.step % (c.train.probe_every > 0 ? c.train.probe_every : c.train.checkpoint_every) == 0);
     if (state.step % c.train.checkpoint_every == 0 || last_step || stop || probe_now) {
-      summary.last_checkpoint = save_checkpoint(o.run_dir, *model, optimizer, state);
+      summary.last_checkpoint = save_checkpoint(o.run_dir, *model, optimizer, state, avg);
       prune_checkpoints(o.run_dir, c.train.keep_last, state.best_step);
     }
     if (probe_now) {
