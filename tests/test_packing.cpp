@@ -79,7 +79,11 @@ TEST_CASE("a packed batch has the loss and gradients of the same samples padded 
   for (long i = 0; i < 3; ++i) REQUIRE(loader.make_sample(i, static_cast<int>(i), &samples[static_cast<std::size_t>(i)]));
   REQUIRE(samples[0].encoded.tokens.size() != samples[1].encoded.tokens.size());
 
+  // With the face-count condition too: its token is part of every sample's prefix.
+  const bool face_count = GENERATE(false, true);
+  INFO("face_count_condition " << face_count);
   ModelConfig mc = test::tiny_model_config("amt", 128, 100);
+  mc.face_count_condition = face_count;
   torch::manual_seed(0);
   MeshLM model(mc);
   model->to(torch::kFloat64);
@@ -87,7 +91,9 @@ TEST_CASE("a packed batch has the loss and gradients of the same samples padded 
     model->zero_grad();
     SampleBatch b = to_sample_batch(samples, 64, packed);
     b.points = b.points.to(torch::kFloat64);
-    const LossOutput out = packed ? model->forward_packed(b.points, b.packed) : model->forward(b.points, b.tokens);
+    const torch::Tensor face_ids = face_count ? model->face_count_ids(b.faces, false) : torch::Tensor();
+    const LossOutput out =
+        packed ? model->forward_packed(b.points, b.packed, face_ids) : model->forward(b.points, b.tokens, face_ids);
     out.loss.backward();
     std::vector<torch::Tensor> grads{out.loss.detach().reshape({1})};
     for (const auto& p : model->parameters())

@@ -17,6 +17,9 @@ train:
   eval_data: generalization-data/meshes/eval.h5
   steps: 12000
   batch_size: 4
+  # Packed rows: the loss and gradients of the padded batch, 1.25x the useful
+  # tokens per second on this data (bench/bench_packing on this config).
+  pack: true
   lr: 1.0e-3  # the CPU tokenization study's, which learns its 41 meshes in 2000 steps
   min_lr: 1.0e-4
   warmup_steps: 200
