@@ -4,6 +4,8 @@
 # scratch with the decoder, and better than looking up the nearest training
 # mesh (the retrieval row)? Held-out shapes are held out of the encoder's
 # pretraining too (make generalization-data takes them from its eval split).
+# The face-count condition is on (as the paper's V2 model), so the Table 3
+# rows below are evaluations of the same trainings.
 # Each training is 12000 steps (0.8 s/step here: about 2.7 hours on 2 cores,
 # under the issue's 3); a rerun resumes.
 #   make generalization-data
@@ -21,3 +23,26 @@ sweep:
     - {name: finetuned-unseen, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true]}
     - {name: finetuned-seen, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true],
        eval: {data: generalization-data/meshes/train.h5, limit: 32}}
+    # The paper's Table 3 on each training: the face-count condition set to
+    # 0.6 .. 1.4 x each unseen shape's count (1.0 is the unseen row above).
+    # Evaluations only: they share the trainings above.
+    - {name: frozen-unseen-x0.6, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 0.6}}
+    - {name: frozen-unseen-x0.8, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 0.8}}
+    - {name: frozen-unseen-x1.2, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 1.2}}
+    - {name: frozen-unseen-x1.4, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 1.4}}
+    - {name: scratch-unseen-x0.6, train: [model.encoder.trainable=true], eval: {faces_scale: 0.6}}
+    - {name: scratch-unseen-x0.8, train: [model.encoder.trainable=true], eval: {faces_scale: 0.8}}
+    - {name: scratch-unseen-x1.2, train: [model.encoder.trainable=true], eval: {faces_scale: 1.2}}
+    - {name: scratch-unseen-x1.4, train: [model.encoder.trainable=true], eval: {faces_scale: 1.4}}
+    - {name: finetuned-unseen-x0.6, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 0.6}}
+    - {name: finetuned-unseen-x0.8, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 0.8}}
+    - {name: finetuned-unseen-x1.2, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.2}}
+    - {name: finetuned-unseen-x1.4, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.4}}
+  reference:
+    source: "MeshAnything V2 (arXiv 2408.02555v3), Table 3 'Experiments on Face Count Condition' (its V2 model, OPT-350M, up to 1600 faces)"
+    rows:
+      - {name: scale 0.6, cd: 1.822, v_ratio: 0.902, f_ratio: 0.882}
+      - {name: scale 0.8, cd: 1.734, v_ratio: 0.928, f_ratio: 0.912}
+      - {name: scale 1.0, cd: 1.768, v_ratio: 1.127, f_ratio: 1.097}
+      - {name: scale 1.2, cd: 1.814, v_ratio: 1.282, f_ratio: 1.248}
+      - {name: scale 1.4, cd: 1.920, v_ratio: 1.271, f_ratio: 1.252}
