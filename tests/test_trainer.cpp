@@ -164,6 +164,8 @@ TEST_CASE("training: bad input fails before the first step, nothing overwritten"
                     Catch::Contains("train.points 100000 is more than the") && Catch::Contains("points per mesh"));
   CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.tokens_per_batch=100000", "train.max_tokens=5000"}, true, 0}),
                     Catch::Contains("train.max_tokens 5000 is below one batch"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.ema_decay=1"}, true, 0}),
+                    Catch::Contains("train.ema_decay must be in [0, 1)"));
   CHECK_FALSE(std::filesystem::exists(dir.path("r")));  // nothing written by any of them
   run_training({config, dir.path("r"), false, {"train.steps=5"}, true, 0});
   const auto before = losses(dir.path("r"));

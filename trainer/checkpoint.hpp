@@ -2,9 +2,10 @@
 // its metadata), optimizer.pt, rng.pt, state.json and manifest.json (size
 // and FNV-1a hash of every file, written last). With a weight average,
 // model.safetensors holds the average (what evaluation reads) and
-// training.safetensors the live weights (what training resumes from). Written under a temporary
-// name and renamed, so a crash leaves the previous checkpoint intact; a
-// checkpoint whose files do not match its manifest is refused.
+// training.safetensors the live weights (what training resumes from).
+// Written under a temporary name and renamed, so a crash leaves the previous
+// checkpoint intact; a checkpoint whose files do not match its manifest is
+// refused.
 #pragma once
 
 #include <torch/torch.h>
