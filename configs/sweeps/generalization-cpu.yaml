@@ -38,6 +38,14 @@ sweep:
     - {name: finetuned-unseen-x0.8, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 0.8}}
     - {name: finetuned-unseen-x1.2, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.2}}
     - {name: finetuned-unseen-x1.4, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.4}}
+    # The paper's practical claim on shapes the model never saw: Baseline
+    # (9 tokens a face) against AMT at equal CPU-hours. Baseline's step took
+    # 1.8x AMT's here (0.88 against 0.48 s/step, frozen encoder, packed,
+    # steps 20..60 of two alternating pairs of runs), so 6700 steps against
+    # AMT's 12000. The encoder as the study's best variant (frozen, the
+    # official recipe, until the results say otherwise).
+    - {name: baseline-frozen-unseen, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false,
+       model.tokenizer=naive, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01, train.steps=6700]}
   reference:
     source: "MeshAnything V2 (arXiv 2408.02555v3), Table 3 'Experiments on Face Count Condition' (its V2 model, OPT-350M, up to 1600 faces)"
     rows:
