@@ -38,6 +38,12 @@ sweep:
     - {name: finetuned-unseen-x0.8, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 0.8}}
     - {name: finetuned-unseen-x1.2, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.2}}
     - {name: finetuned-unseen-x1.4, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.4}}
+    # Sampled (top-k 50, top-p 0.95, the reference's decoding) instead of
+    # greedy: the frozen run's probes ran to the length limit on 15 of 16
+    # unseen shapes at step 3000, greedy loops that sampling may leave.
+    - {name: frozen-unseen-sampled, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {greedy: false}}
+    - {name: scratch-unseen-sampled, train: [model.encoder.trainable=true], eval: {greedy: false}}
+    - {name: finetuned-unseen-sampled, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {greedy: false}}
     # The paper's practical claim on shapes the model never saw: Baseline
     # (9 tokens a face) against AMT at equal CPU-hours. Baseline's step took
     # 1.8x AMT's here (0.88 against 0.48 s/step, frozen encoder, packed,
