@@ -118,8 +118,8 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
     << c.train.tokens_per_batch << "\n  grad_accum: " << c.train.grad_accum << "\n  points: " << c.train.points
     << "\n  lr: " << c.train.lr << "\n  warmup_start_lr: " << c.train.warmup_start_lr << "\n  min_lr: " << c.train.min_lr
     << "\n  warmup_steps: " << c.train.warmup_steps << "\n  weight_decay: " << c.train.weight_decay << "\n  betas: ["
-    << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  ema_decay: " << c.train.ema_decay << "\n  eval_every: "
-    << c.train.eval_every << "\n  eval_batches: " << c.train.eval_batches << "\n  log_every: " << c.train.log_every
+    << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  ema_decay: " << c.train.ema_decay
+    << "\n  eval_every: " << c.train.eval_every << "\n  eval_batches: " << c.train.eval_batches << "\n  log_every: " << c.train.log_every
     << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
     << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision
     << "\n  objective: " << c.train.objective << "\n  occupancy: {near_weight: " << c.train.occupancy_near_weight

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 #include "core/atomic_file.hpp"
@@ -303,9 +304,9 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   torch::optim::AdamW optimizer(params, torch::optim::AdamWOptions(c.train.lr)
                                             .betas({c.train.betas[0], c.train.betas[1]})
                                             .weight_decay(c.train.weight_decay));
-  std::optional<WeightAverage> average;
-  if (c.train.ema_decay > 0) average.emplace(params, c.train.ema_decay);
-  WeightAverage* avg = average ? &*average : nullptr;
+  const std::unique_ptr<WeightAverage> average =
+      c.train.ema_decay > 0 ? std::make_unique<WeightAverage>(params, c.train.ema_decay) : nullptr;
+  WeightAverage* const avg = average.get();
   TrainState state;
   if (!resume_from.empty()) state = load_checkpoint(resume_from, *model, optimizer, avg);  // the model's shape checked
   if (main_rank) write_run_config(o.run_dir, c.resolved_yaml);

@@ -15,35 +15,37 @@ sweep:
   out: sweeps-out/generalization-cpu
   eval: {limit: 64, samples: 10000, seed: 0, greedy: true, retrieval: train}
   variants:
-    - {name: frozen-unseen, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false]}
-    - {name: frozen-seen, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false],
+    # Each encoder's overrides are named once (&name) and reused (*name):
+    # variants with the same train list share one training.
+    - {name: frozen-unseen, train: &frozen [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false]}
+    - {name: frozen-seen, train: *frozen,
        eval: {data: generalization-data/meshes/train.h5, limit: 32}}
-    - {name: scratch-unseen, train: [model.encoder.trainable=true]}
-    - {name: scratch-seen, train: [model.encoder.trainable=true], eval: {data: generalization-data/meshes/train.h5, limit: 32}}
-    - {name: finetuned-unseen, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true]}
-    - {name: finetuned-seen, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true],
+    - {name: scratch-unseen, train: &scratch [model.encoder.trainable=true]}
+    - {name: scratch-seen, train: *scratch, eval: {data: generalization-data/meshes/train.h5, limit: 32}}
+    - {name: finetuned-unseen, train: &finetuned [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true]}
+    - {name: finetuned-seen, train: *finetuned,
        eval: {data: generalization-data/meshes/train.h5, limit: 32}}
     # The paper's Table 3 on each training: the face-count condition set to
     # 0.6 .. 1.4 x each unseen shape's count (1.0 is the unseen row above).
     # Evaluations only: they share the trainings above.
-    - {name: frozen-unseen-x0.6, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 0.6}}
-    - {name: frozen-unseen-x0.8, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 0.8}}
-    - {name: frozen-unseen-x1.2, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 1.2}}
-    - {name: frozen-unseen-x1.4, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {faces_scale: 1.4}}
-    - {name: scratch-unseen-x0.6, train: [model.encoder.trainable=true], eval: {faces_scale: 0.6}}
-    - {name: scratch-unseen-x0.8, train: [model.encoder.trainable=true], eval: {faces_scale: 0.8}}
-    - {name: scratch-unseen-x1.2, train: [model.encoder.trainable=true], eval: {faces_scale: 1.2}}
-    - {name: scratch-unseen-x1.4, train: [model.encoder.trainable=true], eval: {faces_scale: 1.4}}
-    - {name: finetuned-unseen-x0.6, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 0.6}}
-    - {name: finetuned-unseen-x0.8, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 0.8}}
-    - {name: finetuned-unseen-x1.2, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.2}}
-    - {name: finetuned-unseen-x1.4, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {faces_scale: 1.4}}
+    - {name: frozen-unseen-x0.6, train: *frozen, eval: {faces_scale: 0.6}}
+    - {name: frozen-unseen-x0.8, train: *frozen, eval: {faces_scale: 0.8}}
+    - {name: frozen-unseen-x1.2, train: *frozen, eval: {faces_scale: 1.2}}
+    - {name: frozen-unseen-x1.4, train: *frozen, eval: {faces_scale: 1.4}}
+    - {name: scratch-unseen-x0.6, train: *scratch, eval: {faces_scale: 0.6}}
+    - {name: scratch-unseen-x0.8, train: *scratch, eval: {faces_scale: 0.8}}
+    - {name: scratch-unseen-x1.2, train: *scratch, eval: {faces_scale: 1.2}}
+    - {name: scratch-unseen-x1.4, train: *scratch, eval: {faces_scale: 1.4}}
+    - {name: finetuned-unseen-x0.6, train: *finetuned, eval: {faces_scale: 0.6}}
+    - {name: finetuned-unseen-x0.8, train: *finetuned, eval: {faces_scale: 0.8}}
+    - {name: finetuned-unseen-x1.2, train: *finetuned, eval: {faces_scale: 1.2}}
+    - {name: finetuned-unseen-x1.4, train: *finetuned, eval: {faces_scale: 1.4}}
     # Sampled (top-k 50, top-p 0.95, the reference's decoding) instead of
     # greedy: the frozen run's probes ran to the length limit on 15 of 16
     # unseen shapes at step 3000, greedy loops that sampling may leave.
-    - {name: frozen-unseen-sampled, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false], eval: {greedy: false}}
-    - {name: scratch-unseen-sampled, train: [model.encoder.trainable=true], eval: {greedy: false}}
-    - {name: finetuned-unseen-sampled, train: [model.encoder.init=generalization-data/encoder, model.encoder.trainable=true], eval: {greedy: false}}
+    - {name: frozen-unseen-sampled, train: *frozen, eval: {greedy: false}}
+    - {name: scratch-unseen-sampled, train: *scratch, eval: {greedy: false}}
+    - {name: finetuned-unseen-sampled, train: *finetuned, eval: {greedy: false}}
     # The paper's practical claim on shapes the model never saw: Baseline
     # (9 tokens a face) against AMT at equal CPU-hours. Baseline's step took
     # 1.8x AMT's here (0.88 against 0.48 s/step, frozen encoder, packed,
