@@ -11,6 +11,7 @@ add_library(meshlm_core
   child_process.cpp
   tfevents.cpp
   svg_plot.cpp
+  probe_log.cpp
 )
 target_include_directories(meshlm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(meshlm_core PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json)

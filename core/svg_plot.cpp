@@ -31,7 +31,17 @@ std::string svg_line_plot(const std::string& y_label, const std::string& x_label
       << "<line x1='" << pad << "' y1='" << pad << "' x2='" << pad << "' y2='" << h - pad << "' stroke='black'/>\n"
       << "<text x='" << pad << "' y='" << pad - 10 << "'>" << y_label << " (" << hi << " top, " << lo << " bottom)</text>\n"
       << "<text x='" << w - pad - 160 << "' y='" << h - pad + 30 << "'>" << x_label << " " << x_max << "</text>\n";
-  double legend_x = w - pad - 70.0 * static_cast<double>(series.size());
+  // Each name gets its own width (about 7 px a character at 12 px), so the
+  // legend of a sweep's runs does not overlap.
+  auto legend_width = [](const PlotSeries& s) { return std::max(70.0, 7.0 * static_cast<double>(s.name.size()) + 14); };
+  // One row at the top right; a column there when the row would not fit.
+  double row = 0, widest = 0;
+  for (const PlotSeries& s : series) {
+    row += legend_width(s);
+    widest = std::max(widest, legend_width(s));
+  }
+  const bool one_row = row <= w - 2 * pad;
+  double legend_x = one_row ? w - pad - row : w - pad - widest, legend_y = pad;
   for (const PlotSeries& s : series) {
     out << "<polyline fill='none' stroke='" << s.colour << "' stroke-width='" << s.width << "'"
         << (s.dashed ? " stroke-dasharray='6,4'" : "") << " points='";
@@ -45,8 +55,11 @@ std::string svg_line_plot(const std::string& y_label, const std::string& x_label
     for (std::size_t i = 0; i < s.low.size() && i < s.x.size(); ++i)
       out << "<line x1='" << x(s.x[i]) << "' y1='" << y(s.low[i]) << "' x2='" << x(s.x[i]) << "' y2='" << y(s.high[i])
           << "' stroke='" << s.colour << "'/>\n";
-    out << "<text x='" << legend_x << "' y='" << pad << "' fill='" << s.colour << "'>" << s.name << "</text>\n";
-    legend_x += 70;
+    out << "<text x='" << legend_x << "' y='" << legend_y << "' fill='" << s.colour << "'>" << s.name << "</text>\n";
+    if (one_row)
+      legend_x += legend_width(s);
+    else
+      legend_y += 14;
   }
   out << "</svg>\n";
   return out.str();

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/probe_log.hpp"
 #include "core/tfevents.hpp"
 #include "sweep/sweep_table.hpp"
 #include "trainer/metrics_log.hpp"
@@ -103,8 +104,26 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
   return rows;
 }
 
+bool write_probe_comparison(const fs::path& out, const std::vector<SweepRow>& rows) {
+  std::vector<ProbeCurve> curves;
+  for (const SweepRow& row : rows) {
+    if (row.run.empty()) continue;
+    bool seen = false;
+    for (const ProbeCurve& c : curves) seen = seen || c.name == row.run;
+    if (seen) continue;
+    curves.push_back({row.run, read_probe_lines((out / "runs" / row.run / "probe.jsonl").string())});
+    if (curves.back().lines.empty()) curves.pop_back();
+  }
+  if (curves.empty()) return false;
+  write_file_atomically(out / "probes.svg", probe_svg(curves));
+  return true;
+}
+
 void write_tables(const SweepConfig& c, const fs::path& out, const std::vector<SweepRow>& rows, const std::string& footer) {
-  write_file_atomically(out / "results.md", sweep_table_markdown(rows, c.reference) + footer);
+  const bool probes = write_probe_comparison(out, rows);
+  write_file_atomically(out / "results.md",
+                        sweep_table_markdown(rows, c.reference) + footer +
+                            (probes ? "\nThe runs' probes (train.probe) side by side: probes.svg.\n" : ""));
   write_file_atomically(out / "results.csv", sweep_table_csv(rows));
   for (const SweepRow& row : rows)
     if (row.ok) write_eval_events((out / "variants" / row.name).string(), row);

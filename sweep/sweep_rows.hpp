@@ -17,8 +17,14 @@ namespace meshlm {
 std::vector<SweepRow> collect_rows(const SweepConfig& c, const std::filesystem::path& out,
                                    const std::vector<std::string>& run_of_variant, std::vector<std::string>* failures);
 
-// results.md (the table, then `footer`) and results.csv in `out`, and each
-// evaluated variant's TensorBoard scalars (write_eval_events).
+// out/probes.svg: the probe curves (runs/<run>/probe.jsonl) of the rows'
+// runs, one curve a run, so a reader compares them against training hours.
+// False, and no file, when no run has probed yet.
+bool write_probe_comparison(const std::filesystem::path& out, const std::vector<SweepRow>& rows);
+
+// results.md (the table, then `footer`) and results.csv in `out`, each
+// evaluated variant's TensorBoard scalars (write_eval_events) and
+// probes.svg (write_probe_comparison).
 void write_tables(const SweepConfig& c, const std::filesystem::path& out, const std::vector<SweepRow>& rows,
                   const std::string& footer);
 

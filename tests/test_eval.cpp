@@ -13,10 +13,12 @@
 #include "core/child_process.hpp"
 #include "core/error.hpp"
 #include "core/number_format.hpp"
+#include "core/probe_log.hpp"
 #include "data/dataset.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/summary_compare.hpp"
 #include "sweep/sweep.hpp"
+#include "sweep/sweep_rows.hpp"
 #include "sweep/sweep_table.hpp"
 #include "tests/capture_stdout.hpp"
 #include "tests/fill_disk.hpp"
@@ -274,6 +276,8 @@ TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns ski
   CHECK(md.find("amt-greedy") < md.find("sampling floor"));
   CHECK(md.find("sampling floor") < md.find("*reference:*"));
   CHECK(!fs::exists(dir.path("out/runs/amt-greedy")));
+  CHECK(!fs::exists(dir.path("out/probes.svg")));  // no run probed
+  CHECK(md.find("probes.svg") == std::string::npos);
 
   // A rerun finds everything done and starts nothing.
   const SweepResult again = run_sweep(o);
@@ -298,6 +302,39 @@ TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns ski
   o.config = dir.file("no_source.yaml", head + "  reference: {rows: [{name: p, cd: 1}]}\n");
   CHECK_THROWS_WITH(run_sweep(o), Catch::Contains("source"));
   CHECK(!fs::exists(dir.path("out2/runs/x")));
+}
+
+TEST_CASE("sweep probes.svg: the probe curve of each run once, in the rows' order, only of runs that probed",
+          "[eval][sweep][probe]") {
+  TempDir dir;
+  const fs::path out = dir.path("out");
+  auto probed = [&](const std::string& run, double cd) {
+    ProbeLine l;
+    l.step = 1000;
+    l.hours = 0.2;
+    l.cd = l.cd_lo = l.cd_hi = cd;
+    l.floor_cd = 0.02;
+    write_probe_lines(dir.file("out/runs/" + run + "/probe.jsonl", ""), {l});
+  };
+  auto row = [](const std::string& name, const std::string& run) {
+    SweepRow r;
+    r.name = name;
+    r.run = run;
+    return r;
+  };
+  const std::vector<SweepRow> rows = {row("frozen-unseen", "frozen-unseen"), row("frozen-seen", "frozen-unseen"),
+                                      row("scratch-unseen", "scratch-unseen"), row("finetuned-unseen", "finetuned-unseen")};
+  CHECK_FALSE(write_probe_comparison(out, rows));
+  CHECK(!fs::exists(out / "probes.svg"));
+
+  probed("scratch-unseen", 0.5);
+  probed("frozen-unseen", 0.3);
+  REQUIRE(write_probe_comparison(out, rows));
+  const std::string svg = slurp(out / "probes.svg");
+  CHECK(svg.find(">frozen-unseen</text>") != std::string::npos);
+  CHECK(svg.find(">frozen-unseen</text>") == svg.rfind(">frozen-unseen</text>"));
+  CHECK(svg.find(">frozen-unseen</text>") < svg.find(">scratch-unseen</text>"));
+  CHECK(svg.find("finetuned") == std::string::npos);  // not started: no curve
 }
 
 TEST_CASE("sweep table: intervals in the cells, differences larger than them listed", "[eval][sweep]") {
