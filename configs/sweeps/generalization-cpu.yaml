@@ -6,8 +6,8 @@
 # pretraining too (make generalization-data takes them from its eval split).
 # The face-count condition is on (as the paper's V2 model), so the Table 3
 # rows below are evaluations of the same trainings.
-# Each training is 12000 steps (0.8 s/step here: about 2.7 hours on 2 cores,
-# under the issue's 3); a rerun resumes.
+# Each training is 12000 steps (frozen: 0.46 s/step, 1.5 hours on 2 cores;
+# scratch, whose encoder also trains, about 0.54 s/step); a rerun resumes.
 #   make generalization-data
 #   build/meshlm sweep --config configs/sweeps/generalization-cpu.yaml
 sweep:

@@ -1,7 +1,8 @@
 # Base run of issue 21's generalization study (configs/sweeps/
 # generalization-cpu.yaml): the tiny model on make corpus's meshes of 40..100
-# faces, with the loader's reference augmentation (its defaults), as long as
-# the issue's 3 hours per training allow here (0.8 s/step), and a probe of 16
+# faces, with the loader's reference augmentation (its defaults), 12000 steps
+# (sized at 0.8 s/step for the issue's 3 hours; packed, the frozen run took
+# 0.46 s/step, 1.5 hours), and a probe of 16
 # held-out shapes every 1000 steps (RUN/probe.svg: their CD against training
 # hours). Data and the pretrained encoder: `make generalization-data`.
 defaults: [tiny.yaml]
