@@ -14,6 +14,7 @@ struct ProbeRequest {
   double train_seconds = 0;  // training time of the run so far, resumes included, probes excluded
   long shapes = 16;          // the data's first shapes, the same at every probe
   int samples = 2048;        // surface samples per mesh for the metrics
+  bool greedy = true;        // else eval's sampling, seed 0: a function of the weights either way
   int threads = 1;           // the run's current thread count
 };
 

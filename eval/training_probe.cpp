@@ -22,7 +22,7 @@ void run_probe(const ProbeRequest& r) {
   e.perplexity_batches = 1;
   e.threads = r.threads;
   e.progress = false;
-  e.sampling.greedy = true;
+  e.sampling.greedy = r.greedy;
   const EvalSummary s = run_evaluation(e);
 
   ProbeLine line;

@@ -1,7 +1,7 @@
 // train.probe.*: during a training run, what its generations on shapes it
 // never saw score, against training hours. Each probe evaluates the run's
 // newest checkpoint on the same first shapes of a held-out dataset (greedy,
-// so a probe is a function of the weights), writes the evaluation to
+// or sampled with a fixed seed: a probe is a function of the weights), writes the evaluation to
 // RUN/probe/step_N/ (report.html included), a line to RUN/probe.jsonl and
 // redraws RUN/probe.svg: CD with its interval, and the sampling floor.
 #pragma once

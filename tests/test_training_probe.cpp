@@ -2,8 +2,11 @@
 // checkpoints, against training hours that carry over a resume.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "eval/evaluator.hpp"
@@ -14,6 +17,29 @@
 
 using namespace meshlm;
 namespace fs = std::filesystem;
+
+namespace {
+
+// Per generation of an eval's samples.csv: its length, how it ended and the
+// mesh it decoded to (what a decoding decides; not the timing).
+std::string generation_columns(const std::string& samples_csv) {
+  std::ifstream in(samples_csv);
+  std::string line, out;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::stringstream header(line); std::getline(header, line, ',');) names.push_back(line);
+  const std::vector<std::string> wanted = {"generated_tokens", "status", "num_v", "num_f", "cd"};
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream row(line); std::getline(row, line, ',');) cells.push_back(line);
+    for (std::size_t k = 0; k < names.size() && k < cells.size(); ++k)
+      if (std::find(wanted.begin(), wanted.end(), names[k]) != wanted.end()) out += names[k] + "=" + cells[k] + " ";
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
 
 TEST_CASE("train.probe: held-out CD at each probe against training hours, kept over a resume", "[trainer][probe]") {
   test::TempDir dir;
@@ -68,4 +94,35 @@ TEST_CASE("train.probe: held-out CD at each probe against training hours, kept o
   CHECK_FALSE(fs::exists(dir.path("bare")));
   CHECK_THROWS_WITH(run_training({config, dir.path("bad"), false, {"train.probe.shapes=0"}, true, 0}),
                     Catch::Contains("train.probe.shapes"));
+}
+
+TEST_CASE("train.probe.greedy false: the probe samples as eval does with the same seed", "[trainer][probe]") {
+  test::TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir);
+  const std::vector<std::string> overrides = {"train.steps=5", "train.probe.data=" + dir.path("data/train.h5"),
+                                              "train.probe.shapes=2", "train.probe.samples=256",
+                                              "train.probe.greedy=false"};
+  run_training({config, dir.path("run"), false, overrides, true, 0}, run_probe);
+  REQUIRE(read_probe_lines(dir.path("run/probe.jsonl")).size() == 1);
+
+  auto eval_tokens = [&](bool greedy, const std::string& out) {
+    EvalOptions e;
+    e.checkpoint = dir.path("run/checkpoints/step_5");
+    e.data = dir.path("data/train.h5");
+    e.out = dir.path(out);
+    e.limit = 2;
+    e.samples = 256;
+    e.condition_samples = 256;
+    e.perplexity_batches = 1;
+    e.threads = 1;
+    e.progress = false;
+    e.sampling.greedy = greedy;
+    run_evaluation(e);
+    return generation_columns(dir.path(out + "/samples.csv"));
+  };
+  const std::string probed = generation_columns(dir.path("run/probe/step_5/samples.csv"));
+  INFO(probed);
+  CHECK(probed == eval_tokens(false, "sampled"));
+  CHECK(probed != eval_tokens(true, "greedy"));
 }

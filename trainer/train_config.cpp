@@ -46,6 +46,7 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.probe_shapes = probe.get("shapes", c.probe_shapes);
   c.probe_every = probe.get("every", c.probe_every);
   c.probe_samples = probe.get("samples", c.probe_samples);
+  c.probe_greedy = probe.get("greedy", c.probe_greedy);
   c.validate();
   return c;
 }

@@ -61,10 +61,13 @@ struct TrainConfig {
   // train.probe.*: after a checkpoint, generate from the first `shapes` of a
   // held-out dataset and record their CD against training hours
   // (RUN/probe.jsonl, RUN/probe.svg), every `every` steps (0: at every
-  // checkpoint) and after the last step.
+  // checkpoint) and after the last step. Greedy by default; `greedy: false`
+  // samples as eval does (top-k 50, top-p 0.95, seed 0), which the
+  // generalization study found does not loop where greedy decoding does.
   std::string probe_data;
   long probe_shapes = 16, probe_every = 0;
   int probe_samples = 2048;
+  bool probe_greedy = true;
   bool bfloat16() const { return precision == "bfloat16"; }
   bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 

@@ -359,6 +359,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
       p.train_seconds = state.train_seconds;
       p.shapes = c.train.probe_shapes;
       p.samples = c.train.probe_samples;
+      p.greedy = c.train.probe_greedy;
       p.threads = threads;
       probe(p);
       torch::set_num_threads(threads);  // the probe may have set its own
