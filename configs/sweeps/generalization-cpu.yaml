@@ -33,9 +33,10 @@ sweep:
     - {name: frozen-unseen-x0.8, train: *frozen, eval: {faces_scale: 0.8}}
     - {name: frozen-unseen-x1.2, train: *frozen, eval: {faces_scale: 1.2}}
     - {name: frozen-unseen-x1.4, train: *frozen, eval: {faces_scale: 1.4}}
-    # Sampled (top-k 50, top-p 0.95, the reference's decoding) instead of
-    # greedy: the frozen run's probes ran to the length limit on 15 of 16
-    # unseen shapes at step 3000, greedy loops that sampling may leave.
+    # Sampled (top-k 50, top-p 0.95, as the reference's --sampling; its
+    # default is greedy) instead of greedy: the frozen run's probes ran to
+    # the length limit on 15 of 16 unseen shapes at step 3000, greedy loops
+    # that sampling may leave.
     # It does (frozen: 0 of 64 at the limit, against 41 greedy), so Table 3
     # is also measured sampled, and the two extra seeds show how much of a
     # sampled row is the draw rather than the model.
