@@ -7,7 +7,7 @@
 # The face-count condition is on (as the paper's V2 model), so the Table 3
 # rows below are evaluations of the same trainings.
 # Each training is 12000 steps (frozen: 0.46 s/step, 1.5 hours on 2 cores;
-# scratch, whose encoder also trains, about 0.54 s/step); a rerun resumes.
+# scratch, whose encoder also trains, 0.49 s/step, 1.6 hours); a rerun resumes.
 #   make generalization-data
 #   build/meshlm sweep --config configs/sweeps/generalization-cpu.yaml
 sweep:
