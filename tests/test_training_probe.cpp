@@ -39,6 +39,23 @@ std::string generation_columns(const std::string& samples_csv) {
   return out;
 }
 
+// What the tests' probes run (train.probe.shapes=2, samples=256, on the
+// training split), as an eval of `checkpoint` into `out`.
+EvalOptions eval_as_probe(const test::TempDir& dir, const std::string& checkpoint, const std::string& out, bool greedy) {
+  EvalOptions e;
+  e.checkpoint = dir.path(checkpoint);
+  e.data = dir.path("data/train.h5");
+  e.out = dir.path(out);
+  e.limit = 2;
+  e.samples = 256;
+  e.condition_samples = 256;
+  e.perplexity_batches = 1;
+  e.threads = 1;
+  e.progress = false;
+  e.sampling.greedy = greedy;
+  return e;
+}
+
 }  // namespace
 
 TEST_CASE("train.probe: held-out CD at each probe against training hours, kept over a resume", "[trainer][probe]") {
@@ -71,18 +88,7 @@ TEST_CASE("train.probe: held-out CD at each probe against training hours, kept o
 
   // The probe is an evaluation of the checkpoint: eval with the same options
   // gives the same CD.
-  EvalOptions e;
-  e.checkpoint = dir.path("run/checkpoints/step_10");
-  e.data = dir.path("data/train.h5");
-  e.out = dir.path("eval10");
-  e.limit = 2;
-  e.samples = 256;
-  e.condition_samples = 256;
-  e.perplexity_batches = 1;
-  e.threads = 1;
-  e.progress = false;
-  e.sampling.greedy = true;
-  const EvalSummary s = run_evaluation(e);
+  const EvalSummary s = run_evaluation(eval_as_probe(dir, "run/checkpoints/step_10", "eval10", true));
   CHECK(s.samples == 2);
   if (lines[1].decoded > 0) CHECK(s.cd == lines[1].cd);
   CHECK(s.decoded == lines[1].decoded);
@@ -107,18 +113,7 @@ TEST_CASE("train.probe.greedy false: the probe samples as eval does with the sam
   REQUIRE(read_probe_lines(dir.path("run/probe.jsonl")).size() == 1);
 
   auto eval_tokens = [&](bool greedy, const std::string& out) {
-    EvalOptions e;
-    e.checkpoint = dir.path("run/checkpoints/step_5");
-    e.data = dir.path("data/train.h5");
-    e.out = dir.path(out);
-    e.limit = 2;
-    e.samples = 256;
-    e.condition_samples = 256;
-    e.perplexity_batches = 1;
-    e.threads = 1;
-    e.progress = false;
-    e.sampling.greedy = greedy;
-    run_evaluation(e);
+    run_evaluation(eval_as_probe(dir, "run/checkpoints/step_5", out, greedy));
     return generation_columns(dir.path(out + "/samples.csv"));
   };
   const std::string probed = generation_columns(dir.path("run/probe/step_5/samples.csv"));
