@@ -23,13 +23,15 @@ std::string svg_line_plot(const std::string& y_label, const std::string& x_label
   if (!(hi > lo)) hi = lo + 1;  // no points, or all at 0
   auto x = [&](double v) { return pad + (w - 2 * pad) * v / x_max; };
   auto y = [&](double v) { return h - pad - (h - 2 * pad) * (v - lo) / (hi - lo); };
+  std::ostringstream label;
+  label << y_label << " (" << hi << " top, " << lo << " bottom)";
   std::ostringstream out;
   out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
       << "' font-family='sans-serif' font-size='12'>\n"
       << "<rect width='100%' height='100%' fill='white'/>\n"
       << "<line x1='" << pad << "' y1='" << h - pad << "' x2='" << w - pad << "' y2='" << h - pad << "' stroke='black'/>\n"
       << "<line x1='" << pad << "' y1='" << pad << "' x2='" << pad << "' y2='" << h - pad << "' stroke='black'/>\n"
-      << "<text x='" << pad << "' y='" << pad - 10 << "'>" << y_label << " (" << hi << " top, " << lo << " bottom)</text>\n"
+      << "<text x='" << pad << "' y='" << pad - 10 << "'>" << label.str() << "</text>\n"
       << "<text x='" << w - pad - 160 << "' y='" << h - pad + 30 << "'>" << x_label << " " << x_max << "</text>\n";
   // Each name gets its own width (about 7 px a character at 12 px), so the
   // legend of a sweep's runs does not overlap.
@@ -40,7 +42,8 @@ std::string svg_line_plot(const std::string& y_label, const std::string& x_label
     row += legend_width(s);
     widest = std::max(widest, legend_width(s));
   }
-  const bool one_row = row <= w - 2 * pad;
+  // The row shares the top line with the axis label: it must fit right of it.
+  const bool one_row = row <= w - 2 * pad - 7.0 * static_cast<double>(label.str().size()) - 10;
   double legend_x = one_row ? w - pad - row : w - pad - widest, legend_y = pad;
   for (const PlotSeries& s : series) {
     out << "<polyline fill='none' stroke='" << s.colour << "' stroke-width='" << s.width << "'"

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/probe_log.hpp"
+#include "core/svg_plot.hpp"
 #include "tests/temp_dir.hpp"
 
 using namespace meshlm;
@@ -78,4 +81,39 @@ TEST_CASE("probe_svg: a curve per run with a dot per scored probe, one grey floo
   CHECK(count(apart, ">frozen-unseen floor</text>") == 1);
   CHECK(count(apart, ">scratch-unseen floor</text>") == 1);
   CHECK(count(apart, ">floor</text>") == 0);
+}
+
+TEST_CASE("svg_line_plot: legend entries do not overlap, in a row beside the axis label or else in a column",
+          "[probe][svg]") {
+  // The x of each legend entry and its y, in the order drawn.
+  auto legend = [](const std::string& svg) {
+    std::vector<std::pair<double, double>> at;
+    for (std::size_t p = svg.find("<text x='"); p != std::string::npos; p = svg.find("<text x='", p + 1)) {
+      if (svg.find("fill=", p) > svg.find("</text>", p)) continue;  // the axis labels have no colour
+      const double x = std::stod(svg.substr(p + 9));
+      const double y = std::stod(svg.substr(svg.find("y='", p) + 3));
+      at.push_back({x, y});
+    }
+    return at;
+  };
+  auto series = [](const std::vector<std::string>& names) {
+    std::vector<PlotSeries> s;
+    for (const std::string& n : names) {
+      s.emplace_back(n, "black");
+      s.back().x = {0, 1};
+      s.back().y = {1, 2};
+    }
+    return s;
+  };
+  const auto row = legend(svg_line_plot("CD", "hours", series({"frozen-unseen", "floor"})));
+  REQUIRE(row.size() == 2);
+  CHECK(row[0].second == row[1].second);
+  CHECK(row[1].first - row[0].first >= 7.0 * 13);  // "frozen-unseen" is 13 characters
+  const auto column = legend(svg_line_plot(
+      "held-out CD x10^-2", "hours", series({"frozen-unseen", "scratch-unseen", "finetuned-unseen", "floor"})));
+  REQUIRE(column.size() == 4);
+  for (std::size_t k = 1; k < column.size(); ++k) {
+    CHECK(column[k].first == column[0].first);
+    CHECK(column[k].second >= column[k - 1].second + 12);
+  }
 }
