@@ -24,10 +24,11 @@ nlohmann::ordered_json to_json(const ProbeLine& l) {
           {"condition_accuracy", l.condition_accuracy}, {"samples", l.samples}, {"decoded", l.decoded}};
 }
 
-bool same_floor(const std::vector<ProbeCurve>& curves) {
-  for (const ProbeCurve& c : curves)
-    for (const ProbeLine& l : c.lines)
-      if (!(l.floor_cd == curves.front().lines.front().floor_cd)) return false;
+// Every probe of every curve with the same floor: they probed the same shapes alike.
+bool same_floor(const std::vector<const ProbeCurve*>& curves) {
+  for (const ProbeCurve* c : curves)
+    for (const ProbeLine& l : c->lines)
+      if (!(l.floor_cd == curves.front()->lines.front().floor_cd)) return false;
   return true;
 }
 
@@ -63,17 +64,23 @@ void write_probe_lines(const std::string& path, const std::vector<ProbeLine>& li
 
 std::string probe_svg(const std::vector<ProbeCurve>& curves) {
   static const char* const kColours[] = {"darkorange", "steelblue", "seagreen", "crimson", "purple", "saddlebrown"};
-  std::vector<ProbeCurve> drawn;
+  std::vector<const ProbeCurve*> drawn;
   for (const ProbeCurve& c : curves)
-    if (!c.lines.empty()) drawn.push_back(c);
+    if (!c.lines.empty()) drawn.push_back(&c);
   const bool one_floor = !drawn.empty() && same_floor(drawn);
   std::vector<PlotSeries> series;
+  // The hours all curves span, for the one floor.
+  double first = drawn.empty() ? 0 : drawn.front()->lines.front().hours, last = first;
   for (std::size_t k = 0; k < drawn.size(); ++k) {
     const std::string colour = kColours[k % (sizeof kColours / sizeof *kColours)];
-    PlotSeries cd{drawn[k].name, colour}, floor{drawn[k].name + " floor", colour};
+    PlotSeries cd{drawn[k]->name, colour}, floor{drawn[k]->name + " floor", colour};
     cd.width = 2;
     floor.dashed = true;
-    for (const ProbeLine& l : drawn[k].lines) {
+    for (const ProbeLine& l : drawn[k]->lines) {
+      first = std::min(first, l.hours);
+      last = std::max(last, l.hours);
+      floor.x.push_back(l.hours);
+      floor.y.push_back(100 * l.floor_cd);
       // A probe whose generations all failed to decode has no CD: no point.
       if (!std::isfinite(l.cd)) continue;
       cd.x.push_back(l.hours);
@@ -83,24 +90,14 @@ std::string probe_svg(const std::vector<ProbeCurve>& curves) {
       cd.low.push_back(100 * (interval ? l.cd_lo : l.cd));
       cd.high.push_back(100 * (interval ? l.cd_hi : l.cd));
     }
-    for (const ProbeLine& l : drawn[k].lines) {
-      floor.x.push_back(l.hours);
-      floor.y.push_back(100 * l.floor_cd);
-    }
     series.push_back(cd);
     if (!one_floor) series.push_back(floor);
   }
   if (one_floor) {
     PlotSeries floor{"floor", "gray"};
     floor.dashed = true;
-    double first = drawn.front().lines.front().hours, last = first;
-    for (const ProbeCurve& c : drawn)
-      for (const ProbeLine& l : c.lines) {
-        first = std::min(first, l.hours);
-        last = std::max(last, l.hours);
-      }
     floor.x = {first, last};
-    floor.y.assign(2, 100 * drawn.front().lines.front().floor_cd);
+    floor.y.assign(2, 100 * drawn.front()->lines.front().floor_cd);
     series.push_back(floor);
   }
   return svg_line_plot("held-out CD x10^-2", "training hours", series);

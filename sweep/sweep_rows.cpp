@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
@@ -106,15 +107,13 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
 
 bool write_probe_comparison(const fs::path& out, const std::vector<SweepRow>& rows) {
   std::vector<ProbeCurve> curves;
-  for (const SweepRow& row : rows) {
-    if (row.run.empty()) continue;
-    bool seen = false;
-    for (const ProbeCurve& c : curves) seen = seen || c.name == row.run;
-    if (seen) continue;
-    curves.push_back({row.run, read_probe_lines((out / "runs" / row.run / "probe.jsonl").string())});
-    if (curves.back().lines.empty()) curves.pop_back();
-  }
-  if (curves.empty()) return false;
+  std::set<std::string> read;  // variants share runs: each run once
+  for (const SweepRow& row : rows)
+    if (!row.run.empty() && read.insert(row.run).second)
+      curves.push_back({row.run, read_probe_lines((out / "runs" / row.run / "probe.jsonl").string())});
+  bool probed = false;
+  for (const ProbeCurve& c : curves) probed = probed || !c.lines.empty();
+  if (!probed) return false;
   write_file_atomically(out / "probes.svg", probe_svg(curves));
   return true;
 }
