@@ -249,6 +249,20 @@ void ConfigReader::collect_unknown(std::vector<std::string>* out) const {
   for (const auto& c : *children_) c.collect_unknown(out);
 }
 
+void ConfigReader::collect_asked(std::vector<std::string>* out) const {
+  std::set<std::string> mappings;
+  for (const auto& c : *children_) mappings.insert(c.prefix_);
+  for (const auto& key : *used_)
+    if (!mappings.count(prefix_ + key + ".")) out->push_back(prefix_ + key);
+  for (const auto& c : *children_) c.collect_asked(out);
+}
+
+std::vector<std::string> ConfigReader::asked() const {
+  std::vector<std::string> out;
+  collect_asked(&out);
+  return out;
+}
+
 void ConfigReader::finish() const {
   std::vector<std::string> unknown;
   collect_unknown(&unknown);

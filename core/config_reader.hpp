@@ -39,6 +39,9 @@ class ConfigReader {
 
   // Throws Error naming every key that no get/child/require asked for.
   void finish() const;
+  // The key path ("train.probe.shapes") of every setting asked for below
+  // this reader, present or not: what a dump of the settings must name.
+  std::vector<std::string> asked() const;
 
   // "file:line: key.path" for messages about the value at `key`.
   std::string where(const std::string& key) const;
@@ -56,6 +59,7 @@ class ConfigReader {
   ConfigReader(YAML::Node node, std::shared_ptr<Shared> shared, std::string prefix);
   YAML::Node lookup(const std::string& key);
   void collect_unknown(std::vector<std::string>* out) const;
+  void collect_asked(std::vector<std::string>* out) const;
 
   YAML::Node node_;
   std::shared_ptr<Shared> shared_;

@@ -10,6 +10,7 @@
 #include "model/model_config.hpp"
 #include "sweep/sweep.hpp"
 #include "trainer/train_config.hpp"
+#include "tests/temp_dir.hpp"
 
 using namespace meshlm;
 namespace fs = std::filesystem;
@@ -22,6 +23,16 @@ std::vector<std::string> yaml_files(const std::string& folder) {
     if (entry.path().extension() == ".yaml") out.push_back(entry.path().string());
   return out;
 }
+
+bool has_key_path(const YAML::Node& node, const std::string& path) {
+  const std::size_t dot = path.find('.');
+  if (!node.IsMap()) return false;
+  const YAML::Node value = node[path.substr(0, dot)];
+  if (!value) return false;
+  return dot == std::string::npos || has_key_path(value, path.substr(dot + 1));
+}
+
+std::string without_first_line(const std::string& text) { return text.substr(text.find('\n') + 1); }
 
 }  // namespace
 
@@ -52,4 +63,28 @@ TEST_CASE("every shipped config reads: model, data, train and sweep files", "[co
     ++read;
   }
   CHECK(read >= 18);
+}
+
+// A run folder's config.yaml is what eval, generate and a resume read the
+// run's settings from: a setting left out of it would silently be its
+// default there.
+TEST_CASE("a run's config.yaml names every setting the run was read with and reads back to the same run", "[config]") {
+  test::TempDir dir;
+  for (const std::string& path : yaml_files("train")) {
+    INFO(path);
+    ConfigReader r = ConfigReader::from_file(path, {"train.probe.greedy=false", "train.probe.shapes=5", "train.lr=0.00033333"});
+    const RunConfig c = RunConfig::read(r);
+    const YAML::Node resolved = YAML::Load(c.resolved_yaml);
+    const std::vector<std::string> asked = r.asked();
+    CHECK(asked.size() >= 60);
+    for (const std::string& key : asked) {
+      INFO(key);
+      CHECK(has_key_path(resolved, key));
+    }
+    const RunConfig back = RunConfig::from_file(dir.file("config.yaml", c.resolved_yaml), {});
+    CHECK_FALSE(back.train.probe_greedy);
+    CHECK(back.train.probe_shapes == 5);
+    CHECK(back.train.lr == 0.00033333);
+    CHECK(without_first_line(back.resolved_yaml) == without_first_line(c.resolved_yaml));
+  }
 }

@@ -1,6 +1,6 @@
 #include "trainer/train_config.hpp"
 
-#include <sstream>
+#include <yaml-cpp/yaml.h>
 
 #include "core/error.hpp"
 
@@ -75,9 +75,63 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(!occupancy() || !packed(), "train.objective occupancy does not pack (train.pack, train.tokens_per_batch)");
 }
 
+namespace {
+
+// config.yaml of a run: every setting it was read with, defaults included,
+// so that the run folder alone says how it was trained and reads back to
+// the same run (test: every key the readers ask for is in it).
+std::string run_config_yaml(const RunConfig& c) {
+  const TrainConfig& t = c.train;
+  YAML::Emitter y;
+  y << YAML::BeginMap << YAML::Key << "train" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "train_data" << YAML::Value << t.train_data << YAML::Key << "eval_data" << YAML::Value << t.eval_data;
+  y << YAML::Key << "steps" << YAML::Value << t.steps << YAML::Key << "max_tokens" << YAML::Value << t.max_tokens;
+  y << YAML::Key << "batch_size" << YAML::Value << t.batch_size << YAML::Key << "pack" << YAML::Value << t.pack;
+  y << YAML::Key << "tokens_per_batch" << YAML::Value << t.tokens_per_batch << YAML::Key << "grad_accum" << YAML::Value << t.grad_accum;
+  y << YAML::Key << "points" << YAML::Value << t.points;
+  y << YAML::Key << "lr" << YAML::Value << t.lr << YAML::Key << "warmup_start_lr" << YAML::Value << t.warmup_start_lr;
+  y << YAML::Key << "min_lr" << YAML::Value << t.min_lr << YAML::Key << "warmup_steps" << YAML::Value << t.warmup_steps;
+  y << YAML::Key << "weight_decay" << YAML::Value << t.weight_decay;
+  y << YAML::Key << "betas" << YAML::Value << YAML::Flow << YAML::BeginSeq << t.betas[0] << t.betas[1] << YAML::EndSeq;
+  y << YAML::Key << "grad_clip" << YAML::Value << t.grad_clip << YAML::Key << "ema_decay" << YAML::Value << t.ema_decay;
+  y << YAML::Key << "eval_every" << YAML::Value << t.eval_every << YAML::Key << "eval_batches" << YAML::Value << t.eval_batches;
+  y << YAML::Key << "log_every" << YAML::Value << t.log_every << YAML::Key << "checkpoint_every" << YAML::Value << t.checkpoint_every;
+  y << YAML::Key << "keep_last" << YAML::Value << t.keep_last << YAML::Key << "seed" << YAML::Value << t.seed;
+  y << YAML::Key << "threads" << YAML::Value << t.threads << YAML::Key << "precision" << YAML::Value << t.precision;
+  y << YAML::Key << "objective" << YAML::Value << t.objective;
+  y << YAML::Key << "occupancy" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  y << YAML::Key << "near_weight" << YAML::Value << t.occupancy_near_weight << YAML::Key << "kl_weight" << YAML::Value
+    << t.occupancy_kl_weight;
+  y << YAML::Key << "queries" << YAML::Value << t.occupancy_queries << YAML::Key << "sample_posterior" << YAML::Value
+    << t.occupancy_sample_posterior << YAML::EndMap;
+  y << YAML::Key << "probe" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  y << YAML::Key << "data" << YAML::Value << t.probe_data << YAML::Key << "shapes" << YAML::Value << t.probe_shapes;
+  y << YAML::Key << "every" << YAML::Value << t.probe_every << YAML::Key << "samples" << YAML::Value << t.probe_samples;
+  y << YAML::Key << "greedy" << YAML::Value << t.probe_greedy << YAML::EndMap;
+  y << YAML::EndMap;
+  const LoaderConfig& l = c.loader;
+  y << YAML::Key << "loader" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "shuffle" << YAML::Value << l.shuffle << YAML::Key << "resample_points" << YAML::Value << l.resample_points;
+  y << YAML::Key << "max_seq_ratio" << YAML::Value << l.max_seq_ratio << YAML::Key << "prefetch" << YAML::Value << l.prefetch;
+  y << YAML::Key << "augment" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  y << YAML::Key << "enabled" << YAML::Value << l.augment << YAML::Key << "scale_min" << YAML::Value << l.scale_min;
+  y << YAML::Key << "scale_max" << YAML::Value << l.scale_max << YAML::Key << "rotate" << YAML::Value << l.rotate;
+  y << YAML::Key << "shift_scale" << YAML::Value << l.shift_scale << YAML::EndMap << YAML::EndMap;
+  y << YAML::Key << "distributed" << YAML::Value << YAML::BeginMap << YAML::Key << "timeout_s" << YAML::Value
+    << c.distributed_timeout_s << YAML::EndMap << YAML::EndMap;
+  return "# resolved from " + c.source + "\n" + c.model.to_yaml() + "\n" + y.c_str() + "\n";
+}
+
+}  // namespace
+
 RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::string>& overrides) {
   ConfigReader r = ConfigReader::from_file(path, overrides);
+  return read(r);
+}
+
+RunConfig RunConfig::read(ConfigReader& r) {
   RunConfig c;
+  const std::string path = r.file();
   c.source = path;
   c.model = ModelConfig::read(r.child("model"));
   ConfigReader train = r.child("train");
@@ -110,28 +164,7 @@ RunConfig RunConfig::from_file(const std::string& path, const std::vector<std::s
                                               << c.train.tokens_per_batch << " tokens (train.tokens_per_batch)");
   c.loader.seed = c.train.seed;
   c.loader.max_tokens = c.model.max_mesh_tokens() - 2;  // bos and eos take two positions
-  std::ostringstream y;
-  y << std::boolalpha;
-  y << "# resolved from " << path << "\n" << c.model.to_yaml() << "\n";
-  y << "train:\n  train_data: " << c.train.train_data << "\n  eval_data: " << c.train.eval_data << "\n  steps: " << c.train.steps
-    << "\n  max_tokens: " << c.train.max_tokens
-    << "\n  batch_size: " << c.train.batch_size << "\n  pack: " << c.train.pack << "\n  tokens_per_batch: "
-    << c.train.tokens_per_batch << "\n  grad_accum: " << c.train.grad_accum << "\n  points: " << c.train.points
-    << "\n  lr: " << c.train.lr << "\n  warmup_start_lr: " << c.train.warmup_start_lr << "\n  min_lr: " << c.train.min_lr
-    << "\n  warmup_steps: " << c.train.warmup_steps << "\n  weight_decay: " << c.train.weight_decay << "\n  betas: ["
-    << c.train.betas[0] << ", " << c.train.betas[1] << "]\n  grad_clip: " << c.train.grad_clip << "\n  ema_decay: " << c.train.ema_decay
-    << "\n  eval_every: " << c.train.eval_every << "\n  eval_batches: " << c.train.eval_batches << "\n  log_every: " << c.train.log_every
-    << "\n  checkpoint_every: " << c.train.checkpoint_every << "\n  keep_last: " << c.train.keep_last << "\n  seed: "
-    << c.train.seed << "\n  threads: " << c.train.threads << "\n  precision: " << c.train.precision
-    << "\n  objective: " << c.train.objective << "\n  occupancy: {near_weight: " << c.train.occupancy_near_weight
-    << ", kl_weight: " << c.train.occupancy_kl_weight << ", queries: " << c.train.occupancy_queries
-    << ", sample_posterior: " << (c.train.occupancy_sample_posterior ? "true" : "false") << "}\n";
-  y << "loader:\n  shuffle: " << c.loader.shuffle << "\n  resample_points: " << c.loader.resample_points
-    << "\n  max_seq_ratio: " << c.loader.max_seq_ratio << "\n  prefetch: "
-    << c.loader.prefetch << "\n  augment: {enabled: " << c.loader.augment << ", scale_min: " << c.loader.scale_min
-    << ", scale_max: " << c.loader.scale_max << ", rotate: " << c.loader.rotate << ", shift_scale: " << c.loader.shift_scale << "}\n";
-  y << "distributed:\n  timeout_s: " << c.distributed_timeout_s << "\n";
-  c.resolved_yaml = y.str();
+  c.resolved_yaml = run_config_yaml(c);
   return c;
 }
 

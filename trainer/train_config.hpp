@@ -92,6 +92,9 @@ struct RunConfig {
   std::map<std::string, std::string> where;
 
   static RunConfig from_file(const std::string& path, const std::vector<std::string>& overrides);
+  // As from_file, from a reader (finished here): r.asked() then lists the
+  // keys read.
+  static RunConfig read(ConfigReader& r);
 };
 
 }  // namespace meshlm
