@@ -93,8 +93,12 @@ ModelConfig ModelConfig::from_yaml_text(const std::string& text, const std::stri
 }
 
 ModelConfig ModelConfig::from_model_file_text(const std::string& text, const std::string& source) {
-  ModelConfig c = from_yaml_text(text, source);
-  if (!YAML::Load(text)["model"]["bpt_block"]) {
+  ConfigReader r = ConfigReader::from_string(text, source);
+  ConfigReader model = r.child("model");
+  const bool before_bpt_block = !model.has("bpt_block");
+  ModelConfig c = read(model);
+  r.finish();
+  if (before_bpt_block) {
     c.bpt_refs = 0;
     c.bpt_centre = "most_faces";
   }
