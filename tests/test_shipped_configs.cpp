@@ -72,7 +72,7 @@ TEST_CASE("a run's config.yaml names every setting the run was read with and rea
   test::TempDir dir;
   for (const std::string& path : yaml_files("train")) {
     INFO(path);
-    ConfigReader r = ConfigReader::from_file(path, {"train.probe.greedy=false", "train.probe.shapes=5", "train.lr=0.00033333"});
+    ConfigReader r = ConfigReader::from_file(path, {"train.probe.greedy=false", "train.probe.shapes=5", "train.lr=0.000333333333333333"});
     const RunConfig c = RunConfig::read(r);
     const YAML::Node resolved = YAML::Load(c.resolved_yaml);
     const std::vector<std::string> asked = r.asked();
@@ -84,7 +84,7 @@ TEST_CASE("a run's config.yaml names every setting the run was read with and rea
     const RunConfig back = RunConfig::from_file(dir.file("config.yaml", c.resolved_yaml), {});
     CHECK_FALSE(back.train.probe_greedy);
     CHECK(back.train.probe_shapes == 5);
-    CHECK(back.train.lr == 0.00033333);
+    CHECK(back.train.lr == 0.000333333333333333);  // all 17 digits, not a stream's default 6
     CHECK(without_first_line(back.resolved_yaml) == without_first_line(c.resolved_yaml));
   }
 }
