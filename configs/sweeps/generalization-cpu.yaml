@@ -7,7 +7,8 @@
 # The face-count condition is on (as the paper's V2 model), so the Table 3
 # rows below are evaluations of the same trainings.
 # Each training is 12000 steps (frozen: 0.46 s/step, 1.5 hours on 2 cores;
-# scratch, whose encoder also trains, 0.49 s/step, 1.6 hours); a rerun resumes.
+# scratch, whose encoder also trains, 0.49 s/step, 1.6 hours; fine-tuned 0.54
+# s/step, 1.8 hours); a rerun resumes.
 #   make generalization-data
 #   build/meshlm sweep --config configs/sweeps/generalization-cpu.yaml
 sweep:
@@ -64,8 +65,9 @@ sweep:
     # (9 tokens a face) against AMT at equal CPU-hours. Baseline's step took
     # 1.8x AMT's here (0.88 against 0.48 s/step, frozen encoder, packed,
     # steps 20..60 of two alternating pairs of runs), so 6700 steps against
-    # AMT's 12000. The encoder as the study's best variant (frozen, the
-    # official recipe, until the results say otherwise).
+    # AMT's 12000. The encoder as the study's best variant: frozen, the
+    # official recipe (sampled CD 14.70 against fine-tuned's 15.65 and
+    # scratch's 18.12, condition accuracy 0.52 against 0.33 and 0.19).
     - {name: baseline-frozen-unseen, train: &baseline [model.encoder.init=generalization-data/encoder, model.encoder.trainable=false,
        model.tokenizer=naive, model.max_seq_ratio=1.0, loader.max_seq_ratio=1.01, train.steps=6700]}
     - {name: baseline-frozen-unseen-sampled, train: *baseline, eval: {greedy: false}}
