@@ -10,6 +10,9 @@ of samples.csv that decoded:
   CD / floor        median of each shape's CD over its sampling floor, for
                     the generation and for retrieval
   V/F               median vertices per face, generated and ground truth
+  faces             median face count, generated and ground truth, and
+                    their correlation over shapes: whether a model's face
+                    count follows each shape's or is one count for all
   near misses       share of a mesh's vertices that have another vertex at
                     most one bin away (the meshes are written quantized: a
                     bin is 1/BINS of the unit box, BINS 128 unless --bins
@@ -71,6 +74,10 @@ def summarize(folder, bins):
     else:
         lines.append(f"  CD / floor        generated {np.nanmedian(cd / floor):.2f} (median; no retrieval column)")
     lines.append(f"  V/F               generated {np.median(gen_vf):.2f}, ground truth {np.median(gt_vf):.2f} (medians)")
+    gen_f = np.array([number(r["num_f"]) for r in rows])
+    gt_f = np.array([number(r["gt_faces"]) for r in rows])
+    corr = np.corrcoef(gen_f, gt_f)[0, 1] if len(rows) > 2 and gen_f.std() > 0 and gt_f.std() > 0 else float("nan")
+    lines.append(f"  faces             generated {np.median(gen_f):.0f}, ground truth {np.median(gt_f):.0f} (medians), correlation {corr:.2f}")
     gen = sorted(glob.glob(os.path.join(folder, "meshes", "*.gen.obj")))
     gt = sorted(glob.glob(os.path.join(folder, "meshes", "*.gt.obj")))
     if gen and gt:
