@@ -15,6 +15,8 @@ std::function<int()> add_sweep_command(CLI::App& app) {
   sub->add_option("--parallel", o->parallel, "variants run at once")->capture_default_str();
   sub->add_option("--threads", o->threads, "threads per child process (0: cores / parallel)")->capture_default_str();
   sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->add_option("--variants", o->variants, "run only these variants (comma-separated names) and their trainings")
+      ->delimiter(',');
   return [o] {
     o->meshlm = current_executable();
     const SweepResult r = run_sweep(*o);

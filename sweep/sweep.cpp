@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -239,6 +240,10 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
   auto& jobs = plan.jobs;
   auto& train_job = plan.train_job;
   auto& run_of_variant = plan.run_of_variant;
+  // The trainings that the chosen variants (--variants; all by default) need.
+  std::set<std::string> needed;
+  for (std::size_t i = 0; i < c.variants.size(); ++i)
+    if (o.chosen(c.variants[i].name)) needed.insert(join(c.variants[i].train));
   std::map<std::string, std::string> run_of_overrides;
   for (std::size_t i = 0; i < c.variants.size(); ++i) {
     const SweepVariant& v = c.variants[i];
@@ -247,7 +252,9 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
       const std::string run = v.name;
       run_of_overrides[key] = run;
       const fs::path dir = out / "runs" / run;
-      if (fs::exists(dir / "done.json")) {
+      if (!needed.count(key)) {
+        // Not asked for: neither trained nor checked.
+      } else if (fs::exists(dir / "done.json")) {
         // A finished run of another length (the base config changed since) would
         // be evaluated as if it were this sweep's.
         const long trained = trained_so_far(dir).first;
@@ -280,7 +287,7 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
   for (std::size_t i = 0; i < c.variants.size(); ++i) {
     const SweepVariant& v = c.variants[i];
     const fs::path dir = out / "variants" / v.name;
-    if (fs::exists(dir / "summary.json")) continue;
+    if (!o.chosen(v.name) || fs::exists(dir / "summary.json")) continue;
     Job j;
     j.run = run_of_variant[i];
     j.variant = i;
@@ -377,6 +384,15 @@ double run_jobs(SweepPlan& plan, const SweepConfig& c, const SweepOptions& o) {
 SweepResult run_sweep(const SweepOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const SweepConfig c = SweepConfig::from_file(o.config);
+  for (const std::string& name : o.variants) {
+    bool known = false;
+    std::string names;
+    for (const auto& v : c.variants) {
+      known = known || v.name == name;
+      names += (names.empty() ? "" : ", ") + v.name;
+    }
+    MESHLM_CHECK(known, "sweep " << c.source << ": --variants: no variant named '" << name << "' (its variants: " << names << ")");
+  }
   MESHLM_CHECK(o.parallel >= 1 && o.parallel <= kMaxChildren, "sweep: --parallel must be in 1.." << kMaxChildren);
   const fs::path out(c.out);
   std::error_code ec;
@@ -392,6 +408,13 @@ SweepResult run_sweep(const SweepOptions& o) {
   SweepResult result;
   std::vector<std::string> failures;
   result.rows = collect_rows(c, out, run_of_variant, &failures);
+  // Variants left out by --variants are in the tables as they stand, not failures.
+  auto left_out = [&](const std::string& failure) {
+    for (const std::string& name : o.variants)
+      if (failure.rfind(name + ": ", 0) == 0) return false;
+    return !o.variants.empty();
+  };
+  failures.erase(std::remove_if(failures.begin(), failures.end(), left_out), failures.end());
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   result.child_seconds = child_seconds;
   std::ostringstream footer;

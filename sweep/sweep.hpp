@@ -24,6 +24,7 @@
 // an error; running it again resumes.
 #pragma once
 
+#include <algorithm>
 #include <limits>
 #include <map>
 #include <string>
@@ -82,6 +83,12 @@ struct SweepOptions {
   int parallel = 1;
   int threads = 0;     // per child; 0: cores / parallel
   bool quiet = false;
+  // Only these variants (and the trainings they need) run; empty: all. The
+  // tables still list every variant, with what exists of the others.
+  std::vector<std::string> variants;
+  bool chosen(const std::string& name) const {
+    return variants.empty() || std::find(variants.begin(), variants.end(), name) != variants.end();
+  }
 };
 
 struct SweepRow {

@@ -304,6 +304,42 @@ TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns ski
   CHECK(!fs::exists(dir.path("out2/runs/x")));
 }
 
+TEST_CASE("meshlm sweep --variants: only the named variants and the trainings they need run", "[eval][sweep]") {
+  TempDir dir;
+  test::prepare_data(dir);
+  test::write_config(dir);
+  const std::string out = dir.path("out");
+  // "late-greedy" shares "early"'s training, which is named after "early".
+  const std::string sweep = dir.file("sweep.yaml", "sweep:\n  base: run.yaml\n  out: " + out +
+                                                       "\n  train: [train.steps=3]\n  eval: {limit: 1, samples: 200}\n"
+                                                       "  variants:\n"
+                                                       "    - {name: early, train: [train.lr=0.001]}\n"
+                                                       "    - {name: other, train: [train.lr=0.002]}\n"
+                                                       "    - {name: late-greedy, train: [train.lr=0.001], eval: {greedy: true}}\n");
+  SweepOptions o = quiet_sweep(sweep);
+  o.variants = {"nope"};
+  CHECK_THROWS_WITH(run_sweep(o), Catch::Contains("no variant named 'nope'") && Catch::Contains("early, other, late-greedy"));
+  CHECK(!fs::exists(out + "/runs/early"));
+
+  o.variants = {"late-greedy"};
+  const SweepResult r = run_sweep(o);  // the others left out are not failures
+  REQUIRE(r.rows.size() == 3);
+  CHECK(fs::exists(out + "/runs/early/done.json"));
+  CHECK(!fs::exists(out + "/variants/early"));
+  CHECK(!fs::exists(out + "/runs/other"));
+  CHECK(r.rows[2].ok);
+  CHECK(!r.rows[0].ok);
+  CHECK_THAT(r.rows[0].error, Catch::Contains("not done: evaluation"));
+  CHECK_THAT(r.rows[1].error, Catch::Contains("not done: training"));
+  CHECK_THAT(slurp(out + "/results.md"), Catch::Contains("late-greedy"));
+
+  // All of it: only what is missing runs, and nothing is left undone.
+  o.variants.clear();
+  const SweepResult all = run_sweep(o);
+  for (const auto& row : all.rows) CHECK(row.ok);
+  CHECK(all.rows[2].cd == r.rows[2].cd);
+}
+
 TEST_CASE("sweep probes.svg: the probe curve of each run once, in the rows' order, only of runs that probed",
           "[eval][sweep][probe]") {
   TempDir dir;
