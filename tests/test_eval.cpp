@@ -45,6 +45,14 @@ SweepOptions quiet_sweep(const std::string& config) {
   return o;
 }
 
+// The tiny run's data and config in `dir`, and a sweep of it writing into
+// dir/out with `body` (train, eval and variants); returns the sweep's path.
+std::string tiny_sweep(TempDir& dir, const std::string& body) {
+  test::prepare_data(dir);
+  test::write_config(dir);
+  return dir.file("sweep.yaml", "sweep:\n  base: run.yaml\n  out: " + dir.path("out") + "\n" + body);
+}
+
 }  // namespace
 
 TEST_CASE("meshlm eval --retrieval: the lookup row beside the generations, in every output", "[eval][retrieval]") {
@@ -306,16 +314,14 @@ TEST_CASE("meshlm sweep: variants trained and evaluated, shared runs, reruns ski
 
 TEST_CASE("meshlm sweep --variants: only the named variants and the trainings they need run", "[eval][sweep]") {
   TempDir dir;
-  test::prepare_data(dir);
-  test::write_config(dir);
-  const std::string out = dir.path("out");
   // "late-greedy" shares "early"'s training, which is named after "early".
-  const std::string sweep = dir.file("sweep.yaml", "sweep:\n  base: run.yaml\n  out: " + out +
-                                                       "\n  train: [train.steps=3]\n  eval: {limit: 1, samples: 200}\n"
-                                                       "  variants:\n"
-                                                       "    - {name: early, train: [train.lr=0.001]}\n"
-                                                       "    - {name: other, train: [train.lr=0.002]}\n"
-                                                       "    - {name: late-greedy, train: [train.lr=0.001], eval: {greedy: true}}\n");
+  const std::string sweep = tiny_sweep(dir,
+                                       "  train: [train.steps=3]\n  eval: {limit: 1, samples: 200}\n"
+                                       "  variants:\n"
+                                       "    - {name: early, train: [train.lr=0.001]}\n"
+                                       "    - {name: other, train: [train.lr=0.002]}\n"
+                                       "    - {name: late-greedy, train: [train.lr=0.001], eval: {greedy: true}}\n");
+  const std::string out = dir.path("out");
   SweepOptions o = quiet_sweep(sweep);
   o.variants = {"nope"};
   CHECK_THROWS_WITH(run_sweep(o), Catch::Contains("no variant named 'nope'") && Catch::Contains("early, other, late-greedy"));
@@ -416,13 +422,10 @@ int processes_mentioning(const std::string& text) {
 
 TEST_CASE("meshlm sweep: SIGTERM stops the children with a checkpoint, the rerun resumes", "[eval][sweep]") {
   TempDir dir;
-  test::prepare_data(dir);
-  test::write_config(dir);
+  const std::string sweep = tiny_sweep(dir, "  train: [train.steps=150, train.log_every=1]\n"
+                                            "  eval: {limit: 1, samples: 200}\n"
+                                            "  variants:\n    - {name: amt}\n");
   const std::string out = dir.path("out");
-  const std::string sweep = dir.file("sweep.yaml", "sweep:\n  base: run.yaml\n  out: " + out +
-                                                       "\n  train: [train.steps=150, train.log_every=1]\n"
-                                                       "  eval: {limit: 1, samples: 200}\n"
-                                                       "  variants:\n    - {name: amt}\n");
   const ChildProcess child = spawn_child({MESHLM_BINARY, "sweep", "--config", sweep}, dir.path("sweep.log"));
   std::vector<ChildProcess> children{child};
   const std::string metrics = out + "/runs/amt/metrics.jsonl";
