@@ -429,7 +429,8 @@ TEST_CASE("meshlm sweep: SIGTERM stops the children with a checkpoint, the rerun
   const ChildProcess child = spawn_child({MESHLM_BINARY, "sweep", "--config", sweep}, dir.path("sweep.log"));
   std::vector<ChildProcess> children{child};
   const std::string metrics = out + "/runs/amt/metrics.jsonl";
-  for (int i = 0; i < 600 && lines_of(metrics) < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // Up to 3 minutes: a loaded machine (another training beside it) takes over one to start.
+  for (int i = 0; i < 1800 && lines_of(metrics) < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   REQUIRE(lines_of(metrics) >= 3);
   REQUIRE(kill(child.pid, SIGTERM) == 0);
   const ChildExit e = wait_any(&children);
