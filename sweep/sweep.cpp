@@ -364,8 +364,7 @@ double run_jobs(SweepPlan& plan, const SweepConfig& c, const SweepOptions& o) {
     if (!j.train && !j.failed) {
       nlohmann::json done = {{"seconds", e.seconds}, {"peak_mb", e.peak_mb}};
       write_file_atomically(out / "variants" / c.variants[j.variant].name / "eval_process.json", done.dump(2) + "\n");
-      std::vector<std::string> not_yet;
-      write_tables(c, out, collect_rows(c, out, run_of_variant, &not_yet), "\n(sweep in progress)\n");
+      write_tables(c, out, collect_rows(c, out, run_of_variant), "\n(sweep in progress)\n");
     }
     (j.train ? trained : evaluated).add(e.seconds);
     if (!o.quiet) std::printf("sweep: %s %s %s in %.0f s (peak %.0f MB)%s\n", j.train ? "train" : "eval",
@@ -384,15 +383,11 @@ double run_jobs(SweepPlan& plan, const SweepConfig& c, const SweepOptions& o) {
 SweepResult run_sweep(const SweepOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const SweepConfig c = SweepConfig::from_file(o.config);
-  for (const std::string& name : o.variants) {
-    bool known = false;
-    std::string names;
-    for (const auto& v : c.variants) {
-      known = known || v.name == name;
-      names += (names.empty() ? "" : ", ") + v.name;
-    }
-    MESHLM_CHECK(known, "sweep " << c.source << ": --variants: no variant named '" << name << "' (its variants: " << names << ")");
-  }
+  std::string names;
+  for (const auto& v : c.variants) names += (names.empty() ? "" : ", ") + v.name;
+  for (const std::string& name : o.variants)
+    MESHLM_CHECK(std::any_of(c.variants.begin(), c.variants.end(), [&](const SweepVariant& v) { return v.name == name; }),
+                 "sweep " << c.source << ": --variants: no variant named '" << name << "' (its variants: " << names << ")");
   MESHLM_CHECK(o.parallel >= 1 && o.parallel <= kMaxChildren, "sweep: --parallel must be in 1.." << kMaxChildren);
   const fs::path out(c.out);
   std::error_code ec;
@@ -406,15 +401,11 @@ SweepResult run_sweep(const SweepOptions& o) {
   const auto& run_of_variant = plan.run_of_variant;
 
   SweepResult result;
-  std::vector<std::string> failures;
-  result.rows = collect_rows(c, out, run_of_variant, &failures);
+  result.rows = collect_rows(c, out, run_of_variant);
   // Variants left out by --variants are in the tables as they stand, not failures.
-  auto left_out = [&](const std::string& failure) {
-    for (const std::string& name : o.variants)
-      if (failure.rfind(name + ": ", 0) == 0) return false;
-    return !o.variants.empty();
-  };
-  failures.erase(std::remove_if(failures.begin(), failures.end(), left_out), failures.end());
+  std::vector<std::string> failures;
+  for (const SweepRow& row : result.rows)
+    if (!row.ok && o.chosen(row.name)) failures.push_back(row.name + ": " + row.error);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   result.child_seconds = child_seconds;
   std::ostringstream footer;

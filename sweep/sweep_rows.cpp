@@ -24,8 +24,7 @@ double json_double(const nlohmann::json& j, const char* key) {
 
 }  // namespace
 
-std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, const std::vector<std::string>& run_of_variant,
-                                   std::vector<std::string>* failures) {
+std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, const std::vector<std::string>& run_of_variant) {
   std::vector<SweepRow> rows;
   for (std::size_t i = 0; i < c.variants.size(); ++i) {
     SweepRow row;
@@ -41,7 +40,6 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
     else if (!fs::exists(eval_dir / "summary.json"))
       row.error = "not done: evaluation (log " + (out / "variants" / (row.name + ".eval.log")).string() + ")";
     if (!row.error.empty()) {
-      failures->push_back(row.name + ": " + row.error);
       rows.push_back(row);
       continue;
     }
@@ -98,7 +96,6 @@ std::vector<SweepRow> collect_rows(const SweepConfig& c, const fs::path& out, co
       row.ok = true;
     } catch (const std::exception& e) {
       row.error = std::string("failed: ") + e.what();
-      failures->push_back(row.name + ": " + row.error);
     }
     rows.push_back(row);
   }

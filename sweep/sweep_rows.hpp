@@ -13,9 +13,9 @@
 namespace meshlm {
 
 // One row per variant; a variant without its files gets a row (ok = false)
-// naming what is missing, and a line in `failures`.
+// whose error names what is missing.
 std::vector<SweepRow> collect_rows(const SweepConfig& c, const std::filesystem::path& out,
-                                   const std::vector<std::string>& run_of_variant, std::vector<std::string>* failures);
+                                   const std::vector<std::string>& run_of_variant);
 
 // out/probes.svg: the probe curves (runs/<run>/probe.jsonl) of the rows'
 // runs, one curve a run, so a reader compares them against training hours.
