@@ -33,10 +33,10 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--report-samples", o->report_samples, "ground truth / generation pairs shown in report.html")
       ->capture_default_str();
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->capture_default_str();
-  sub->add_option("--batch", o->batch, "samples generated together in one decoder batch")->capture_default_str();
+  sub->add_option("--batch", o->batch, "decoder rows generated together (samples, or samples x candidates)")->capture_default_str();
   sub->add_option("--condition-samples", o->condition_samples, "surface samples per mesh for condition accuracy")
       ->capture_default_str();
-  add_sampling_flags(sub, &o->sampling, "sampling seed (sample i uses seed + i)");
+  add_sampling_flags(sub, &o->sampling, "sampling seed (sample i uses seed + i, its candidate c seed + i + c * 2^24)");
   sub->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no line per sample");
   return [o] {
     const EvalSummary s = run_evaluation(*o);

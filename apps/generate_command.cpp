@@ -11,11 +11,15 @@
 #include "apps/sampling_flags.hpp"
 #include "apps/torch_commands.hpp"
 #include "core/error.hpp"
+#include "core/number_format.hpp"
 #include "data/io/mesh_io.hpp"
+#include "data/io/load_quantized.hpp"
 #include "data/io/npy.hpp"
 #include "data/mesh/quantize.hpp"
 #include "data/mesh/surface_sampling.hpp"
 #include "eval/evaluator.hpp"
+#include "eval/retrieval.hpp"
+#include "model/candidates.hpp"
 #include "model/mesh_generation.hpp"
 
 namespace meshlm::cli {
@@ -23,6 +27,7 @@ namespace {
 
 struct GenerateOptions {
   std::string checkpoint, model_config, out = "out.obj";
+  std::string retrieval;  // a training .h5: its nearest mesh is one more candidate (the hybrid)
   std::vector<std::string> points, meshes;
   int faces = -1;
   int num_points = 0;  // 0: the run's train.points
@@ -73,34 +78,65 @@ int run_generate(const GenerateOptions& o) {
     for (const std::string& m : o.meshes)
       clouds.push_back(encoder_input_from_mesh(load_mesh(m), std::filesystem::path(m).stem().string(), t.sampling, fed));
   }
-  // Input i samples with seed + i, whatever the batch size.
+  std::unique_ptr<RetrievalIndex> retrieval;
+  if (!o.retrieval.empty()) {
+    RetrievalOptions ro;
+    ro.seed = o.sampling.seed;
+    retrieval = std::make_unique<RetrievalIndex>(o.retrieval, ro);
+  }
+  // Input i samples with seed + i (its candidate c with candidate_seed), whatever the batch size.
+  const std::vector<CandidateSet> sets = generate_candidates(generator, clouds, std::vector<int>(clouds.size(), o.faces),
+                                                             o.sampling, o.sampling.candidates, o.batch);
   std::string first_failure;
   long failures = 0;
-  for (std::size_t first = 0; first < clouds.size(); first += static_cast<std::size_t>(o.batch)) {
-    const std::size_t n = std::min(clouds.size() - first, static_cast<std::size_t>(o.batch));
-    const std::vector<PointCloud> batch(clouds.begin() + static_cast<long>(first), clouds.begin() + static_cast<long>(first + n));
-    SamplingOptions sampling = o.sampling;
-    sampling.seed += first;
-    const std::vector<MeshGenerationResult> results = generator.generate_batch(batch, std::vector<int>(n, o.faces), sampling);
-    for (std::size_t j = 0; j < n; ++j) {
-      const MeshGenerationResult& r = results[j];
-      const std::string& in = inputs[first + j];
-      std::printf("%s: generated %zu tokens in %d steps (%s)\n", in.c_str(), r.generated.tokens.size(), r.generated.steps,
-                  to_string(r.generated.status).c_str());
-      std::string failure;
-      if (!r.mesh)
-        failure = "the generated tokens do not decode as " + generator.config().tokenizer + ": " + r.decode_error;
-      else if (r.mesh->faces.rows() == 0)
-        failure = "the generated mesh has no face left after cleaning";
-      if (!failure.empty()) {
-        std::fprintf(stderr, "%s: %s\n", in.c_str(), failure.c_str());
-        if (failures++ == 0) first_failure = in + ": " + failure;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const CandidateSet& set = sets[i];
+    const std::string& in = inputs[i];
+    for (std::size_t c = 0; c < set.candidates.size(); ++c) {
+      const MeshGenerationResult& r = set.candidates[c];
+      std::printf("%s: %sgenerated %zu tokens in %d steps (%s)", in.c_str(),
+                  set.candidates.size() > 1 ? ("candidate " + std::to_string(c) + ": ").c_str() : "", r.generated.tokens.size(),
+                  r.generated.steps, to_string(r.generated.status).c_str());
+      if (set.candidates.size() > 1 || retrieval) std::printf(", score %s", format_fixed(set.scores[c] * 100, 3).c_str());
+      std::printf("\n");
+    }
+    if (retrieval) {
+      // The nearest training mesh, as the model would emit it, scored as one more candidate.
+      const RetrievalMatch m = retrieval->nearest_cloud(cloud_in_mesh_frame(clouds[i]));
+      Mesh retrieved = retrieval->mesh(m.index);
+      try {
+        retrieved = dequantize(quantize_and_clean(retrieved, generator.config().bins, m.uid));
+      } catch (const Error&) {
+      }
+      const double score = candidate_score(retrieved, clouds[i], o.sampling.seed + i);
+      const double best = set.chosen >= 0 ? set.scores[static_cast<std::size_t>(set.chosen)] : std::nan("");
+      std::printf("%s: retrieved training mesh '%s', score %s\n", in.c_str(), m.uid.c_str(), format_fixed(score * 100, 3).c_str());
+      if (!(best <= score)) {
+        write_mesh(outputs[i], retrieved);
+        std::printf("wrote %s: the retrieved training mesh '%s' (hybrid: it lies nearer the input than every candidate), "
+                    "%ld vertices, %ld faces\n",
+                    outputs[i].c_str(), m.uid.c_str(), static_cast<long>(retrieved.vertices.rows()),
+                    static_cast<long>(retrieved.faces.rows()));
         continue;
       }
-      write_mesh(outputs[first + j], dequantize(*r.mesh));
-      std::printf("wrote %s: %ld vertices, %ld faces\n", outputs[first + j].c_str(), static_cast<long>(r.mesh->vertices.rows()),
-                  static_cast<long>(r.mesh->faces.rows()));
     }
+    const MeshGenerationResult& r = set.best();
+    std::string failure;
+    if (!r.mesh)
+      failure = "the generated tokens do not decode as " + generator.config().tokenizer + ": " + r.decode_error;
+    else if (r.mesh->faces.rows() == 0)
+      failure = "the generated mesh has no face left after cleaning";
+    if (!failure.empty()) {
+      std::fprintf(stderr, "%s: %s\n", in.c_str(), failure.c_str());
+      if (failures++ == 0) first_failure = in + ": " + failure;
+      continue;
+    }
+    write_mesh(outputs[i], dequantize(*r.mesh));
+    std::printf("wrote %s: %s%ld vertices, %ld faces\n", outputs[i].c_str(),
+                set.candidates.size() > 1 ? ("candidate " + std::to_string(set.chosen) + " of " +
+                                             std::to_string(set.candidates.size()) + ", ").c_str()
+                                          : "",
+                static_cast<long>(r.mesh->vertices.rows()), static_cast<long>(r.mesh->faces.rows()));
   }
   MESHLM_CHECK(failures == 0, (inputs.size() == 1 ? first_failure
                                                    : std::to_string(failures) + " of " + std::to_string(inputs.size()) +
@@ -122,8 +158,10 @@ std::function<int()> add_generate_command(CLI::App& app) {
   sub->add_option("--faces", o->faces, "target face count (models trained with the face-count condition)");
   sub->add_option("--out", o->out, "output mesh (.obj or .ply); with several inputs a folder of <input name>.obj")
       ->capture_default_str();
-  sub->add_option("--batch", o->batch, "inputs generated together in one decoder batch")->capture_default_str();
-  add_sampling_flags(sub, &o->sampling, "sampling seed (input i uses seed + i)");
+  sub->add_option("--batch", o->batch, "decoder rows generated together (inputs, or inputs x candidates)")->capture_default_str();
+  sub->add_option("--retrieval", o->retrieval,
+                  "training split (.h5): its mesh nearest the input cloud is one more candidate; written when it scores best");
+  add_sampling_flags(sub, &o->sampling, "sampling seed (input i uses seed + i, its candidate c seed + i + c * 2^24)");
   sub->add_flag("!--no-mask", o->sampling.use_grammar, "do not mask tokens the grammar forbids");
   return [o] { return run_generate(*o); };
 }

@@ -15,6 +15,9 @@ inline void add_sampling_flags(CLI::App* sub, SamplingOptions* s, const char* se
   sub->add_option("--top-p", s->top_p)->capture_default_str();
   sub->add_option("--max-tokens", s->max_tokens, "token limit per generation (0: the model's)")->capture_default_str();
   sub->add_flag("--bf16", s->bfloat16, "bfloat16 autocast");
+  sub->add_option("--candidates", s->candidates,
+                  "samples drawn per input; the one whose surface lies nearest the input cloud is kept")
+      ->capture_default_str();
 }
 
 }  // namespace meshlm::cli

@@ -51,6 +51,24 @@ Interval bootstrap_mean(const std::vector<double>& values, const BootstrapOption
   return out;
 }
 
+PairedDifference paired_difference(const std::vector<double>& a, const std::vector<double>& b, const BootstrapOptions& o) {
+  MESHLM_CHECK(a.size() == b.size(), "paired_difference: " << a.size() << " values against " << b.size());
+  PairedDifference p;
+  p.shapes = static_cast<long>(a.size());
+  std::vector<double> differences;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i])) continue;
+    if (!std::isfinite(b[i])) {
+      ++p.wins;
+      continue;
+    }
+    differences.push_back(a[i] - b[i]);
+    p.wins += a[i] < b[i];
+  }
+  p.difference = bootstrap_mean(differences, o);
+  return p;
+}
+
 bool intervals_separate(const Interval& a, const Interval& b) {
   for (double x : {a.lo, a.hi, b.lo, b.hi})
     if (!std::isfinite(x)) return false;

@@ -17,10 +17,13 @@
 #include "data/dataset.hpp"
 #include "data/io/load_quantized.hpp"
 #include "data/io/mesh_io.hpp"
+#include "data/mesh/mesh_connectivity.hpp"
 #include "data/mesh/quantize.hpp"
+#include "core/statistics.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 #include "eval/report.hpp"
 #include "eval/retrieval.hpp"
+#include "model/candidates.hpp"
 #include "model/mesh_generation.hpp"
 #include "model/teacher_forcing.hpp"
 
@@ -29,8 +32,6 @@ namespace meshlm {
 namespace fs = std::filesystem;
 
 namespace {
-
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The ground truth as the model sees it: quantized to its bins, cleaned,
 // back in the [-0.5, 0.5] frame; and its token count under the tokenizer.
@@ -97,12 +98,47 @@ void summarize(EvalSummary* s, const BootstrapOptions& b) {
   s->s_ratio = mean_with_interval(s, "s_ratio", s->rows, [](R r) { return r.s_ratio; }, b);
   s->condition_accuracy =
       mean_with_interval(s, "condition_accuracy", s->rows, [](R r) { return r.condition_correct ? 1.0 : 0.0; }, b);
+  s->cd_precision = mean_with_interval(s, "cd_precision", decoded, [](R r) { return r.metrics.cd_precision; }, b);
+  s->cd_completeness = mean_with_interval(s, "cd_completeness", decoded, [](R r) { return r.metrics.cd_completeness; }, b);
+  s->boundary_edges = mean_with_interval(s, "boundary_edges", decoded, [](R r) { return r.boundary_edges; }, b);
+  s->near_misses = mean_with_interval(s, "near_misses", decoded, [](R r) { return r.near_misses; }, b);
+  s->gt_boundary_edges = mean_with_interval(s, "gt_boundary_edges", s->rows, [](R r) { return r.gt_boundary_edges; }, b);
+  s->gt_near_misses = mean_with_interval(s, "gt_near_misses", s->rows, [](R r) { return r.gt_near_misses; }, b);
+  {
+    std::vector<double> gen, gt;
+    for (const auto& r : decoded) gen.push_back(static_cast<double>(r.num_v) / static_cast<double>(r.num_f));
+    for (const auto& r : s->rows)
+      if (r.gt_faces > 0) gt.push_back(static_cast<double>(r.gt_vertices) / static_cast<double>(r.gt_faces));
+    if (!gen.empty()) s->median_v_per_f = median(gen);
+    if (!gt.empty()) s->gt_median_v_per_f = median(gt);
+  }
+  if (s->candidates > 1) s->oracle_cd = mean_with_interval(s, "oracle_cd", s->rows, [](R r) { return r.oracle_cd; }, b);
   s->floor_cd = mean_with_interval(s, "floor_cd", s->rows, [](R r) { return r.floor.cd; }, b);
   s->floor_ecd = mean_with_interval(s, "floor_ecd", s->rows, [](R r) { return r.floor.ecd; }, b);
   s->floor_nc = mean_with_interval(s, "floor_nc", s->rows, [](R r) { return r.floor.nc; }, b);
   if (s->has_retrieval) {
     s->retrieval_cd = mean_with_interval(s, "retrieval_cd", s->rows, [](R r) { return r.retrieval.cd; }, b);
     s->retrieval_ecd = mean_with_interval(s, "retrieval_ecd", s->rows, [](R r) { return r.retrieval.ecd; }, b);
+    s->retrieval_cd_precision =
+        mean_with_interval(s, "retrieval_cd_precision", s->rows, [](R r) { return r.retrieval.cd_precision; }, b);
+    s->retrieval_cd_completeness =
+        mean_with_interval(s, "retrieval_cd_completeness", s->rows, [](R r) { return r.retrieval.cd_completeness; }, b);
+    s->retrieval_boundary_edges =
+        mean_with_interval(s, "retrieval_boundary_edges", s->rows, [](R r) { return r.retrieval_boundary_edges; }, b);
+    s->retrieval_near_misses =
+        mean_with_interval(s, "retrieval_near_misses", s->rows, [](R r) { return r.retrieval_near_misses; }, b);
+    std::vector<double> generated, retrieved;
+    for (const auto& r : s->rows) {
+      generated.push_back(r.decoded ? r.metrics.cd : kNaN);
+      retrieved.push_back(r.retrieval.cd);
+    }
+    s->paired_retrieval = paired_difference(generated, retrieved, b);
+    std::vector<double> hybrid;
+    for (const auto& r : s->rows) hybrid.push_back(r.hybrid_cd);
+    s->paired_hybrid = paired_difference(hybrid, retrieved, b);
+    s->hybrid_cd = mean_with_interval(s, "hybrid_cd", s->rows, [](R r) { return r.hybrid_cd; }, b);
+    s->hybrid_retrieved_share =
+        mean_with_interval(s, "hybrid_retrieved_share", s->rows, [](R r) { return r.hybrid_retrieved ? 1.0 : 0.0; }, b);
     s->retrieval_nc = mean_with_interval(s, "retrieval_nc", s->rows, [](R r) { return r.retrieval.nc; }, b);
     s->retrieval_num_f = mean_with_interval(s, "retrieval_num_f", s->rows, [](R r) { return static_cast<double>(r.retrieved_faces); }, b);
     s->retrieval_f_ratio = mean_with_interval(
@@ -196,13 +232,18 @@ EvalOptions resolve_options(const EvalOptions& options) {
   MESHLM_CHECK(o.samples > 0, "eval: --samples must be positive");
   MESHLM_CHECK(o.faces_scale > 0, "eval: --faces-scale must be positive");
   MESHLM_CHECK(o.batch > 0, "eval: --batch must be positive (got " << o.batch << ")");
+  MESHLM_CHECK(o.sampling.candidates >= 1 && o.sampling.candidates <= kMaxCandidates,
+               "eval: --candidates must lie in 1.." << kMaxCandidates << " (got " << o.sampling.candidates << ")");
+  MESHLM_CHECK(!(o.sampling.greedy && o.sampling.candidates > 1),
+               "eval: --candidates " << o.sampling.candidates << " with --greedy: greedy decoding draws the same mesh every time");
   return o;
 }
 
 // The retrieval baseline for one record: the training mesh nearest its
 // cloud, as the model would emit it (quantized, cleaned), against the target.
-void add_retrieval(SampleResult* row, const DatasetRecord& record, const Mesh& truth, const RetrievalIndex& index,
-                   const ModelConfig& config, const MetricOptions& metric_options, const std::string& mesh_path) {
+void add_retrieval(SampleResult* row, const DatasetRecord& record, const PointCloud& input, const Mesh& truth,
+                   const RetrievalIndex& index, const ModelConfig& config, const MetricOptions& metric_options,
+                   std::uint64_t score_seed, const std::string& mesh_path) {
   const RetrievalMatch m = index.nearest_cloud(record.points);
   Mesh retrieved = index.mesh(m.index);
   try {
@@ -215,6 +256,9 @@ void add_retrieval(SampleResult* row, const DatasetRecord& record, const Mesh& t
   row->retrieval_distance = m.distance;
   row->retrieved_faces = retrieved.faces.rows();
   row->retrieval = compare_meshes(retrieved, truth, metric_options);
+  row->retrieval_boundary_edges = boundary_edge_share(retrieved.faces);
+  row->retrieval_near_misses = near_miss_share(retrieved, config.bins);
+  row->retrieval_score = candidate_score(retrieved, input, score_seed);
   write_obj(mesh_path, retrieved);
 }
 
@@ -252,11 +296,15 @@ PendingSample prepare_sample(long i, DatasetRecord record, const ModelConfig& co
 // The rest once the generation is there: its metrics against the truth, the
 // retrieval row, the files. `truth` and `generation` are kept for the
 // condition matching over all samples.
-SampleResult finish_sample(PendingSample& p, const MeshGenerationResult& g, const ModelConfig& config, const EvalOptions& o,
-                           const MetricOptions& metric_options, const RetrievalIndex* retrieval, EvalSummary* summary,
-                           Mesh* truth, std::optional<Mesh>* generation) {
+SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, const PointCloud& input, const ModelConfig& config,
+                           const EvalOptions& o, const MetricOptions& metric_options, const RetrievalIndex* retrieval,
+                           EvalSummary* summary, Mesh* truth, std::optional<Mesh>* generation) {
   SampleResult& row = p.row;
   const GroundTruth& gt = p.gt;
+  const MeshGenerationResult& g = candidates.best();
+  const std::uint64_t score_seed = o.sampling.seed + static_cast<std::uint64_t>(p.index);
+  row.candidate_scores = candidates.scores;
+  row.chosen_candidate = candidates.chosen >= 0 ? candidates.chosen : 0;
   *truth = gt.mesh;
   generation->reset();
   row.status = to_string(g.generated.status);
@@ -264,9 +312,11 @@ SampleResult finish_sample(PendingSample& p, const MeshGenerationResult& g, cons
   row.first_difference = first_difference(g.generated.tokens, gt.token_ids);
   const std::string stem = sample_file_stem(p.record.uid, static_cast<std::size_t>(p.index));
   write_obj((fs::path(o.out) / "meshes" / (stem + ".gt.obj")).string(), gt.mesh);
+  row.gt_boundary_edges = boundary_edge_share(gt.mesh.faces);
+  row.gt_near_misses = near_miss_share(gt.mesh, config.bins);
   auto t_metric = std::chrono::steady_clock::now();
   if (retrieval) {
-    add_retrieval(&row, p.record, gt.mesh, *retrieval, config, metric_options,
+    add_retrieval(&row, p.record, input, gt.mesh, *retrieval, config, metric_options, score_seed,
                   (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string());
     summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   }
@@ -281,6 +331,8 @@ SampleResult finish_sample(PendingSample& p, const MeshGenerationResult& g, cons
     row.num_f = generated.faces.rows();
     t_metric = std::chrono::steady_clock::now();
     row.metrics = compare_meshes(generated, gt.mesh, metric_options);
+    row.boundary_edges = boundary_edge_share(generated.faces);
+    row.near_misses = near_miss_share(generated, config.bins);
     summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
     if (retrieval) {
       const RetrievalMatch copy = retrieval->nearest_mesh(generated);
@@ -290,6 +342,27 @@ SampleResult finish_sample(PendingSample& p, const MeshGenerationResult& g, cons
     }
     *generation = generated;
     write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);
+  }
+  if (candidates.candidates.size() > 1) {
+    t_metric = std::chrono::steady_clock::now();
+    for (std::size_t c = 0; c < candidates.candidates.size(); ++c) {
+      if (!std::isfinite(candidates.scores[c])) continue;
+      const double cd = static_cast<int>(c) == candidates.chosen
+                            ? row.metrics.cd
+                            : compare_meshes(dequantize(*candidates.candidates[c].mesh), gt.mesh, metric_options).cd;
+      if (row.oracle_candidate < 0 || cd < row.oracle_cd) {
+        row.oracle_cd = cd;
+        row.oracle_candidate = static_cast<int>(c);
+      }
+    }
+    summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+  }
+  if (retrieval) {
+    // The retrieved mesh is one more candidate: a generation is kept only
+    // where it scores at least as well against the input cloud.
+    const double generated_score = row.decoded ? row.candidate_scores[static_cast<std::size_t>(row.chosen_candidate)] : kNaN;
+    row.hybrid_retrieved = !(generated_score <= row.retrieval_score);
+    row.hybrid_cd = row.hybrid_retrieved ? row.retrieval.cd : row.metrics.cd;
   }
   return row;
 }
@@ -366,8 +439,12 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   // Samples are generated o.batch at a time; sample i still samples with
   // seed + i, so the batch size changes speed, not what a sample draws.
-  for (long first = 0; first < count; first += o.batch) {
-    const long n = std::min<long>(o.batch, count - first);
+  // o.batch is the decoder's rows: with N candidates, o.batch / N samples.
+  const int candidate_count = o.sampling.candidates;
+  summary.candidates = candidate_count;
+  const long samples_per_batch = std::max<long>(1, o.batch / candidate_count);
+  for (long first = 0; first < count; first += samples_per_batch) {
+    const long n = std::min<long>(samples_per_batch, count - first);
     std::vector<PendingSample> pending;
     std::vector<PointCloud> inputs;
     std::vector<int> faces;
@@ -379,16 +456,19 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     SamplingOptions sampling = o.sampling;
     sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(first);
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<MeshGenerationResult> generated = generator.generate_batch(inputs, faces, sampling);
+    const std::vector<CandidateSet> generated =
+        generate_candidates(generator, inputs, faces, sampling, candidate_count, o.batch);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary.generation_seconds += seconds;
     for (long j = 0; j < n; ++j) {
       const auto k = static_cast<std::size_t>(first + j);
       PendingSample& p = pending[static_cast<std::size_t>(j)];
       p.row.seconds = seconds / static_cast<double>(n);  // the batch's time, shared
-      summary.rows.push_back(finish_sample(p, generated[static_cast<std::size_t>(j)], config, o, metric_options,
+      const CandidateSet& set = generated[static_cast<std::size_t>(j)];
+      summary.rows.push_back(finish_sample(p, set, inputs[static_cast<std::size_t>(j)], config, o, metric_options,
                                            retrieval.get(), &summary, &truths[k], &generations[k]));
-      summary.generated_tokens += summary.rows.back().generated_tokens;
+      for (const MeshGenerationResult& c : set.candidates)
+        summary.generated_tokens += static_cast<long>(c.generated.tokens.size());
       if (o.progress)
         print_sample(first + j, count, summary.rows.back(),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());

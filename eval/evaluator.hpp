@@ -17,6 +17,8 @@
 
 namespace meshlm {
 
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 // Generated tokens/s peak there for the tiny model (batch 32 is slower);
 // docs/evaluation.md, bench/bench_generation.
 inline constexpr int kDefaultEvalBatch = 16;
@@ -59,6 +61,11 @@ struct SampleResult {
   std::string decode_error;
   long num_v = 0, num_f = 0;
   MeshMetrics metrics, floor;  // generation vs truth, truth vs its resampling
+  // Connectivity (data/mesh/mesh_connectivity.hpp) of the generation, the
+  // truth and the retrieved mesh: boundary edges over edges, and vertices
+  // within one bin of another over vertices. NaN where there is no mesh.
+  double boundary_edges = kNaN, gt_boundary_edges = kNaN, retrieval_boundary_edges = kNaN;
+  double near_misses = kNaN, gt_near_misses = kNaN, retrieval_near_misses = kNaN;
   double seconds = 0;          // generation time
   // Condition: the evaluated ground truth nearest to the generation (its own
   // target when the model followed the point cloud).
@@ -81,21 +88,51 @@ struct SampleResult {
   long retrieved_faces = 0;
   MeshMetrics retrieval;
   std::string nearest_train_uid;
-  double nearest_train_cd = std::numeric_limits<double>::quiet_NaN();
-  double nearest_train_floor = std::numeric_limits<double>::quiet_NaN();
+  double nearest_train_cd = kNaN;
+  double nearest_train_floor = kNaN;
+  // Candidates (SamplingOptions::candidates): each one's score against the
+  // input cloud (NaN: no mesh), the one kept, and the oracle: the candidate
+  // nearest the ground truth, an upper bound no user can reach (it needs the
+  // truth), computed only when there are several.
+  std::vector<double> candidate_scores;
+  int chosen_candidate = 0;
+  double oracle_cd = kNaN;
+  int oracle_candidate = -1;
+  // With retrieval: the retrieved mesh scored against the input cloud as one
+  // more candidate; the hybrid keeps whichever of it and the chosen
+  // generation scores lower (never by the truth).
+  double retrieval_score = kNaN;
+  bool hybrid_retrieved = false;
+  double hybrid_cd = kNaN;
 };
+
 
 struct EvalSummary {
   long samples = 0, decoded = 0, decode_failures = 0, length_limited = 0, not_encodable = 0;
-  double cd = 0, ecd = 0, nc = 0, num_v = 0, num_f = 0, v_ratio = 0, f_ratio = 0, s_ratio = 0, perplexity = 0;
+  double cd = 0, cd_precision = 0, cd_completeness = 0, ecd = 0, nc = 0, num_v = 0, num_f = 0, v_ratio = 0, f_ratio = 0, s_ratio = 0, perplexity = 0;
   double floor_cd = 0, floor_ecd = 0, floor_nc = 0;
+  // Means of SampleResult's connectivity shares (generations over decoded rows).
+  double boundary_edges = 0, near_misses = 0, gt_boundary_edges = 0, gt_near_misses = 0;
   // The retrieval row (has_retrieval): the retrieved training meshes against
   // the targets; nearest_train_cd: generations against their nearest training
   // mesh, nearest_train_floor: what copies of those meshes would score.
   bool has_retrieval = false;
-  double retrieval_cd = 0, retrieval_ecd = 0, retrieval_nc = 0, retrieval_f_ratio = 0, retrieval_num_f = 0;
+  double retrieval_cd = 0, retrieval_cd_precision = 0, retrieval_cd_completeness = 0, retrieval_ecd = 0, retrieval_nc = 0, retrieval_f_ratio = 0, retrieval_num_f = 0;
+  double retrieval_boundary_edges = 0, retrieval_near_misses = 0;
   double nearest_train_cd = 0, nearest_train_floor = 0;
+  // Per shape, generation against retrieval (CD; a shape without a
+  // generation is no win): the question a user asks of every shape.
+  PairedDifference paired_retrieval;
   std::string retrieval_data;
+  // The hybrid row (generation or retrieved mesh, by the input cloud) and its
+  // per-shape comparison with retrieval; the share of shapes it took the
+  // retrieved mesh for.
+  double hybrid_cd = kNaN, hybrid_retrieved_share = kNaN;
+  PairedDifference paired_hybrid;
+  int candidates = 1;
+  double oracle_cd = kNaN;  // candidates > 1: mean of the oracle's CD (upper bound)
+  // Medians over decoded generations (and over all ground truths).
+  double median_v_per_f = kNaN, gt_median_v_per_f = kNaN;
   // Share of samples whose generation is nearer its own target than any other
   // evaluated ground truth (a failed generation counts as not following).
   double condition_accuracy = 0;

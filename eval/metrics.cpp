@@ -57,6 +57,8 @@ MeshMetrics compare_samples(const PointCloud& a, const PointCloud& b, const Metr
   const PointIndex ia(positions(a)), ib(positions(b));
   const OneWay ab = one_way(a, b, ib), ba = one_way(b, a, ia);
   MeshMetrics m;
+  m.cd_precision = ab.distance;
+  m.cd_completeness = ba.distance;
   m.cd = ab.distance + ba.distance;
   m.nc = 0.5 * (ab.abs_cos + ba.abs_cos);
   const auto ea = edge_samples(a, o.edge_radius(), o.cos_threshold);

@@ -21,7 +21,12 @@ struct MetricOptions {
 };
 
 struct MeshMetrics {
-  double cd = 0;   // mean NN distance both ways, summed (unsquared)
+  double cd = 0;   // mean NN distance both ways, summed (unsquared): cd_precision + cd_completeness
+  // CD's two directions, so that a reader sees whether a change removed
+  // strays or filled holes: from the first set (the generation) to the
+  // second (the truth), large where it puts surface the truth has not; and
+  // from the truth to the generation, large where parts are missing.
+  double cd_precision = 0, cd_completeness = 0;
   double ecd = 0;  // the same between edge samples; NaN when a mesh has none
   double nc = 0;   // mean |cos| of normals to the nearest sample's, both ways averaged
   long edge_samples_a = 0, edge_samples_b = 0;

@@ -28,12 +28,30 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+std::string finite_or_empty(double v) { return std::isfinite(v) ? format_fixed(v, 6) : ""; }
+
+// Every candidate's score, ';' between them ("" for no mesh).
+std::string joined_scores(const std::vector<double>& scores) {
+  std::string out;
+  for (std::size_t i = 0; i < scores.size(); ++i) out += (i ? ";" : "") + finite_or_empty(scores[i]);
+  return out;
+}
+
+nlohmann::json scores_json(const std::vector<double>& scores) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double v : scores) a.push_back(json_number(v));
+  return a;
+}
+
 std::string samples_csv(const EvalSummary& s) {
   std::ostringstream out;
   out << "uid,gt_vertices,gt_faces,gt_tokens,s_ratio,num_v,num_f,v_ratio,f_ratio,cd,ecd,nc,floor_cd,floor_ecd,floor_nc,"
          "generated_tokens,status,decoded,decode_error,gt_note,seconds,nearest_uid,own_distance,nearest_distance,"
          "condition_correct,first_difference,retrieved_uid,retrieved_faces,retrieval_cd,retrieval_ecd,retrieval_nc,"
-         "nearest_train_uid,nearest_train_cd,nearest_train_floor\n";
+         "nearest_train_uid,nearest_train_cd,nearest_train_floor,cd_precision,cd_completeness,boundary_edges,near_misses,"
+         "gt_boundary_edges,gt_near_misses,retrieval_cd_precision,retrieval_cd_completeness,retrieval_boundary_edges,"
+         "retrieval_near_misses,chosen_candidate,candidate_scores,oracle_candidate,oracle_cd,retrieval_score,hybrid_retrieved,"
+         "hybrid_cd\n";
   for (const auto& r : s.rows) {
     out << csv_field(r.uid) << "," << r.gt_vertices << "," << r.gt_faces << "," << r.gt_tokens << "," << format_fixed(r.s_ratio, 4) << ","
         << r.num_v << "," << r.num_f << ","
@@ -50,14 +68,37 @@ std::string samples_csv(const EvalSummary& s) {
         << (r.has_retrieval ? format_fixed(r.retrieval.cd, 6) : "") << "," << (r.has_retrieval ? format_fixed(r.retrieval.ecd, 6) : "")
         << "," << (r.has_retrieval ? format_fixed(r.retrieval.nc, 6) : "") << "," << csv_field(r.nearest_train_uid) << ","
         << (std::isfinite(r.nearest_train_cd) ? format_fixed(r.nearest_train_cd, 6) : "") << ","
-        << (std::isfinite(r.nearest_train_floor) ? format_fixed(r.nearest_train_floor, 6) : "") << "\n";
+        << (std::isfinite(r.nearest_train_floor) ? format_fixed(r.nearest_train_floor, 6) : "") << ","
+        << (r.decoded ? format_fixed(r.metrics.cd_precision, 6) : "") << ","
+        << (r.decoded ? format_fixed(r.metrics.cd_completeness, 6) : "") << "," << finite_or_empty(r.boundary_edges) << ","
+        << finite_or_empty(r.near_misses) << "," << finite_or_empty(r.gt_boundary_edges) << "," << finite_or_empty(r.gt_near_misses)
+        << "," << (r.has_retrieval ? format_fixed(r.retrieval.cd_precision, 6) : "") << ","
+        << (r.has_retrieval ? format_fixed(r.retrieval.cd_completeness, 6) : "") << ","
+        << finite_or_empty(r.retrieval_boundary_edges) << "," << finite_or_empty(r.retrieval_near_misses) << ","
+        << r.chosen_candidate << "," << joined_scores(r.candidate_scores) << ","
+        << (r.oracle_candidate >= 0 ? std::to_string(r.oracle_candidate) : "") << "," << finite_or_empty(r.oracle_cd) << ","
+        << finite_or_empty(r.retrieval_score) << "," << (r.has_retrieval ? (r.hybrid_retrieved ? "1" : "0") : "") << ","
+        << finite_or_empty(r.hybrid_cd) << "\n";
   }
   return out.str();
+}
+
+nlohmann::json paired_json(const PairedDifference& p) {
+  return {{"cd_difference", json_number(p.difference.mean)},
+          {"ci95", {json_number(p.difference.lo), json_number(p.difference.hi)}},
+          {"n", p.difference.n},
+          {"wins", p.wins},
+          {"shapes", p.shapes},
+          {"method", "per-shape CD, generation minus retrieval, over shapes with a generation; paired percentile "
+                     "bootstrap over those shapes; wins: shapes whose generation's CD is below retrieval's, out of all "
+                     "shapes (no generation is no win)"}};
 }
 
 nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
   nlohmann::json j;
   j["cd"] = json_number(s.cd);
+  j["cd_precision"] = json_number(s.cd_precision);
+  j["cd_completeness"] = json_number(s.cd_completeness);
   j["ecd"] = json_number(s.ecd);
   j["nc"] = json_number(s.nc);
   j["num_v"] = json_number(s.num_v);
@@ -67,6 +108,15 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
   j["s_ratio"] = json_number(s.s_ratio);
   j["perplexity"] = json_number(s.perplexity);
   j["condition_accuracy"] = json_number(s.condition_accuracy);
+  j["connectivity"] = {{"boundary_edges", json_number(s.boundary_edges)},
+                       {"near_misses", json_number(s.near_misses)},
+                       {"median_v_per_f", json_number(s.median_v_per_f)},
+                       {"gt_boundary_edges", json_number(s.gt_boundary_edges)},
+                       {"gt_near_misses", json_number(s.gt_near_misses)},
+                       {"gt_median_v_per_f", json_number(s.gt_median_v_per_f)},
+                       {"method", "boundary_edges: edges of one face over distinct edges; near_misses: vertices with another "
+                                  "within one quantization bin (1/bins) over vertices; means over decoded generations and "
+                                  "over ground truths; median_v_per_f: median vertices per face"}};
   nlohmann::json ci = nlohmann::json::object();
   for (const auto& [name, interval] : s.intervals) ci[name] = {json_number(interval.lo), json_number(interval.hi)};
   j["ci95"] = ci;
@@ -97,12 +147,35 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
                       {"nc", json_number(s.retrieval_nc)},
                       {"num_f", json_number(s.retrieval_num_f)},
                       {"f_ratio", json_number(s.retrieval_f_ratio)},
+                      {"cd_precision", json_number(s.retrieval_cd_precision)},
+                      {"cd_completeness", json_number(s.retrieval_cd_completeness)},
+                      {"boundary_edges", json_number(s.retrieval_boundary_edges)},
+                      {"near_misses", json_number(s.retrieval_near_misses)},
+                      {"paired", paired_json(s.paired_retrieval)},
+                      {"hybrid",
+                       {{"cd", json_number(s.hybrid_cd)},
+                        {"retrieved_share", json_number(s.hybrid_retrieved_share)},
+                        {"paired", paired_json(s.paired_hybrid)},
+                        {"method", "per shape, the chosen generation or the retrieved mesh, whichever lies nearer the input "
+                                   "cloud (candidate score); a product of model and lookup, not the model's row"}}},
                       {"nearest_train_cd", json_number(s.nearest_train_cd)},
                       {"nearest_train_floor", json_number(s.nearest_train_floor)},
                       {"train_data", s.retrieval_data},
                       {"method", "the training mesh whose stored cloud is nearest the evaluated cloud (Chamfer on " +
                                      std::to_string(o.retrieval_points) + " points), quantized and cleaned as a generation"}};
   j["units"] = "cd and ecd are plain distances in the [-0.5, 0.5] frame; tables show them x 10^-2";
+  {
+    nlohmann::json per_sample = nlohmann::json::array();
+    for (const auto& r : s.rows)
+      per_sample.push_back({{"uid", r.uid}, {"chosen", r.chosen_candidate}, {"scores", scores_json(r.candidate_scores)},
+                            {"oracle", r.oracle_candidate >= 0 ? nlohmann::json(r.oracle_candidate) : nlohmann::json(nullptr)}});
+    j["candidates"] = {{"count", s.candidates},
+                       {"oracle_cd", json_number(s.oracle_cd)},
+                       {"per_sample", per_sample},
+                       {"method", "each sample's candidates drawn with seed + i + c * 2^24, scored by two-way Chamfer between "
+                                  "the candidate's surface and the input cloud (never the ground truth), the lowest kept; "
+                                  "oracle_cd: the candidate nearest the ground truth, an upper bound, not a result"}};
+  }
   j["tokenizer"] = s.tokenizer;
   j["checkpoint"] = s.checkpoint;
   j["data"] = s.data;
@@ -118,6 +191,31 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
 }
 
 }  // namespace
+
+std::string paired_line(const PairedDifference& p) {
+  return "Per shape against retrieval: the generation wins on " + std::to_string(p.wins) + " of " + std::to_string(p.shapes) +
+         " shapes; CD difference (generation minus retrieval, negative where the model wins) " +
+         format_interval(p.difference.mean, p.difference.lo, p.difference.hi, 100, 3) +
+         " x10^-2, paired bootstrap over the " + std::to_string(p.difference.n) + " shapes with a generation.\n";
+}
+
+std::string split_table(const EvalSummary& s) {
+  std::string md =
+      "| | CD generation -> truth, strays (x10^-2) | CD truth -> generation, missing (x10^-2) | boundary edges | near misses | "
+      "median V/F |\n|---|---|---|---|---|---|\n";
+  md += "| " + s.tokenizer + " | " + summary_cell(s, "cd_precision", s.cd_precision, 100, 3) + " | " +
+        summary_cell(s, "cd_completeness", s.cd_completeness, 100, 3) + " | " +
+        summary_cell(s, "boundary_edges", s.boundary_edges, 1, 3) + " | " + summary_cell(s, "near_misses", s.near_misses, 1, 3) +
+        " | " + format_fixed(s.median_v_per_f, 2) + " |\n";
+  if (s.has_retrieval)
+    md += "| retrieval | " + summary_cell(s, "retrieval_cd_precision", s.retrieval_cd_precision, 100, 3) + " | " +
+          summary_cell(s, "retrieval_cd_completeness", s.retrieval_cd_completeness, 100, 3) + " | " +
+          summary_cell(s, "retrieval_boundary_edges", s.retrieval_boundary_edges, 1, 3) + " | " +
+          summary_cell(s, "retrieval_near_misses", s.retrieval_near_misses, 1, 3) + " | |\n";
+  md += "| ground truth | | | " + summary_cell(s, "gt_boundary_edges", s.gt_boundary_edges, 1, 3) + " | " +
+        summary_cell(s, "gt_near_misses", s.gt_near_misses, 1, 3) + " | " + format_fixed(s.gt_median_v_per_f, 2) + " |\n\n";
+  return md;
+}
 
 std::string sample_file_stem(const std::string& uid, std::size_t index) {
   std::string s = uid;
@@ -158,7 +256,20 @@ void write_eval_report(const EvalSummary& s, const EvalOptions& o) {
           summary_cell(s, "retrieval_ecd", s.retrieval_ecd, 100, 3) + " | " + summary_cell(s, "retrieval_nc", s.retrieval_nc, 1, 3) +
           " | | " + summary_cell(s, "retrieval_num_f", s.retrieval_num_f, 1, 1) + " | | " +
           summary_cell(s, "retrieval_f_ratio", s.retrieval_f_ratio, 1, 3) + " | | | |\n";
+  if (s.candidates > 1)
+    md += "| oracle of " + std::to_string(s.candidates) + " candidates (picked by the ground truth: an upper bound) | " +
+          summary_cell(s, "oracle_cd", s.oracle_cd, 100, 3) + " | | | | | | | | | |\n";
+  if (s.has_retrieval)
+    md += "| hybrid (generation or retrieved mesh, by the input cloud) | " + summary_cell(s, "hybrid_cd", s.hybrid_cd, 100, 3) +
+          " | | | | | | | | | |\n";
   md += "\n";
+  md += split_table(s);
+  if (s.has_retrieval) md += paired_line(s.paired_retrieval) + "\n";
+  if (s.has_retrieval)
+    md += "The hybrid against retrieval: wins on " + std::to_string(s.paired_hybrid.wins) + " of " +
+          std::to_string(s.paired_hybrid.shapes) + " shapes, CD difference " +
+          format_interval(s.paired_hybrid.difference.mean, s.paired_hybrid.difference.lo, s.paired_hybrid.difference.hi, 100, 3) +
+          " x10^-2 (paired); it kept the retrieved mesh for " + format_fixed(100 * s.hybrid_retrieved_share, 0) + "% of shapes.\n\n";
   if (s.has_retrieval)
     md += "Generations against their nearest training mesh: CD " + summary_cell(s, "nearest_train_cd", s.nearest_train_cd, 100, 3) +
           " x10^-2; an exact copy of those meshes would score " +

@@ -23,6 +23,11 @@ std::string summary_cell(const EvalSummary& s, const std::string& name, double m
 // V_Ratio | F_Ratio | S_Ratio | Perplexity | Condition accuracy |, CD and
 // ECD x 10^-2.
 std::string table1_header();
+// summary.md's table of CD's two directions and the connectivity shares
+// (generation, retrieval, ground truth), and its line of the paired
+// comparison with retrieval.
+std::string split_table(const EvalSummary& s);
+std::string paired_line(const PairedDifference& p);
 std::string table1_row(const std::string& name, const EvalSummary& s);
 
 }  // namespace meshlm

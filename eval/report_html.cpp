@@ -32,7 +32,34 @@ std::string metrics_table(const EvalSummary& s) {
         << td("retrieval_nc", s.retrieval_nc, 1, 3) << "<td></td>" << td("retrieval_num_f", s.retrieval_num_f, 1, 1) << "<td></td>"
         << td("retrieval_f_ratio", s.retrieval_f_ratio, 1, 3)
         << "<td colspan=3>the training mesh whose cloud is nearest the evaluated cloud: the lookup table to beat</td></tr>";
+  if (s.candidates > 1)
+    out << "<tr><td>oracle of " << s.candidates << " candidates</td>" << td("oracle_cd", s.oracle_cd, 100, 3)
+        << "<td colspan=9>the candidate nearest the ground truth: an upper bound, which needs the truth</td></tr>";
+  if (s.has_retrieval)
+    out << "<tr><td>hybrid</td>" << td("hybrid_cd", s.hybrid_cd, 100, 3)
+        << "<td colspan=9>per shape the generation or the retrieved mesh, whichever lies nearer the input cloud</td></tr>";
   out << "</table>";
+  return out.str();
+}
+
+// CD's two directions and the connectivity shares.
+std::string split_table_html(const EvalSummary& s) {
+  std::ostringstream out;
+  const auto td = [&](const std::string& name, double mean, double scale) {
+    return "<td>" + summary_cell(s, name, mean, scale, 3) + "</td>";
+  };
+  out << "<table><tr><th></th><th>CD generation &rarr; truth: strays (x10<sup>-2</sup>)</th><th>CD truth &rarr; generation: "
+         "missing (x10<sup>-2</sup>)</th><th>boundary edges</th><th>near misses</th><th>median V/F</th></tr>";
+  out << "<tr><td>generated</td>" << td("cd_precision", s.cd_precision, 100) << td("cd_completeness", s.cd_completeness, 100)
+      << td("boundary_edges", s.boundary_edges, 1) << td("near_misses", s.near_misses, 1) << "<td>"
+      << format_fixed(s.median_v_per_f, 2) << "</td></tr>";
+  if (s.has_retrieval)
+    out << "<tr><td>retrieval</td>" << td("retrieval_cd_precision", s.retrieval_cd_precision, 100)
+        << td("retrieval_cd_completeness", s.retrieval_cd_completeness, 100)
+        << td("retrieval_boundary_edges", s.retrieval_boundary_edges, 1) << td("retrieval_near_misses", s.retrieval_near_misses, 1)
+        << "<td></td></tr>";
+  out << "<tr><td>ground truth</td><td></td><td></td>" << td("gt_boundary_edges", s.gt_boundary_edges, 1)
+      << td("gt_near_misses", s.gt_near_misses, 1) << "<td>" << format_fixed(s.gt_median_v_per_f, 2) << "</td></tr></table>";
   return out.str();
 }
 
@@ -48,6 +75,9 @@ std::string report_html(const EvalSummary& s, const EvalOptions& o) {
       << html_escape(s.data) << "</code>, tokenizer <b>" << s.tokenizer << "</b>, " << o.samples
       << " metric samples per mesh, faces scale " << o.faces_scale << ".</p>";
   out << metrics_table(s);
+  if (s.has_retrieval)
+    out << "<p><b>" << html_escape(paired_line(s.paired_retrieval)) << "</b></p>";
+  out << split_table_html(s);
   out << "<p>Brackets: 95% bootstrap intervals over the samples. Condition accuracy: the share of samples whose generation "
          "is nearer its own ground truth than any other of the " << s.samples << " evaluated (Chamfer on "
       << o.condition_samples << " samples per mesh).</p>";

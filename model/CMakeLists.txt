@@ -16,6 +16,7 @@ add_library(meshlm_model
   mesh_generation.cpp
   teacher_forcing.cpp
   occupancy.cpp
+  candidates.cpp
 )
 target_link_libraries(meshlm_model PUBLIC meshlm_data meshlm_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})

@@ -115,6 +115,8 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
                                                                  << "at most " << positions << " mesh tokens");
   const int limit = options.max_tokens > 0 ? options.max_tokens : positions;
 
+  MESHLM_CHECK(options.row_seeds.empty() || static_cast<int64_t>(options.row_seeds.size()) == batch,
+               "generate: " << options.row_seeds.size() << " row seeds for a batch of " << batch);
   std::vector<Generated> out(batch);
   std::vector<std::unique_ptr<GrammarState>> grammar(batch);
   std::vector<std::size_t> last_end(batch, 0);  // tokens kept if cut back
@@ -123,7 +125,8 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
   std::vector<torch::Generator> gens;
   for (int64_t b = 0; b < batch; ++b) {
     grammar[b] = tokenizer.grammar();
-    gens.push_back(at::detail::createCPUGenerator(options.seed + static_cast<std::uint64_t>(b)));
+    gens.push_back(at::detail::createCPUGenerator(
+        options.row_seeds.empty() ? options.seed + static_cast<std::uint64_t>(b) : options.row_seeds[static_cast<std::size_t>(b)]));
   }
   std::vector<int64_t> active(batch);  // original row of each row still generating
   for (int64_t b = 0; b < batch; ++b) active[b] = b;

@@ -17,6 +17,11 @@ struct SamplingOptions {
   int max_tokens = 0;   // mesh tokens after bos; 0: what the positions allow
   std::uint64_t seed = 0;
   bool bfloat16 = false;  // autocast: bfloat16 products and KV cache
+  // Samples drawn per input; the one whose surface lies nearest the input
+  // cloud is kept (model/candidates.hpp). 1: today's single sample.
+  int candidates = 1;
+  // Row b of a batch samples with row_seeds[b] when given, else seed + b.
+  std::vector<std::uint64_t> row_seeds;
 };
 
 enum class GenerationStatus {

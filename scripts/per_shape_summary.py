@@ -19,7 +19,8 @@ of samples.csv that decoded:
                     N; with no two vertices equal, that is a neighbour one
                     bin along one axis), averaged over meshes: vertices an
                     artist would have shared, placed one bin apart
-                    (meshes/*.gen.obj, *.gt.obj)
+                    (samples.csv's near_misses columns; for folders written
+                    before eval had them, meshes/*.gen.obj and *.gt.obj)
 
 The docs' per-shape figures of the generalization study come from here
 (docs/results/generalization.md). Debian's numpy: run with /usr/bin/python3.
@@ -78,6 +79,16 @@ def summarize(folder, bins):
     gt_f = np.array([number(r["gt_faces"]) for r in rows])
     corr = np.corrcoef(gen_f, gt_f)[0, 1] if len(rows) > 2 and gen_f.std() > 0 and gt_f.std() > 0 else float("nan")
     lines.append(f"  faces             generated {np.median(gen_f):.0f}, ground truth {np.median(gt_f):.0f} (medians), correlation {corr:.2f}")
+    if rows and "near_misses" in rows[0]:
+        # eval writes the shares per sample since issue 38: read them, not the meshes/ folder
+        # (which may hold an earlier run's files beside this one's).
+        with open(path, newline="") as f:
+            every = list(csv.DictReader(f))
+        gen_nm = np.array([number(r["near_misses"]) for r in rows])
+        gt_nm = np.array([number(r["gt_near_misses"]) for r in every])
+        lines.append(f"  near misses       generated {np.nanmean(gen_nm):.3f}, ground truth {np.nanmean(gt_nm):.3f} "
+                     f"({len(rows)} and {len(every)} meshes, from samples.csv)")
+        return "\n".join(lines)
     gen = sorted(glob.glob(os.path.join(folder, "meshes", "*.gen.obj")))
     gt = sorted(glob.glob(os.path.join(folder, "meshes", "*.gt.obj")))
     if gen and gt:

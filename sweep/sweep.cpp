@@ -40,10 +40,11 @@ SweepEval read_eval(ConfigReader r, const SweepEval& defaults) {
   e.faces_scale = r.get("faces_scale", e.faces_scale);
   e.seed = r.get("seed", e.seed);
   e.greedy = r.get("greedy", e.greedy);
+  e.candidates = r.get("candidates", e.candidates);
   e.points = r.get("points", e.points);
   e.retrieval = r.get("retrieval", e.retrieval);
-  MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0 && e.points >= 0,
-               r.where("eval") << ": limit, samples, faces_scale, points out of range");
+  MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0 && e.points >= 0 && e.candidates >= 1,
+               r.where("eval") << ": limit, samples, faces_scale, points, candidates out of range");
   return e;
 }
 
@@ -296,6 +297,7 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
               "--faces-scale", format_fixed(v.eval.faces_scale, 4), "--seed", std::to_string(v.eval.seed), "--threads",
               std::to_string(threads), "--points", std::to_string(v.eval.points)};
     if (v.eval.greedy) j.args.push_back("--greedy");
+    if (v.eval.candidates != 1) j.args.insert(j.args.end(), {"--candidates", std::to_string(v.eval.candidates)});
     if (!v.eval.retrieval.empty()) j.args.insert(j.args.end(), {"--retrieval", v.eval.retrieval});
     j.log = (out / "variants" / (v.name + ".eval.log")).string();
     jobs.push_back(j);

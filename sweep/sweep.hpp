@@ -39,6 +39,7 @@ struct SweepEval {
   double faces_scale = 1.0;
   unsigned long seed = 0;
   bool greedy = false;
+  int candidates = 1;  // samples per shape, the one nearest the input cloud kept (eval --candidates)
   int points = 0;    // encoder points per sample; 0: the run's train.points
   // A training split for the retrieval baseline beside the variant's row
   // ("train": the run's own train.train_data; "": none).

@@ -24,6 +24,7 @@ add_executable(meshlm_tests
   test_occupancy_data.cpp
   test_retrieval.cpp
   test_select_records.cpp
+  test_paired_and_connectivity.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_prepare meshlm_io meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json
                       ${HDF5_LIBRARIES})
@@ -62,6 +63,7 @@ add_executable(meshlm_model_tests
   test_weight_average.cpp
   test_training_probe.cpp
   test_shipped_configs.cpp
+  test_candidates.cpp
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep meshlm_prepare Catch2::Catch2
                       nlohmann_json::nlohmann_json)

@@ -78,8 +78,23 @@ TEST_CASE("meshlm eval --retrieval: the lookup row beside the generations, in ev
     CHECK(r.retrieved_uid == r.uid);  // the lookup finds the shape itself
     CHECK(r.retrieval.cd < 3 * r.floor.cd);
     if (r.decoded) CHECK(!r.nearest_train_uid.empty());
+    if (r.decoded) CHECK(r.metrics.cd == Approx(r.metrics.cd_precision + r.metrics.cd_completeness));
+    CHECK(r.retrieval.cd == Approx(r.retrieval.cd_precision + r.retrieval.cd_completeness));
+    // Seen shapes: the retrieved mesh is the truth itself, so the two agree.
+    CHECK(r.retrieval_near_misses == Approx(r.gt_near_misses));
+    CHECK(r.retrieval_boundary_edges == Approx(r.gt_boundary_edges));
+    CHECK(r.gt_boundary_edges >= 0.0);
+    CHECK(r.gt_boundary_edges <= 1.0);
   }
+  CHECK(s.paired_retrieval.shapes == 3);
+  CHECK(s.paired_retrieval.difference.n == s.decoded);
+  CHECK(s.paired_retrieval.wins <= s.decoded);
   const nlohmann::json j = nlohmann::json::parse(slurp(dir.path("eval/summary.json")));
+  CHECK(j["retrieval"]["paired"]["shapes"].get<long>() == 3);
+  CHECK(j["connectivity"].contains("gt_near_misses"));
+  CHECK(j["retrieval"].contains("cd_completeness"));
+  CHECK_THAT(slurp(dir.path("eval/summary.md")), Catch::Contains("Per shape against retrieval: the generation wins on "));
+  CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains(",retrieval_near_misses,"));
   REQUIRE(j.contains("retrieval"));
   CHECK(j["retrieval"]["cd"].get<double>() == Approx(s.retrieval_cd));
   CHECK(j["ci95"].contains("retrieval_cd"));

@@ -12,5 +12,6 @@ add_library(meshlm_mesh
   watertight.cpp
   surface_sampling.cpp
   iso_surface.cpp
+  mesh_connectivity.cpp
 )
 target_link_libraries(meshlm_mesh PUBLIC meshlm_core Eigen3::Eigen PRIVATE meshlm_openvdb)

@@ -58,7 +58,7 @@ EncoderFrame encoder_frame(const PointCloud& points) {
   frame.centre = (lo + hi) / 2.0f;
   const float extent = (points.leftCols<3>().rowwise() - frame.centre).cwiseAbs().maxCoeff();
   MESHLM_CHECK(extent > 0, "point cloud collapses to a single point");
-  frame.scale = 0.9995f / extent;
+  frame.scale = kEncoderHalfExtent / extent;
   return frame;
 }
 

@@ -22,7 +22,8 @@ constexpr int kDefaultEncoderPoints = 4096;
 PointCloud sample_surface(const Mesh& mesh, int count, std::uint64_t seed);
 
 // As MeshAnything feeds its encoder: centre the points' bounding box, scale
-// so that the largest |coordinate| is 0.9995, normals to unit length.
+// so that the largest |coordinate| is kEncoderHalfExtent, normals to unit length.
+inline constexpr float kEncoderHalfExtent = 0.9995f;
 PointCloud normalize_for_encoder(const PointCloud& points);
 
 // The map normalize_for_encoder applies to coordinates, x -> (x - centre) *

@@ -1,0 +1,70 @@
+#include "model/candidates.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "data/mesh/chamfer.hpp"
+#include "data/mesh/quantize.hpp"
+
+namespace meshlm {
+
+PointCloud cloud_in_mesh_frame(const PointCloud& encoder_input) {
+  PointCloud out = encoder_input;
+  out.leftCols<3>() *= 0.5f / kEncoderHalfExtent;
+  return out;
+}
+
+double candidate_score(const Mesh& mesh, const PointCloud& encoder_input, std::uint64_t seed) {
+  MESHLM_CHECK(mesh.faces.rows() > 0, "candidate_score: the mesh has no faces");
+  MESHLM_CHECK(encoder_input.rows() > 0, "candidate_score: the input cloud is empty");
+  const Points3 cloud = cloud_in_mesh_frame(encoder_input).leftCols<3>();
+  const PointCloud surface = sample_surface(mesh, static_cast<int>(encoder_input.rows()), seed);
+  return chamfer_distance(surface.leftCols<3>(), cloud);
+}
+
+int pick_candidate(const std::vector<double>& scores) {
+  int best = -1;
+  for (std::size_t i = 0; i < scores.size(); ++i)
+    if (std::isfinite(scores[i]) && (best < 0 || scores[i] < scores[static_cast<std::size_t>(best)])) best = static_cast<int>(i);
+  return best;
+}
+
+std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const std::vector<PointCloud>& inputs,
+                                              const std::vector<int>& faces, const SamplingOptions& options, int count,
+                                              int rows_per_batch) {
+  MESHLM_CHECK(count >= 1 && count <= kMaxCandidates,
+               "--candidates must lie in 1.." << kMaxCandidates << " (got " << count << ")");
+  MESHLM_CHECK(rows_per_batch >= 1, "--batch must be positive (got " << rows_per_batch << ")");
+  MESHLM_CHECK(!(options.greedy && count > 1),
+               "--candidates " << count << " with --greedy: greedy decoding draws the same mesh every time");
+  MESHLM_CHECK(inputs.size() == faces.size(), "generate_candidates: " << inputs.size() << " inputs, " << faces.size() << " face counts");
+  std::vector<CandidateSet> sets(inputs.size());
+  // Row r of the whole job is candidate r % count of input r / count.
+  const std::size_t rows = inputs.size() * static_cast<std::size_t>(count);
+  for (std::size_t first = 0; first < rows; first += static_cast<std::size_t>(rows_per_batch)) {
+    const std::size_t n = std::min(rows - first, static_cast<std::size_t>(rows_per_batch));
+    std::vector<PointCloud> batch;
+    std::vector<int> batch_faces;
+    SamplingOptions sampling = options;
+    sampling.row_seeds.clear();
+    for (std::size_t r = first; r < first + n; ++r) {
+      const std::size_t input = r / static_cast<std::size_t>(count);
+      batch.push_back(inputs[input]);
+      batch_faces.push_back(faces[input]);
+      sampling.row_seeds.push_back(candidate_seed(options.seed + input, static_cast<int>(r % static_cast<std::size_t>(count))));
+    }
+    std::vector<MeshGenerationResult> results = generator.generate_batch(batch, batch_faces, sampling);
+    for (std::size_t j = 0; j < n; ++j) sets[(first + j) / static_cast<std::size_t>(count)].candidates.push_back(std::move(results[j]));
+  }
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    CandidateSet& s = sets[i];
+    for (const MeshGenerationResult& c : s.candidates)
+      s.scores.push_back(c.mesh && c.mesh->faces.rows() > 0 ? candidate_score(dequantize(*c.mesh), inputs[i], options.seed + i)
+                                                            : std::numeric_limits<double>::quiet_NaN());
+    s.chosen = pick_candidate(s.scores);
+  }
+  return sets;
+}
+
+}  // namespace meshlm
