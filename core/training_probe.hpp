@@ -16,7 +16,13 @@ struct ProbeRequest {
   int samples = 2048;        // surface samples per mesh for the metrics
   bool greedy = true;        // else eval's sampling, seed 0: a function of the weights either way
   int threads = 1;           // the run's current thread count
+  // "" for the held-out set (RUN/probe/, probe.jsonl), "seen" for the
+  // training shapes (RUN/probe-seen/, probe-seen.jsonl).
+  std::string set;
 };
+
+// RUN/<folder>/step_N and RUN/<folder>.jsonl of a probe set.
+inline std::string probe_folder_name(const std::string& set) { return set.empty() ? "probe" : "probe-" + set; }
 
 using ProbeHook = std::function<void(const ProbeRequest&)>;
 

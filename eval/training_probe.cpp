@@ -15,7 +15,7 @@ void run_probe(const ProbeRequest& r) {
   EvalOptions e;
   e.checkpoint = r.checkpoint;
   e.data = r.data;
-  e.out = (fs::path(r.run_dir) / "probe" / ("step_" + std::to_string(r.step))).string();
+  e.out = (fs::path(r.run_dir) / probe_folder_name(r.set) / ("step_" + std::to_string(r.step))).string();
   e.limit = r.shapes;
   e.samples = r.samples;
   e.condition_samples = r.samples;
@@ -38,13 +38,20 @@ void run_probe(const ProbeRequest& r) {
   line.decoded = s.decoded;
 
   // A resumed run probes its steps again: the newer line replaces the older.
-  const fs::path jsonl = fs::path(r.run_dir) / "probe.jsonl";
+  const fs::path jsonl = fs::path(r.run_dir) / (probe_folder_name(r.set) + ".jsonl");
   std::vector<ProbeLine> lines;
   for (const ProbeLine& l : read_probe_lines(jsonl.string()))
     if (l.step < r.step) lines.push_back(l);
   lines.push_back(line);
   write_probe_lines(jsonl.string(), lines);
-  write_file_atomically(fs::path(r.run_dir) / "probe.svg", probe_svg({{"CD", lines}}));
+  // Both sets on one plot where the run probes both.
+  const fs::path seen = fs::path(r.run_dir) / (probe_folder_name("seen") + ".jsonl");
+  std::vector<ProbeCurve> curves = {{"CD", read_probe_lines((fs::path(r.run_dir) / "probe.jsonl").string())}};
+  if (fs::exists(seen)) {
+    curves.front().name = "unseen";
+    curves.push_back({"seen", read_probe_lines(seen.string())});
+  }
+  write_file_atomically(fs::path(r.run_dir) / "probe.svg", probe_svg(curves));
 }
 
 }  // namespace meshlm

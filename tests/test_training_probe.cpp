@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "data/dataset.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/training_probe.hpp"
 #include "tests/temp_dir.hpp"
@@ -120,4 +121,35 @@ TEST_CASE("train.probe.greedy false: the probe samples as eval does with the sam
   INFO(probed);
   CHECK(probed == eval_tokens(false, "sampled"));
   CHECK(probed != eval_tokens(true, "greedy"));
+}
+
+TEST_CASE("train.probe.seen_data: the training shapes probed beside the held-out ones, on one plot", "[trainer][probe]") {
+  test::TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir);
+  // eval.h5 holds the held-out shapes, "train" the run's own training split.
+  const std::vector<std::string> overrides = {"train.steps=4", "train.probe.data=" + dir.path("data/eval.h5"),
+                                              "train.probe.seen_data=train", "train.probe.shapes=2",
+                                              "train.probe.every=2", "train.probe.samples=256"};
+  run_training({config, dir.path("run"), false, overrides, true, 0}, run_probe);
+  const std::vector<ProbeLine> unseen = read_probe_lines(dir.path("run/probe.jsonl"));
+  const std::vector<ProbeLine> seen = read_probe_lines(dir.path("run/probe-seen.jsonl"));
+  REQUIRE(unseen.size() == 2);
+  REQUIRE(seen.size() == 2);
+  CHECK(seen[0].step == unseen[0].step);
+  CHECK(seen[1].step == 4);
+  CHECK(seen[1].hours == unseen[1].hours);  // one checkpoint, probed twice
+  // The seen probe generated from the training split's first shapes.
+  const std::string csv = test::slurp(dir.path("run/probe-seen/step_4/samples.csv"));
+  const DatasetReader train(dir.path("data/train.h5"));
+  CHECK_THAT(csv, Catch::Contains("\n" + train.read(0).uid + ","));
+  CHECK_THAT(test::slurp(dir.path("run/probe/step_4/samples.csv")),
+             Catch::Contains("\n" + DatasetReader(dir.path("data/eval.h5")).read(0).uid + ","));
+  const std::string svg = test::slurp(dir.path("run/probe.svg"));
+  CHECK_THAT(svg, Catch::Contains(">seen<") && Catch::Contains(">unseen<"));
+  // config.yaml keeps the resolved path, so a resume probes the same shapes.
+  CHECK_THAT(test::slurp(dir.path("run/config.yaml")), Catch::Contains("seen_data: " + dir.path("data/train.h5")));
+  // Without a held-out probe there is no curve to draw beside: refused by name.
+  CHECK_THROWS_WITH(run_training({config, dir.path("run2"), false, {"train.probe.seen_data=train"}, true, 0}, run_probe),
+                    Catch::Contains("train.probe.seen_data needs train.probe.data"));
 }

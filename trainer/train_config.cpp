@@ -47,6 +47,8 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.probe_every = probe.get("every", c.probe_every);
   c.probe_samples = probe.get("samples", c.probe_samples);
   c.probe_greedy = probe.get("greedy", c.probe_greedy);
+  c.probe_seen_data = probe.get("seen_data", c.probe_seen_data);
+  if (c.probe_seen_data == "train") c.probe_seen_data = c.train_data;
   c.validate();
   return c;
 }
@@ -72,6 +74,8 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(probe_shapes > 0 && probe_every >= 0 && probe_samples > 0,
                "train.probe.shapes and samples must be positive, train.probe.every not negative (0: every checkpoint)");
   MESHLM_CHECK(probe_data.empty() || !occupancy(), "train.probe generates meshes; train.objective occupancy has no decoder to run");
+  MESHLM_CHECK(probe_seen_data.empty() || !probe_data.empty(),
+               "train.probe.seen_data needs train.probe.data: the seen curve is drawn beside the held-out one");
   MESHLM_CHECK(!occupancy() || !packed(), "train.objective occupancy does not pack (train.pack, train.tokens_per_batch)");
 }
 
@@ -107,7 +111,8 @@ std::string run_config_yaml(const RunConfig& c) {
   y << YAML::Key << "probe" << YAML::Value << YAML::Flow << YAML::BeginMap;
   y << YAML::Key << "data" << YAML::Value << t.probe_data << YAML::Key << "shapes" << YAML::Value << t.probe_shapes;
   y << YAML::Key << "every" << YAML::Value << t.probe_every << YAML::Key << "samples" << YAML::Value << t.probe_samples;
-  y << YAML::Key << "greedy" << YAML::Value << t.probe_greedy << YAML::EndMap;
+  y << YAML::Key << "greedy" << YAML::Value << t.probe_greedy << YAML::Key << "seen_data" << YAML::Value << t.probe_seen_data
+    << YAML::EndMap;
   y << YAML::EndMap;
   const LoaderConfig& l = c.loader;
   y << YAML::Key << "loader" << YAML::Value << YAML::BeginMap;

@@ -64,7 +64,11 @@ struct TrainConfig {
   // checkpoint) and after the last step. Greedy by default; `greedy: false`
   // samples as eval does (top-k 50, top-p 0.95, seed 0), which the
   // generalization study found does not loop where greedy decoding does.
-  std::string probe_data;
+  // `seen_data` probes the first `shapes` of a second set the same way, the
+  // run's own training shapes ("train": train_data), so the curves show when
+  // the decoder fits what it was shown and whether unseen shapes follow
+  // (RUN/probe-seen.jsonl, drawn into RUN/probe.svg beside the held-out curve).
+  std::string probe_data, probe_seen_data;
   long probe_shapes = 16, probe_every = 0;
   int probe_samples = 2048;
   bool probe_greedy = true;

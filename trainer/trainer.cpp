@@ -274,6 +274,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
     check_dataset("train.probe.data", c.train.probe_data);
     MESHLM_CHECK(probe, "train.probe.data is set, but this trainer was started without a probe (meshlm train has one)");
   }
+  if (!c.train.probe_seen_data.empty()) check_dataset("train.probe.seen_data", c.train.probe_seen_data);
   const DistributedEnv env = DistributedEnv::from_environment();
   // Rank 0 alone owns the run folder: config, metrics, checkpoints.
   const bool main_rank = env.rank == 0;
@@ -362,6 +363,11 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
       p.greedy = c.train.probe_greedy;
       p.threads = threads;
       probe(p);
+      if (!c.train.probe_seen_data.empty()) {
+        p.data = c.train.probe_seen_data;
+        p.set = "seen";
+        probe(p);
+      }
       torch::set_num_threads(threads);  // the probe may have set its own
       model->train();
     }
