@@ -39,6 +39,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
   add_sampling_flags(sub, &o->sampling, "sampling seed (sample i uses seed + i, its candidate c seed + i + c * 2^24)");
   sub->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no line per sample");
   return [o] {
+    warn_if_emulated_bf16(o->sampling);
     const EvalSummary s = run_evaluation(*o);
     std::printf("evaluated %ld samples (%ld decode failures): CD %.3fe-2 (floor %.3fe-2)  ECD %.3fe-2  NC %.3f  "
                 "condition accuracy %.3f  perplexity %.3f  exact %ld, first token wrong %ld\n",

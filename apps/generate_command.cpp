@@ -61,6 +61,7 @@ std::vector<std::string> output_paths(const GenerateOptions& o, const std::vecto
 }
 
 int run_generate(const GenerateOptions& o) {
+  warn_if_emulated_bf16(o.sampling);
   MESHLM_CHECK(o.points.empty() != o.meshes.empty(), "give exactly one of --points and --mesh (one or more files of that kind)");
   MESHLM_CHECK(o.batch > 0, "--batch must be positive (got " << o.batch << ")");
   const std::vector<std::string>& inputs = o.points.empty() ? o.meshes : o.points;

@@ -3,6 +3,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+
+#include "core/cpu_features.hpp"
+
 #include "model/sampling.hpp"
 
 namespace meshlm::cli {
@@ -18,6 +22,13 @@ inline void add_sampling_flags(CLI::App* sub, SamplingOptions* s, const char* se
   sub->add_option("--candidates", s->candidates,
                   "samples drawn per input; the one whose surface lies nearest the input cloud is kept")
       ->capture_default_str();
+}
+
+// --bf16 on a CPU without bfloat16 units runs, saying what it costs.
+inline void warn_if_emulated_bf16(const SamplingOptions& s) {
+  if (!s.bfloat16) return;
+  const std::string warning = bfloat16_warning("--bf16");
+  if (!warning.empty()) std::fprintf(stderr, "%s\n", warning.c_str());
 }
 
 }  // namespace meshlm::cli

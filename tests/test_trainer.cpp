@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/checkpoint_folder.hpp"
+#include "core/cpu_features.hpp"
 #include "core/error.hpp"
 #include "data/io/mesh_io.hpp"
 #include "data/prepare/prepare.hpp"
@@ -204,5 +205,29 @@ TEST_CASE("training in bfloat16 autocast follows the float32 loss curve loosely"
   test::check_curves_match(bf16, losses(dir.path("f32")), 12, 0.05);
   CHECK(bf16.back() < bf16.front());
   CHECK_THROWS_WITH(run_training({config, dir.path("x"), false, {"train.precision=fp8"}, true, 0}),
-                    Catch::Contains("train.precision"));
+                    Catch::Contains("train.precision must be auto, float32 or bfloat16, got 'fp8'"));
+}
+
+TEST_CASE("train.precision auto: bfloat16 only on a CPU with bfloat16 units, recorded in metrics and config.yaml",
+          "[trainer][bf16]") {
+  TempDir dir;
+  prepare_data(dir);
+  const std::string config = write_config(dir);
+  run_training({config, dir.path("auto"), false, {"train.steps=5", "train.precision=auto"}, true, 0});
+  const std::string expected = cpu_features().native_bf16() ? "bfloat16" : "float32";
+  INFO("this CPU: " << cpu_features().model_name << " (" << cpu_features().flags() << ")");
+  CHECK(resolve_precision("auto", "k") == expected);
+  CHECK(resolve_precision("float32", "k") == "float32");
+  CHECK(resolve_precision("bfloat16", "k") == "bfloat16");
+  CHECK(bfloat16_warning("k").empty() == cpu_features().native_bf16());
+  // The log step (log_every 5) records what its throughput was measured in.
+  const std::vector<MetricsLine> lines = read_metrics(dir.path("auto/metrics.jsonl"));
+  REQUIRE(lines.size() == 5);
+  CHECK(lines[4].precision == expected);
+  CHECK(lines[3].precision.empty());  // not a log step: no throughput, no precision
+  // config.yaml keeps "auto", so a resume on another CPU chooses again, and says what it chose here.
+  CHECK_THAT(test::slurp(dir.path("auto/config.yaml")), Catch::Contains("precision: auto  # " + expected + " on "));
+  // The same curve as naming the choice explicitly.
+  run_training({config, dir.path("named"), false, {"train.steps=5", "train.precision=" + expected}, true, 0});
+  CHECK(losses(dir.path("auto")) == losses(dir.path("named")));
 }

@@ -39,7 +39,9 @@ inline std::string write_config(const TempDir& dir) {
                   "  encoder: {width: 32, heads: 2, num_latents: 8, encoder_layers: 1, decoder_layers: 1, embed_dim: 8, trainable: true}\n"
                   "train:\n  train_data: " + dir.path("data/train.h5") + "\n  eval_data: " + dir.path("data/eval.h5") +
                       "\n  steps: 20\n  batch_size: 2\n  points: 128\n  lr: 3.0e-3\n  warmup_steps: 3\n  min_lr: 1.0e-4\n"
-                      "  eval_every: 10\n  eval_batches: 1\n  log_every: 5\n  checkpoint_every: 5\n  keep_last: 2\n  threads: 1\n");
+                      "  eval_every: 10\n  eval_batches: 1\n  log_every: 5\n  checkpoint_every: 5\n  keep_last: 2\n  threads: 1\n"
+                      // float32 on every CPU: the golden curve and the references are float32's
+                      "  precision: float32\n");
 }
 
 // The logged loss of every step of a run.

@@ -17,6 +17,7 @@ std::string to_json_line(const MetricsLine& m) {
   if (m.seconds_per_step > 0) {
     j["tokens_per_s"] = m.tokens_per_s;
     j["s_per_step"] = m.seconds_per_step;
+    if (!m.precision.empty()) j["precision"] = m.precision;
   }
   if (m.has_val) {
     j["val_loss"] = m.val_loss;
@@ -57,6 +58,7 @@ std::vector<MetricsLine> read_metrics(const std::string& path) {
     m.lr = j.value("lr", 0.0);
     m.tokens_per_s = j.value("tokens_per_s", 0.0);
     m.seconds_per_step = j.value("s_per_step", 0.0);
+    m.precision = j.value("precision", std::string());
     m.train_tokens = j.value("train_tokens", 0L);
     if (j.contains("val_loss")) {
       m.has_val = true;

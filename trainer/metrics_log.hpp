@@ -19,6 +19,7 @@ struct MetricsLine {
   // Throughput since the previous log line; only log steps measure it (0:
   // not measured, and then not written).
   double tokens_per_s = 0, seconds_per_step = 0;
+  std::string precision;  // the products' precision that throughput was measured in (train.precision resolved)
   long train_tokens = 0;  // predicted training tokens so far, over all ranks
   bool has_val = false;
   double val_loss = 0, val_perplexity = 0;

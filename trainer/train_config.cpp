@@ -65,8 +65,7 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(threads >= 0, "train.threads must not be negative");
   MESHLM_CHECK(max_tokens >= 0, "train.max_tokens must not be negative (0: no token budget)");
   MESHLM_CHECK(tokens_per_batch >= 0, "train.tokens_per_batch must not be negative (0: batch_size samples)");
-  MESHLM_CHECK(precision == "float32" || precision == "bfloat16",
-               "train.precision must be float32 or bfloat16, got '" << precision << "'");
+  resolve_precision(precision, "train.precision");  // throws on anything but auto, float32, bfloat16
   MESHLM_CHECK(objective == "mesh" || objective == "occupancy",
                "train.objective must be mesh or occupancy, got '" << objective << "'");
   MESHLM_CHECK(occupancy_near_weight >= 0 && occupancy_kl_weight >= 0 && occupancy_queries >= 0,
@@ -101,7 +100,9 @@ std::string run_config_yaml(const RunConfig& c) {
   y << YAML::Key << "eval_every" << YAML::Value << t.eval_every << YAML::Key << "eval_batches" << YAML::Value << t.eval_batches;
   y << YAML::Key << "log_every" << YAML::Value << t.log_every << YAML::Key << "checkpoint_every" << YAML::Value << t.checkpoint_every;
   y << YAML::Key << "keep_last" << YAML::Value << t.keep_last << YAML::Key << "seed" << YAML::Value << t.seed;
-  y << YAML::Key << "threads" << YAML::Value << t.threads << YAML::Key << "precision" << YAML::Value << t.precision;
+  y << YAML::Key << "threads" << YAML::Value << t.threads << YAML::Key << "precision" << YAML::Value << t.precision
+    << YAML::Comment(t.precision_used() + " on " + (cpu_features().model_name.empty() ? "this CPU" : cpu_features().model_name) +
+                     " (" + cpu_features().flags() + ")");
   y << YAML::Key << "objective" << YAML::Value << t.objective;
   y << YAML::Key << "occupancy" << YAML::Value << YAML::Flow << YAML::BeginMap;
   y << YAML::Key << "near_weight" << YAML::Value << t.occupancy_near_weight << YAML::Key << "kl_weight" << YAML::Value

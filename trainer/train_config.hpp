@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/config_reader.hpp"
+#include "core/cpu_features.hpp"
 #include "data/loader.hpp"
 #include "model/model_config.hpp"
 
@@ -46,7 +47,7 @@ struct TrainConfig {
   int threads = 0;      // 0: all cores
   // "float32", or "bfloat16": autocast, bf16 matrix products with float32
   // weights, gradients and optimizer state.
-  std::string precision = "float32";
+  std::string precision = "auto";
   // "mesh": next-token loss on mesh tokens; "occupancy": encoder pretraining
   // (model/occupancy.hpp), the decoder unused, the encoder alone optimized.
   std::string objective = "mesh";
@@ -72,7 +73,9 @@ struct TrainConfig {
   long probe_shapes = 16, probe_every = 0;
   int probe_samples = 2048;
   bool probe_greedy = true;
-  bool bfloat16() const { return precision == "bfloat16"; }
+  // precision resolved on this CPU (auto: bfloat16 only with bfloat16 units; core/cpu_features.hpp).
+  std::string precision_used() const { return resolve_precision(precision, "train.precision"); }
+  bool bfloat16() const { return precision_used() == "bfloat16"; }
   bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 
   static TrainConfig read(ConfigReader section);

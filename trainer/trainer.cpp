@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "core/atomic_file.hpp"
+#include "core/cpu_features.hpp"
 #include "core/error.hpp"
 #include "core/machine_share.hpp"
 #include "data/dataset.hpp"
@@ -224,6 +225,7 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - log.since).count();
     line.tokens_per_s = log.tokens / dt;
     line.seconds_per_step = dt / log.steps;
+    line.precision = c.train.precision_used();
   }
   if (eval_now) {
     line.has_val = true;
@@ -293,6 +295,13 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   if (c.train.threads == 0) share.emplace(cores);
   int threads = c.train.threads > 0 ? c.train.threads : share->threads();
   torch::set_num_threads(threads);
+  if (main_rank && !o.quiet && c.train.precision != c.train.precision_used())
+    std::printf("train.precision %s: %s on this CPU (%s)\n", c.train.precision.c_str(), c.train.precision_used().c_str(),
+                cpu_features().flags().c_str());
+  if (main_rank && c.train.bfloat16()) {
+    const std::string warning = bfloat16_warning("train.precision");
+    if (!warning.empty()) std::fprintf(stderr, "%s\n", warning.c_str());
+  }
   torch::manual_seed(c.train.seed);
   MeshLM model(c.model);
   model->train();

@@ -17,4 +17,4 @@ train:
   eval_batches: 64
   checkpoint_every: 2000
   keep_last: 3
-  precision: bfloat16
+  precision: auto  # bfloat16 where the CPU has bfloat16 units (AMX, AVX512_BF16), float32 elsewhere
