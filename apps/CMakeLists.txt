@@ -9,7 +9,8 @@ target_link_libraries(meshlm_cli_common PUBLIC meshlm_prepare meshlm_io meshlm_t
 add_executable(meshlm meshlm.cpp)
 target_link_libraries(meshlm PRIVATE meshlm_cli_common)
 
-add_executable(meshlm-torch meshlm_torch.cpp generate_command.cpp train_command.cpp eval_command.cpp sweep_command.cpp)
+add_executable(meshlm-torch meshlm_torch.cpp generate_command.cpp train_command.cpp eval_command.cpp sweep_command.cpp
+            self_sample_command.cpp)
 target_link_libraries(meshlm-torch PRIVATE meshlm_cli_common meshlm_model meshlm_trainer meshlm_eval meshlm_sweep)
 add_dependencies(meshlm meshlm-torch)  # one is no use without the other
 set_target_properties(meshlm meshlm-torch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -21,6 +21,7 @@ std::function<int()> add_eval_occupancy_command(CLI::App& app);
 std::function<int()> add_sweep_command(CLI::App& app);
 std::function<int()> add_launch_command(CLI::App& app);
 std::function<int()> add_compare_command(CLI::App& app);
+std::function<int()> add_self_sample_command(CLI::App& app);
 std::function<int()> add_corpus_manifest_command(CLI::App& app);
 std::function<int()> add_formats_command(CLI::App& app);
 

@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
   std::vector<meshlm::cli::CommandAdder> adders = meshlm::cli::torch_free_commands();
   for (auto adder : {meshlm::cli::add_generate_command, meshlm::cli::add_init_model_command, meshlm::cli::add_train_command,
                      meshlm::cli::add_eval_command, meshlm::cli::add_eval_occupancy_command,
-                     meshlm::cli::add_sweep_command})
+                     meshlm::cli::add_sweep_command, meshlm::cli::add_self_sample_command})
     adders.push_back(adder);
   return meshlm::cli::run_app(app, adders, argc, argv);
 }

@@ -19,6 +19,7 @@ inline constexpr TorchCommand kTorchCommands[] = {
     {"eval", "Evaluate a checkpoint: generate, measure, report"},
     {"eval-occupancy", "Evaluate a pretrained encoder: occupancy IoU and reconstructions"},
     {"sweep", "Train and evaluate the variants of a sweep (configs/sweeps/*.yaml)"},
+    {"self-sample", "A model's best samples on training clouds, soups dropped, mixed with the real meshes"},
 };
 
 // The description of a torch command; `name` must be one of them.
