@@ -75,4 +75,27 @@ void load_encoder_weights(MeshLMImpl& model, const std::string& path) {
   for (auto& [target, source] : copies) target.copy_(source.to(target.scalar_type()));
 }
 
+void load_all_weights(MeshLMImpl& model, const std::string& path) {
+  MESHLM_CHECK(!path.empty(), "train.init: empty path");
+  std::string file_path;
+  try {
+    file_path = resolve_model_file(path);
+  } catch (const Error& e) {
+    MESHLM_FAIL("train.init: " << e.what());
+  }
+  const SafetensorsFile file = read_safetensors(file_path);
+  const std::optional<ModelConfig> stored = stored_config(file, file_path);
+  MESHLM_CHECK(stored, "train.init: " << file_path << " has no meshlm model config (official weights: use model.encoder.init)");
+  const ModelConfig& run = model.config();
+  MESHLM_CHECK(stored->tokenizer == run.tokenizer && stored->bins == run.bins,
+               "train.init: " << file_path << " was trained with tokenizer " << stored->tokenizer << " at " << stored->bins
+                              << " bins; this run has " << run.tokenizer << " at " << run.bins);
+  // Loaded into a copy first, so that a mismatch leaves the model as it was.
+  MeshLM staging(run);
+  load_weights(*staging, file, file_path);
+  torch::NoGradGuard no_grad;
+  const auto source = module_tensors(*staging);
+  for (auto& [name, target] : module_tensors(model)) target.copy_(source.at(name));
+}
+
 }  // namespace meshlm

@@ -22,4 +22,11 @@ MeshLM load_model(const std::string& path, const std::string& config_path = "");
 // any weight is changed.
 void load_encoder_weights(MeshLMImpl& model, const std::string& path);
 
+// train.init: every weight from a meshlm model file (a run folder, a
+// checkpoint folder or a model file) written for the same model: the same
+// tokenizer and alphabet, and every tensor's shape. A fresh optimizer and
+// schedule start from it (a fine-tuning), unlike --resume. Throws naming
+// the file and what differs, before any weight is changed.
+void load_all_weights(MeshLMImpl& model, const std::string& path);
+
 }  // namespace meshlm

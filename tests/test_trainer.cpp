@@ -13,6 +13,8 @@
 #include "core/error.hpp"
 #include "data/io/mesh_io.hpp"
 #include "data/prepare/prepare.hpp"
+#include "model/model_file.hpp"
+#include "model/weights.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/metrics_log.hpp"
@@ -230,4 +232,36 @@ TEST_CASE("train.precision auto: bfloat16 only on a CPU with bfloat16 units, rec
   // The same curve as naming the choice explicitly.
   run_training({config, dir.path("named"), false, {"train.steps=5", "train.precision=" + expected}, true, 0});
   CHECK(losses(dir.path("auto")) == losses(dir.path("named")));
+}
+
+TEST_CASE("train.init: a run starts from another run's weights with a fresh optimizer; another tokenizer is refused",
+          "[trainer][init]") {
+  TempDir dir;
+  prepare_data(dir);
+  const std::string config = write_config(dir);
+  run_training({config, dir.path("a"), false, {"train.steps=4"}, true, 0});
+  // lr ~0: one step leaves the weights where train.init put them.
+  run_training({config, dir.path("b"), false,
+                {"train.steps=1", "train.init=" + dir.path("a"), "train.lr=1e-12", "train.min_lr=0", "train.warmup_start_lr=0",
+                 "train.warmup_steps=0", "train.weight_decay=0"},
+                true, 0});
+  const MeshLM a = load_model(resolve_model_file(dir.path("a")));
+  const MeshLM b = load_model(resolve_model_file(dir.path("b")));
+  const auto ta = module_tensors(*a), tb = module_tensors(*b);
+  REQUIRE(ta.size() == tb.size());
+  double largest = 0;
+  for (const auto& [name, t] : ta) largest = std::max(largest, (t - tb.at(name)).abs().max().item<double>());
+  CHECK(largest < 1e-6);
+  // A fresh run differs from a by far more.
+  run_training({config, dir.path("fresh"), false, {"train.steps=1", "train.lr=1e-12", "train.min_lr=0",
+                                                   "train.warmup_start_lr=0", "train.warmup_steps=0"}, true, 0});
+  const auto tf = module_tensors(*load_model(resolve_model_file(dir.path("fresh"))));
+  double apart = 0;
+  for (const auto& [name, t] : ta) apart = std::max(apart, (t - tf.at(name)).abs().max().item<double>());
+  CHECK(apart > 1e-4);
+  CHECK_THROWS_WITH(run_training({config, dir.path("c"), false, {"train.init=" + dir.path("a"), "model.tokenizer=naive",
+                                                                  "model.max_seq_ratio=1.0", "loader.max_seq_ratio=1.01"},
+                                  true, 0}),
+                    Catch::Contains("train.init:") && Catch::Contains("tokenizer amt"));
+  CHECK_FALSE(std::filesystem::exists(dir.path("c/config.yaml")));
 }

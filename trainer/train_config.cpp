@@ -48,6 +48,7 @@ TrainConfig TrainConfig::read(ConfigReader r) {
   c.probe_samples = probe.get("samples", c.probe_samples);
   c.probe_greedy = probe.get("greedy", c.probe_greedy);
   c.probe_seen_data = probe.get("seen_data", c.probe_seen_data);
+  c.init = r.get("init", c.init);
   if (c.probe_seen_data == "train") c.probe_seen_data = c.train_data;
   c.validate();
   return c;
@@ -103,7 +104,7 @@ std::string run_config_yaml(const RunConfig& c) {
   y << YAML::Key << "threads" << YAML::Value << t.threads << YAML::Key << "precision" << YAML::Value << t.precision
     << YAML::Comment(t.precision_used() + " on " + (cpu_features().model_name.empty() ? "this CPU" : cpu_features().model_name) +
                      " (" + cpu_features().flags() + ")");
-  y << YAML::Key << "objective" << YAML::Value << t.objective;
+  y << YAML::Key << "objective" << YAML::Value << t.objective << YAML::Key << "init" << YAML::Value << t.init;
   y << YAML::Key << "occupancy" << YAML::Value << YAML::Flow << YAML::BeginMap;
   y << YAML::Key << "near_weight" << YAML::Value << t.occupancy_near_weight << YAML::Key << "kl_weight" << YAML::Value
     << t.occupancy_kl_weight;

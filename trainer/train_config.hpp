@@ -70,6 +70,10 @@ struct TrainConfig {
   // the decoder fits what it was shown and whether unseen shapes follow
   // (RUN/probe-seen.jsonl, drawn into RUN/probe.svg beside the held-out curve).
   std::string probe_data, probe_seen_data;
+  // train.init: start from every weight of this model (run folder,
+  // checkpoint or model file; model/model_file.hpp) with a fresh optimizer
+  // and schedule: a fine-tuning. After model.encoder.init; a resume ignores both.
+  std::string init;
   long probe_shapes = 16, probe_every = 0;
   int probe_samples = 2048;
   bool probe_greedy = true;

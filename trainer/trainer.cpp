@@ -307,6 +307,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   model->train();
   // A pretrained encoder (before the run folder is touched: a wrong file fails here).
   if (resume_from.empty() && !c.model.encoder.init.empty()) load_encoder_weights(*model, c.model.encoder.init);
+  if (resume_from.empty() && !c.train.init.empty()) load_all_weights(*model, c.train.init);
   // Pretraining optimizes the encoder alone; the decoder is not run.
   std::vector<torch::Tensor> params;
   for (auto& p : c.train.occupancy() ? model->point_encoder->parameters() : model->parameters())
