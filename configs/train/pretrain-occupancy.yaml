@@ -35,6 +35,10 @@ train:
   eval_batches: 16
   checkpoint_every: 500
   keep_last: 2
+  # float32 on every CPU, so that make generalization-data makes the same
+  # encoder everywhere: bfloat16 bought this objective nothing where it had
+  # units for it (docs/benchmarks.md), and the mesh runs freeze its weights.
+  precision: float32
 loader:
   # The loader's reference augmentation: the encoder learns shapes, not poses.
   augment: {enabled: true, scale_min: 0.75, scale_max: 1.25, rotate: true, shift_scale: 0.1}
