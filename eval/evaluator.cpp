@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/atomic_file.hpp"
 #include "core/checkpoint_folder.hpp"
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
@@ -398,7 +399,19 @@ void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const 
 }  // namespace
 
 EvalSummary run_evaluation(const EvalOptions& options) {
-  const EvalOptions o = resolve_options(options);
+  EvalOptions o = resolve_options(options);
+  // Everything is written into a fresh folder beside --out and moved onto it
+  // at the end: an earlier evaluation's files (meshes of shapes this one
+  // does not have) never mix with this one's, and a failed run leaves the
+  // earlier folder as it was.
+  fs::path final_out = fs::absolute(o.out).lexically_normal();
+  if (final_out.filename().empty()) final_out = final_out.parent_path();
+  const fs::path work = temporary_path_for(final_out);
+  {
+    std::error_code stale;
+    fs::remove_all(work, stale);  // a run that died before its move
+  }
+  o.out = work.string();
   const std::string model_file = resolve_model_file(o.checkpoint);
   const DatasetReader dataset(o.data);  // throws naming the file
   MESHLM_CHECK(o.points <= dataset.points_per_mesh(), "eval: --points " << o.points << " is more than the "
@@ -478,6 +491,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   match_all_conditions(&summary, truths, generations, o);
   summarize(&summary, o.bootstrap);
   write_eval_report(summary, o);
+  move_into_place(work, final_out);
   return summary;
 }
 

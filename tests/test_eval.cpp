@@ -134,7 +134,14 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   o.points = 128;
   o.progress = false;
   o.sampling.max_tokens = 60;  // short: some generations end at the limit
+  // An earlier evaluation's files in --out (a shape this one does not have,
+  // and the half-written folder of a run that died) are gone afterwards.
+  dir.file("eval/meshes/old_shape_41.gen.obj", "v 0 0 0\n");
+  dir.file("eval.tmp/meshes/half_0.gen.obj", "v 0 0 0\n");
   const EvalSummary s = run_evaluation(o);
+  CHECK_FALSE(fs::exists(dir.path("eval/meshes/old_shape_41.gen.obj")));
+  CHECK_FALSE(fs::exists(dir.path("eval.tmp")));
+  CHECK(fs::exists(dir.path("eval/summary.json")));
   REQUIRE(s.samples == DatasetReader(o.data).size());
   REQUIRE(s.samples >= 1);
   CHECK(s.decoded + s.decode_failures == s.samples);
