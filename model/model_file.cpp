@@ -40,14 +40,23 @@ MeshLM load_model(const std::string& path, const std::string& config_path) {
   return model;
 }
 
-void load_encoder_weights(MeshLMImpl& model, const std::string& path) {
-  MESHLM_CHECK(!path.empty(), "model.encoder.init: empty path");
-  std::string file_path;
+namespace {
+
+// The model file behind a setting's path, errors prefixed with the setting.
+std::string model_file_of(const std::string& path, const char* key) {
+  MESHLM_CHECK(!path.empty(), key << ": empty path");
   try {
-    file_path = resolve_model_file(path);
+    return resolve_model_file(path);
   } catch (const Error& e) {
-    MESHLM_FAIL("model.encoder.init: " << e.what());
+    MESHLM_FAIL(key << ": " << e.what());
   }
+  return "";  // not reached
+}
+
+}  // namespace
+
+void load_encoder_weights(MeshLMImpl& model, const std::string& path) {
+  const std::string file_path = model_file_of(path, "model.encoder.init");
   const SafetensorsFile file = read_safetensors(file_path);
   // Switches that change what the encoder computes without changing a
   // tensor's shape; official weights carry no config and are learned-query.
@@ -76,13 +85,7 @@ void load_encoder_weights(MeshLMImpl& model, const std::string& path) {
 }
 
 void load_all_weights(MeshLMImpl& model, const std::string& path) {
-  MESHLM_CHECK(!path.empty(), "train.init: empty path");
-  std::string file_path;
-  try {
-    file_path = resolve_model_file(path);
-  } catch (const Error& e) {
-    MESHLM_FAIL("train.init: " << e.what());
-  }
+  const std::string file_path = model_file_of(path, "train.init");
   const SafetensorsFile file = read_safetensors(file_path);
   const std::optional<ModelConfig> stored = stored_config(file, file_path);
   MESHLM_CHECK(stored, "train.init: " << file_path << " has no meshlm model config (official weights: use model.encoder.init)");

@@ -66,9 +66,7 @@ TEST_CASE("candidate score: the pick follows the input cloud, not the ground tru
 
 TEST_CASE("candidates: one is today's sample, the batch does not change a draw, greedy refused", "[generation][candidates]") {
   TempDir dir;
-  test::prepare_data(dir);
-  const std::string config = test::write_config(dir);
-  run_training({config, dir.path("run"), false, {"train.steps=4"}, true, 0});
+  test::trained_tiny_run(dir);
   MeshGenerator generator(resolve_model_file(dir.path("run")));
   const DatasetReader data(dir.path("data/train.h5"));
   std::vector<PointCloud> inputs;
@@ -109,9 +107,7 @@ TEST_CASE("candidates: one is today's sample, the batch does not change a draw, 
 
 TEST_CASE("eval --candidates with --retrieval: scores, the pick, the oracle and the hybrid row", "[eval][candidates]") {
   TempDir dir;
-  test::prepare_data(dir);
-  const std::string config = test::write_config(dir);
-  run_training({config, dir.path("run"), false, {"train.steps=4"}, true, 0});
+  test::trained_tiny_run(dir);
   EvalOptions o;
   o.checkpoint = dir.path("run");
   o.data = dir.path("data/eval.h5");

@@ -57,9 +57,7 @@ std::string tiny_sweep(TempDir& dir, const std::string& body) {
 
 TEST_CASE("meshlm eval --retrieval: the lookup row beside the generations, in every output", "[eval][retrieval]") {
   TempDir dir;
-  test::prepare_data(dir);
-  const std::string config = test::write_config(dir);
-  run_training({config, dir.path("run"), false, {"train.steps=4"}, true, 0});
+  test::trained_tiny_run(dir);
   EvalOptions o;
   o.checkpoint = dir.path("run");
   o.data = dir.path("data/train.h5");  // seen shapes: each one's own mesh is in the index

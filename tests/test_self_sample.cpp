@@ -81,9 +81,7 @@ TEST_CASE("soup filter: limits from the real meshes' quantiles keep connected me
 TEST_CASE("self-sample: held-out clouds are refused; the output holds the real meshes, then kept samples",
           "[self-sample]") {
   TempDir dir;
-  test::prepare_data(dir);
-  const std::string config = test::write_config(dir);
-  run_training({config, dir.path("run"), false, {"train.steps=4"}, true, 0});
+  test::trained_tiny_run(dir);
   SelfSampleOptions o;
   o.checkpoint = dir.path("run");
   o.real = dir.path("data/train.h5");

@@ -11,6 +11,7 @@
 #include "data/prepare/prepare.hpp"
 #include "tests/sphere_assets.hpp"
 #include "trainer/metrics_log.hpp"
+#include "trainer/trainer.hpp"
 
 namespace meshlm::test {
 
@@ -62,6 +63,15 @@ inline void check_curves_match(const std::vector<double>& got, const std::vector
     CHECK(std::isfinite(got[i]));
     CHECK(got[i] == Approx(want[i]).epsilon(epsilon));
   }
+}
+
+// The tiny data and config in `dir`, and a run of `steps` steps in dir/run:
+// a model that decodes something, for the tests of what uses one.
+inline std::string trained_tiny_run(const TempDir& dir, int steps = 4) {
+  prepare_data(dir);
+  const std::string config = write_config(dir);
+  run_training({config, dir.path("run"), false, {"train.steps=" + std::to_string(steps)}, true, 0});
+  return config;
 }
 
 }  // namespace meshlm::test
