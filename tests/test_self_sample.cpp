@@ -78,7 +78,7 @@ TEST_CASE("soup filter: limits from the real meshes' quantiles keep connected me
   CHECK_THROWS_WITH(soup_limits({}, 128, 0.95), Catch::Contains("no real meshes"));
 }
 
-TEST_CASE("self-sample: held-out clouds are refused; the output holds the real meshes, then kept samples",
+TEST_CASE("self-sample: held-out clouds are refused, the output holds the real meshes, then kept samples",
           "[self-sample]") {
   TempDir dir;
   test::trained_tiny_run(dir);

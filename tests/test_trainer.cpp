@@ -234,7 +234,7 @@ TEST_CASE("train.precision auto: bfloat16 only on a CPU with bfloat16 units, rec
   CHECK(losses(dir.path("auto")) == losses(dir.path("named")));
 }
 
-TEST_CASE("train.init: a run starts from another run's weights with a fresh optimizer; another tokenizer is refused",
+TEST_CASE("train.init: a run starts from another run's weights with a fresh optimizer, another tokenizer is refused",
           "[trainer][init]") {
   TempDir dir;
   prepare_data(dir);
