@@ -5,6 +5,7 @@
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 
 #include "core/error.hpp"
@@ -57,6 +58,12 @@ struct Distributed::Group {
 
 Distributed::Distributed(const DistributedEnv& env, int timeout_s) : env_(env), timeout_s_(timeout_s) {
   if (env_.world_size <= 1) return;
+  // A peer that dies leaves its sockets closed; the next write to one would
+  // raise SIGPIPE and end this process without a word (status 141). Python
+  // ignores SIGPIPE, which is why PyTorch's ranks report the broken
+  // collective instead; ignoring it here turns the write into an error that
+  // the collective's handler names.
+  std::signal(SIGPIPE, SIG_IGN);
   group_ = std::make_unique<Group>();
   c10d::TCPStoreOptions so;
   so.port = static_cast<std::uint16_t>(env_.master_port);
