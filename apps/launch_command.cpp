@@ -4,7 +4,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,7 @@ struct LaunchOptions {
   int nproc = 2, nnodes = 1, node_rank = 0;
   std::string master_addr = "127.0.0.1";
   int master_port = 29500;
+  double grace_s = 30;
   std::vector<std::string> command;
 };
 
@@ -30,6 +34,7 @@ void forward_signal(int sig) {
 int run_launch(const LaunchOptions& o) {
   MESHLM_CHECK(o.nproc >= 1 && o.nnodes >= 1 && o.node_rank >= 0 && o.node_rank < o.nnodes,
                "launch: need --nproc >= 1, --nnodes >= 1 and 0 <= --node-rank < --nnodes");
+  MESHLM_CHECK(o.grace_s >= 0, "launch: --grace-s must not be negative, got " << o.grace_s);
   MESHLM_CHECK(!o.command.empty(), "launch: no command after --, e.g. meshlm launch --nproc 2 -- train --config ...");
   const std::string self = current_executable();
   const int world = o.nproc * o.nnodes;
@@ -44,13 +49,41 @@ int run_launch(const LaunchOptions& o) {
     g_children.push_back(children.back().pid);
   }
   signal(SIGTERM, forward_signal);  // Ctrl-C reaches the children through the terminal already
+  auto rank_of = [&](pid_t pid) {
+    for (std::size_t i = 0; i < g_children.size(); ++i)
+      if (g_children[i] == pid) return o.node_rank * o.nproc + static_cast<int>(i);
+    return -1;
+  };
   int status = 0;
+  bool killed = false;
+  std::chrono::steady_clock::time_point kill_at;
   while (!children.empty()) {
-    const ChildExit e = wait_any(&children);
-    if (e.exit_code != 0 && status == 0) {
-      status = e.exit_code;
-      std::fprintf(stderr, "meshlm launch: a process exited with status %d; stopping the others\n", e.exit_code);
+    // After a failure the others get SIGTERM, and SIGKILL once the grace is
+    // over: a stopped (SIGSTOP) or hung rank ignores SIGTERM and would keep
+    // launch waiting forever.
+    std::optional<ChildExit> e;
+    if (status == 0 || killed) {
+      e = wait_any(&children);
+    } else {
+      const double left = std::chrono::duration<double>(kill_at - std::chrono::steady_clock::now()).count();
+      e = wait_any_for(&children, std::max(0.0, left));
+      if (!e) {
+        for (const auto& c : children) {
+          std::fprintf(stderr, "meshlm launch: rank %d (pid %d) did not stop within %g s of SIGTERM; killing it\n",
+                       rank_of(c.pid), static_cast<int>(c.pid), o.grace_s);
+          kill(c.pid, SIGKILL);
+        }
+        killed = true;
+        continue;
+      }
+    }
+    if (e->exit_code != 0 && status == 0) {
+      status = e->exit_code;
+      std::fprintf(stderr, "meshlm launch: rank %d exited with status %d; stopping the others\n", rank_of(e->pid),
+                   e->exit_code);
       for (const auto& c : children) kill(c.pid, SIGTERM);
+      kill_at = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(o.grace_s));
     }
   }
   return status;
@@ -66,6 +99,8 @@ std::function<int()> add_launch_command(CLI::App& app) {
   sub->add_option("--node-rank", o->node_rank, "this machine's index (0 hosts the store)")->capture_default_str();
   sub->add_option("--master-addr", o->master_addr, "address of machine 0")->capture_default_str();
   sub->add_option("--master-port", o->master_port, "port of the store on machine 0")->capture_default_str();
+  sub->add_option("--grace-s", o->grace_s, "seconds the others get after SIGTERM, once one failed, before SIGKILL")
+      ->capture_default_str();
   sub->add_option("command", o->command, "the meshlm command and its arguments, after --")->required();
   sub->prefix_command();
   return [o] { return run_launch(*o); };

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include "core/error.hpp"
 
@@ -49,15 +50,9 @@ ChildProcess spawn_child(const std::vector<std::string>& args, const std::string
   return child;
 }
 
-ChildExit wait_any(std::vector<ChildProcess>* children) {
-  MESHLM_CHECK(!children->empty(), "wait_any: no child is running");
-  int status = 0;
-  rusage usage{};
-  pid_t pid;
-  do {
-    pid = wait4(-1, &status, 0, &usage);
-  } while (pid < 0 && errno == EINTR);
-  MESHLM_CHECK(pid > 0, "wait for a child process failed: " << std::strerror(errno));
+namespace {
+
+ChildExit ended(std::vector<ChildProcess>* children, pid_t pid, int status, const rusage& usage) {
   auto it = std::find_if(children->begin(), children->end(), [&](const ChildProcess& c) { return c.pid == pid; });
   ChildExit out;
   out.pid = pid;
@@ -68,6 +63,34 @@ ChildExit wait_any(std::vector<ChildProcess>* children) {
     children->erase(it);
   }
   return out;
+}
+
+}  // namespace
+
+ChildExit wait_any(std::vector<ChildProcess>* children) {
+  MESHLM_CHECK(!children->empty(), "wait_any: no child is running");
+  int status = 0;
+  rusage usage{};
+  pid_t pid;
+  do {
+    pid = wait4(-1, &status, 0, &usage);
+  } while (pid < 0 && errno == EINTR);
+  MESHLM_CHECK(pid > 0, "wait for a child process failed: " << std::strerror(errno));
+  return ended(children, pid, status, usage);
+}
+
+std::optional<ChildExit> wait_any_for(std::vector<ChildProcess>* children, double seconds) {
+  MESHLM_CHECK(!children->empty(), "wait_any_for: no child is running");
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    int status = 0;
+    rusage usage{};
+    const pid_t pid = wait4(-1, &status, WNOHANG, &usage);
+    if (pid > 0) return ended(children, pid, status, usage);
+    MESHLM_CHECK(pid == 0 || errno == EINTR, "wait for a child process failed: " << std::strerror(errno));
+    if (std::chrono::steady_clock::now() >= end) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 std::string current_executable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }

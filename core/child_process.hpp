@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ struct ChildExit {
 
 // Waits for one of `children` to end and removes it from the list.
 ChildExit wait_any(std::vector<ChildProcess>* children);
+// The same for at most `seconds`: nothing when none ended by then.
+std::optional<ChildExit> wait_any_for(std::vector<ChildProcess>* children, double seconds);
 
 // The path of the running executable (/proc/self/exe).
 std::string current_executable();

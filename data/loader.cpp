@@ -31,7 +31,9 @@ LoaderConfig LoaderConfig::read(ConfigReader r) {
 void LoaderConfig::validate() const {
   MESHLM_CHECK(batch_size >= 1, "loader.batch_size must be at least 1");
   MESHLM_CHECK(scale_min > 0 && scale_max >= scale_min, "loader.augment.scale_min/scale_max out of order");
-  MESHLM_CHECK(shift_scale >= 0 && max_seq_ratio > 0 && prefetch >= 1, "loader settings out of range");
+  MESHLM_CHECK(shift_scale >= 0, "loader.augment.shift_scale must not be negative, got " << shift_scale);
+  MESHLM_CHECK(max_seq_ratio > 0, "loader.max_seq_ratio must be positive, got " << max_seq_ratio);
+  MESHLM_CHECK(prefetch >= 1, "loader.prefetch must be at least 1, got " << prefetch);
   MESHLM_CHECK(world_size >= 1 && rank >= 0 && rank < world_size, "bad rank " << rank << " of " << world_size);
   MESHLM_CHECK(tokens_per_batch >= 0 && prefix_tokens >= 0, "train.tokens_per_batch must not be negative");
   // Ranks would cut their shards into different numbers of batches, and the

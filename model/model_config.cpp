@@ -111,8 +111,14 @@ void ModelConfig::validate() const {
   positive(decoder.hidden, "decoder.hidden");
   positive(decoder.heads, "decoder.heads");
   positive(decoder.ffn, "decoder.ffn");
+  auto not_negative = [](int v, const char* key) { MESHLM_CHECK(v >= 0, "model." << key << " must not be negative, got " << v); };
   MESHLM_CHECK(decoder.hidden % decoder.heads == 0,
                "model.decoder.hidden (" << decoder.hidden << ") must be a multiple of model.decoder.heads (" << decoder.heads << ")");
+  positive(encoder.width, "encoder.width");
+  positive(encoder.heads, "encoder.heads");
+  not_negative(encoder.encoder_layers, "encoder.encoder_layers");
+  not_negative(encoder.decoder_layers, "encoder.decoder_layers");
+  not_negative(encoder.num_freqs, "encoder.num_freqs");
   MESHLM_CHECK(encoder.width % encoder.heads == 0,
                "model.encoder.width (" << encoder.width << ") must be a multiple of model.encoder.heads (" << encoder.heads << ")");
   positive(encoder.num_latents, "encoder.num_latents");
@@ -120,8 +126,15 @@ void ModelConfig::validate() const {
   MESHLM_CHECK(decoder.attention == "fused" || decoder.attention == "reference",
                "model.decoder.attention must be fused or reference, got '" << decoder.attention << "'");
   MESHLM_CHECK(decoder.dropout >= 0 && decoder.dropout < 1, "model.decoder.dropout must be in [0, 1)");
+  MESHLM_CHECK(decoder.attention_dropout >= 0 && decoder.attention_dropout < 1,
+               "model.decoder.attention_dropout must be in [0, 1)");
   MESHLM_CHECK(max_seq_ratio > 0 && max_seq_ratio <= 1.5, "model.max_seq_ratio must be in (0, 1.5]");
   positive(max_faces, "max_faces");
+  // max_positions() is int arithmetic: refuse what would wrap it.
+  MESHLM_CHECK(static_cast<double>(max_faces) * 9 * max_seq_ratio + cond_length() + 4 < (1 << 30),
+               "model.max_faces (" << max_faces << ") and model.encoder.num_latents (" << encoder.num_latents
+                                   << ") make more positions than a model can hold");
+  MESHLM_CHECK(face_count_noise >= 0, "model.face_count_noise must not be negative, got " << face_count_noise);
   MESHLM_CHECK(face_count_drop_prob >= 0 && face_count_drop_prob <= 1, "model.face_count_drop_prob must be in [0, 1]");
   positive(bins, "bins");
   positive(bpt_block, "bpt_block");

@@ -93,3 +93,7 @@ add_test(NAME tests:no-semicolon-in-a-test-name
 # README.md and docs/ point only at paths that exist.
 add_test(NAME docs:every-path-and-link-resolves
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs.sh ${PROJECT_SOURCE_DIR})
+
+# The scripts whose figures the docs quote, on folders with known answers.
+add_test(NAME scripts:per-shape-summary-known-answers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_per_shape_summary.py)

@@ -30,6 +30,24 @@ TEST_CASE("bpt layout: 8^3 blocks of 16^3 cells at 128 bins, partial last blocks
   CHECK(BptLayout(8, 16).block == 8);  // a block never exceeds the grid
 }
 
+// 2048 bins in blocks of 1 make 2048^3 block tokens: the int arithmetic
+// wrapped and the tokenizer failed its own round trips without a word.
+TEST_CASE("bpt and edgebreaker refuse an alphabet no embedding holds, naming bins, block and references", "[bpt][bad-input]") {
+  CHECK_THROWS_WITH(BptLayout(2048, 1, 32), Catch::Contains("bins 2048") && Catch::Contains("bpt block 1") &&
+                                                Catch::Contains("32 references") && Catch::Contains("8589934658 tokens"));
+  TokenizerOptions o;
+  o.bins = 2048;
+  o.bpt_block = 1;
+  for (const char* name : {"bpt", "edgebreaker"}) {
+    INFO(name);
+    CHECK_THROWS_WITH(make_tokenizer(name, o), Catch::Contains("bins 2048") && Catch::Contains("an embedding may hold"));
+  }
+  o.bpt_block = 128;  // 2 * 128^3 offsets + 16^3 blocks: large, and held
+  CHECK(make_tokenizer("bpt", o)->alphabet_size() == 2 * 128 * 128 * 128 + 16 * 16 * 16 + 2 * 32);
+  o.bins = kMaxAlphabetSize + 1;
+  CHECK_THROWS_WITH(make_tokenizer("amt", o), Catch::Contains("bins must be in [2, 16777216]"));
+}
+
 TEST_CASE("bpt: a closed fan is one patch, the ring closed by repeating its first vertex", "[bpt]") {
   // Centre (5,5,5) and a hexagon around it in one block, counter-clockwise.
   const std::vector<std::array<int, 3>> v = {{5, 5, 5}, {8, 5, 5}, {7, 8, 5}, {3, 8, 5}, {2, 5, 5}, {3, 2, 5}, {7, 2, 5}};

@@ -101,6 +101,20 @@ pid_t child_of(pid_t parent) {
   return -1;
 }
 
+// The child of `parent` whose environment has RANK=`rank` (launch's ranks).
+pid_t rank_child_of(pid_t parent, int rank) {
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(e.path() / "stat");
+    std::string pid, name, state;
+    long ppid = 0;
+    if (!(in >> pid >> name >> state >> ppid) || ppid != parent) continue;
+    std::ifstream env(e.path() / "environ");
+    const std::string nul(1, '\0'), vars = nul + std::string(std::istreambuf_iterator<char>(env), {});
+    if (vars.find(nul + "RANK=" + std::to_string(rank) + nul) != std::string::npos) return static_cast<pid_t>(std::stol(pid));
+  }
+  return -1;
+}
+
 }  // namespace
 
 TEST_CASE("two processes with batch b give the losses of one process with batch 2b", "[distributed]") {
@@ -140,6 +154,43 @@ TEST_CASE("torchrun variables: read, and refused when malformed", "[distributed]
 TEST_CASE("launch stops with the failing process's status", "[distributed]") {
   TempDir dir;
   CHECK(run("launch --nproc 2 -- train --config " + dir.path("missing.yaml") + " --run-dir " + dir.path("r")) != 0);
+}
+
+// A rank stopped with SIGSTOP (no reset, just silence): the other gives up
+// after distributed.timeout_s naming the collective and the rank it waited
+// for, and launch, whose SIGTERM a stopped process never acts on, kills the
+// stopped rank after --grace-s and ends instead of waiting forever.
+TEST_CASE("launch --nproc 2: a stopped rank times the other out, and launch kills it after the grace", "[distributed]") {
+  TempDir dir;
+  prepare_divisible(dir, 2);
+  const std::string config = test::write_config(dir), log = dir.path("launch.log");
+  const std::string port = std::to_string(33600 + getpid() % 2000);
+  const ChildProcess launch = spawn_child(
+      {MESHLM_BINARY, "launch", "--nproc", "2", "--master-port", port, "--grace-s", "2", "--", "train", "--quiet", "--config",
+       config, "--run-dir", dir.path("run"), "train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000",
+       "train.log_every=1", "train.eval_every=100000", "train.threads=1", "distributed.timeout_s=5"},
+      log);
+  for (int i = 0; i < 3000 && lines_of(dir.path("run/metrics.jsonl")) < 3; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  REQUIRE(lines_of(dir.path("run/metrics.jsonl")) >= 3);
+  const pid_t stopped = rank_child_of(launch.pid, 1);
+  REQUIRE(stopped > 0);
+  REQUIRE(kill(stopped, SIGSTOP) == 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int exit_code = wait_for(launch.pid, 60);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (exit_code < 0) {  // do not leave them running
+    kill(stopped, SIGKILL);
+    kill(rank_child_of(launch.pid, 0), SIGKILL);
+    kill(launch.pid, SIGKILL);
+    wait_for(launch.pid, 10);
+  }
+  INFO("launch after " << waited << " s: " << slurp(log));
+  CHECK(exit_code > 0);
+  CHECK(waited < 5 + 2 + 15);
+  CHECK_THAT(slurp(log), Catch::Contains("rank 0 of 2") && Catch::Contains("timed out after 5 s") &&
+                             Catch::Contains("waiting for rank 1") && Catch::Contains("rank 1 (pid " + std::to_string(stopped)) &&
+                             Catch::Contains("killing it"));
 }
 
 // Hidden ([.netns]): ctest runs it through tests/run_or_skip.sh, which

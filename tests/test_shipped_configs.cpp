@@ -3,14 +3,17 @@
 // an hour into a user's run.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/config_reader.hpp"
 #include "data/prepare/prepare.hpp"
+#include "model/mesh_lm.hpp"
 #include "model/model_config.hpp"
 #include "sweep/sweep.hpp"
 #include "trainer/train_config.hpp"
 #include "tests/temp_dir.hpp"
+#include "tests/test_meshes.hpp"
 
 using namespace meshlm;
 namespace fs = std::filesystem;
@@ -87,4 +90,48 @@ TEST_CASE("a run's config.yaml names every setting the run was read with and rea
     CHECK(back.train.lr == 0.000333333333333333);  // all 17 digits, not a stream's default 6
     CHECK(without_first_line(back.resolved_yaml) == without_first_line(c.resolved_yaml));
   }
+}
+
+// A size or divisor a config can set, at 0 or -1, is refused with an error
+// naming its key, or the model it gives builds and runs: never a crash (a
+// division by zero in the encoder's heads ended the process with SIGFPE).
+TEST_CASE("every number in a run's config at 0 and -1 is refused by name or gives a model that runs", "[config][bad-input]") {
+  test::TempDir dir;
+  const std::string tiny = (fs::path(MESHLM_SOURCE_DIR) / "configs" / "train" / "tiny.yaml").string();
+  ConfigReader r = ConfigReader::from_file(tiny);
+  const RunConfig base = RunConfig::read(r);
+  const YAML::Node resolved = YAML::Load(base.resolved_yaml);
+  const QuantizedMesh tetra = test::make_mesh({{0, 0, 0}, {9, 0, 0}, {0, 9, 0}, {0, 0, 9}}, {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}});
+  int numbers = 0, refused = 0, built = 0;
+  for (const std::string& key : r.asked()) {
+    YAML::Node node = YAML::Clone(resolved);
+    std::string rest = key;
+    for (std::size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1)) node = node[rest.substr(0, dot)];
+    const YAML::Node leaf = node[rest];
+    if (!leaf.IsScalar()) continue;
+    double value = 0;
+    if (!YAML::convert<double>::decode(leaf, value) || leaf.as<std::string>() == "true" || leaf.as<std::string>() == "false") continue;
+    ++numbers;
+    for (const char* bad : {"0", "-1"}) {
+      INFO(key << "=" << bad);
+      RunConfig c;
+      try {
+        c = RunConfig::from_file(tiny, {key + "=" + bad});
+      } catch (const Error& e) {
+        CHECK_THAT(e.what(), Catch::Contains(rest));
+        ++refused;
+        continue;
+      }
+      if (key.rfind("model.", 0) != 0) continue;
+      MeshLM model(c.model);
+      torch::NoGradGuard no_grad;
+      const Encoded seq = make_tokenizer(c.model.tokenizer, c.model.tokenizer_options())->encode(tetra);
+      const LossOutput out = model->forward(torch::rand({1, 16, 6}), make_token_batch({seq}));
+      CHECK(std::isfinite(out.loss.item<double>()));
+      ++built;
+    }
+  }
+  CHECK(numbers >= 40);
+  CHECK(refused >= 40);
+  CHECK(built >= 5);
 }

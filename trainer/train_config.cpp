@@ -70,7 +70,8 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(objective == "mesh" || objective == "occupancy",
                "train.objective must be mesh or occupancy, got '" << objective << "'");
   MESHLM_CHECK(occupancy_near_weight >= 0 && occupancy_kl_weight >= 0 && occupancy_queries >= 0,
-               "train.occupancy weights and queries must not be negative");
+               "train.occupancy.near_weight (" << occupancy_near_weight << "), kl_weight (" << occupancy_kl_weight
+                                               << ") and queries (" << occupancy_queries << ") must not be negative");
   MESHLM_CHECK(probe_shapes > 0 && probe_every >= 0 && probe_samples > 0,
                "train.probe.shapes and samples must be positive, train.probe.every not negative (0: every checkpoint)");
   MESHLM_CHECK(probe_data.empty() || !occupancy(), "train.probe generates meshes; train.objective occupancy has no decoder to run");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdint>
 #include <functional>
 #include <numeric>
 #include <tuple>
@@ -14,9 +15,21 @@
 namespace meshlm {
 
 BptLayout::BptLayout(int bins_, int block_size, int refs_) : bins(bins_), block(std::min(block_size, bins_)), refs(refs_) {
+  MESHLM_CHECK(bins >= 1, "bins must be positive, got " << bins);
   MESHLM_CHECK(block_size >= 1, "bpt block size must be positive, got " << block_size);
   MESHLM_CHECK(refs >= 0, "bpt reference count must not be negative, got " << refs);
   blocks = (bins + block - 1) / block;
+  // The alphabet grows with the cube of both the block and the block count,
+  // so the int arithmetic below would wrap for sizes the CLI accepts: check
+  // it in 64 bits first.
+  const std::int64_t cube_block = std::int64_t{block} * block * block,
+                     cube_blocks = std::int64_t{blocks} * blocks * blocks,
+                     alphabet = 2 * cube_block + cube_blocks + 2 * std::int64_t{refs};
+  MESHLM_CHECK(alphabet <= kMaxAlphabetSize,
+               "bins " << bins << " with bpt block " << block_size << " and " << refs << " references make an alphabet of "
+                       << alphabet << " tokens (2*" << block << "^3 offsets + " << blocks << "^3 blocks + 2*" << refs
+                       << " references), more than the " << kMaxAlphabetSize
+                       << " an embedding may hold; choose a block nearer the cube root of bins");
 }
 
 std::array<int, 3> BptLayout::vertex(int b, int offset) const {

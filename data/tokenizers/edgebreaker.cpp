@@ -14,7 +14,8 @@
 namespace meshlm {
 
 EdgebreakerLayout::EdgebreakerLayout(int bins, int block, int reach_) : vertices(bins, block), reach(reach_) {
-  MESHLM_CHECK(reach >= 1, "edgebreaker reach must be at least 1, got " << reach);
+  MESHLM_CHECK(reach >= 1 && reach <= kMaxAlphabetSize,
+               "edgebreaker reach must be in [1, " << kMaxAlphabetSize << "], got " << reach);
 }
 
 namespace {

@@ -58,8 +58,15 @@ std::string bpt_centre_name(TokenizerOptions::BptCentre rule) {
 std::unique_ptr<Tokenizer> make_tokenizer(const std::string& name, const TokenizerOptions& options) {
   auto it = registry().find(name);
   if (it == registry().end()) MESHLM_FAIL("unknown tokenizer '" << name << "' (valid: " << joined_tokenizer_names(", ") << ")");
-  MESHLM_CHECK(options.bins >= 2, "tokenizer bins must be at least 2, got " << options.bins);
-  return it->second(options);
+  MESHLM_CHECK(options.bins >= 2 && options.bins <= kMaxAlphabetSize,
+               "tokenizer bins must be in [2, " << kMaxAlphabetSize << "], got " << options.bins);
+  MESHLM_CHECK(options.max_vertices >= 1 && options.max_vertices <= kMaxAlphabetSize,
+               "tokenizer max_vertices must be in [1, " << kMaxAlphabetSize << "], got " << options.max_vertices);
+  auto tokenizer = it->second(options);
+  MESHLM_CHECK(tokenizer->alphabet_size() <= kMaxAlphabetSize,
+               name << " with bins " << options.bins << " has " << tokenizer->alphabet_size() << " tokens, more than the "
+                    << kMaxAlphabetSize << " an embedding may hold");
+  return tokenizer;
 }
 
 }  // namespace meshlm

@@ -16,6 +16,11 @@
 
 namespace meshlm {
 
+// The most raw tokens a tokenizer may have: the model's embedding and LM
+// head hold a row per token (2^24 rows of a 768-wide model are 48 GB), and
+// token ids stay exact in float32 below it.
+constexpr int kMaxAlphabetSize = 1 << 24;
+
 struct TokenizerOptions {
   int bins = 128;
   AxisOrder axes = kReferenceAxisOrder;
