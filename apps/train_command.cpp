@@ -3,7 +3,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/torch_commands.hpp"
-#include "eval/training_probe.hpp"
+#include "eval/run_probe.hpp"
 #include "trainer/trainer.hpp"
 
 namespace meshlm::cli {
@@ -11,9 +11,11 @@ namespace meshlm::cli {
 std::function<int()> add_train_command(CLI::App& app) {
   auto o = std::make_shared<TrainRunOptions>();
   CLI::App* sub = app.add_subcommand("train", torch_command_description("train"));
-  sub->add_option("--config", o->config, "run config (configs/train/*.yaml)")->required();
+  sub->add_option("--config", o->config, "run config (configs/train/*.yaml); with --resume, RUN/config.yaml when left out");
   sub->add_option("--run-dir", o->run_dir, "run folder (config, metrics.jsonl, loss.svg, checkpoints/)")->required();
-  sub->add_flag("--resume", o->resume, "continue the run in --run-dir from its newest checkpoint");
+  sub->add_flag("--resume", o->resume, "continue the run in --run-dir from its newest checkpoint, with its own config.yaml");
+  sub->add_flag("--override-config", o->override_config,
+                "with --resume: continue with --config's settings where they differ from the run's config.yaml");
   sub->add_flag("--quiet", o->quiet, "no console log lines");
   sub->add_option("--stop-after", o->stop_after, "stop with a checkpoint after N steps of this invocation (resume later)");
   sub->add_option("overrides", o->overrides, "section.key=value settings, e.g. train.steps=50");

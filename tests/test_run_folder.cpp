@@ -24,6 +24,7 @@
 #include "tests/fill_disk.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
+#include "trainer/train_config.hpp"
 #include "trainer/trainer.hpp"
 
 using namespace meshlm;
@@ -281,4 +282,40 @@ TEST_CASE("metrics.jsonl: throughput on log steps only, never a zero", "[trainer
     CHECK(line.find("\"tokens_per_s\":0.0") == std::string::npos);
   }
   CHECK(step == 12);
+}
+
+// The run folder says how the run trains: a resume reads its config.yaml,
+// and a --config beside it that sets anything otherwise is refused, naming
+// the settings, before anything is written.
+TEST_CASE("train --resume reads the run's own config, and refuses a --config that differs unless --override-config",
+          "[trainer][resume][bad-input]") {
+  TempDir dir;
+  test::prepare_data(dir);
+  const std::string config = test::write_config(dir), run = dir.path("run");
+  const std::string other = dir.file("other.yaml", "defaults: [" + config + "]\ntrain: {weight_decay: 0.5}\n");
+  run_training({config, run, false, {"train.steps=4"}, true, 0});
+  const std::string first_line = slurp(run + "/config.yaml").substr(0, slurp(run + "/config.yaml").find('\n'));
+  CHECK_THAT(first_line, Catch::Contains(config));
+
+  const auto before = snapshot(run);
+  CHECK_THROWS_WITH(run_training({other, run, true, {"train.steps=6"}, true, 0}),
+                    Catch::Contains("1 setting(s)") && Catch::Contains("train.weight_decay: 0.1") && Catch::Contains(" -> 0.5") &&
+                        Catch::Contains("--override-config"));
+  CHECK(snapshot(run) == before);
+  CHECK_THROWS_WITH(run_training({"", dir.path("new"), false, {}, true, 0}), Catch::Contains("no --config"));
+
+  // No --config: the run's own settings, the overrides on top; the source line kept.
+  const CliRun r = run_cli("train --quiet --run-dir " + run + " --resume train.steps=6");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(test::losses(run).size() == 6);
+  CHECK(slurp(run + "/config.yaml").substr(0, first_line.size() + 1) == first_line + "\n");
+  CHECK(RunConfig::from_file(run + "/config.yaml", {}).train.weight_decay == 0.1);
+
+  // --override-config: the other file's settings from here on.
+  TrainRunOptions o{other, run, true, {"train.steps=8"}, true, 0};
+  o.override_config = true;
+  run_training(o);
+  CHECK(test::losses(run).size() == 8);
+  CHECK(RunConfig::from_file(run + "/config.yaml", {}).train.weight_decay == 0.5);
 }

@@ -11,7 +11,7 @@
 #include "core/error.hpp"
 #include "data/dataset.hpp"
 #include "eval/evaluator.hpp"
-#include "eval/training_probe.hpp"
+#include "eval/run_probe.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
 #include "trainer/trainer.hpp"

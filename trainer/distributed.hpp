@@ -36,7 +36,6 @@ class Distributed {
 
   int rank() const { return env_.rank; }
   int world_size() const { return env_.world_size; }
-  bool is_main() const { return env_.rank == 0; }
 
   // Sums every parameter's gradient over the ranks, in buckets of about
   // `bucket_mb` (a parameter without a gradient contributes zeros).

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <set>
+
 #include "core/error.hpp"
 
 namespace meshlm {
@@ -174,6 +176,34 @@ RunConfig RunConfig::read(ConfigReader& r) {
   c.loader.max_tokens = c.model.max_mesh_tokens() - 2;  // bos and eos take two positions
   c.resolved_yaml = run_config_yaml(c);
   return c;
+}
+
+namespace {
+
+void collect_differences(const YAML::Node& a, const YAML::Node& b, const std::string& path, std::vector<std::string>* out) {
+  if (a && b && a.IsMap() && b.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : a) keys.insert(kv.first.as<std::string>());
+    for (const auto& kv : b) keys.insert(kv.first.as<std::string>());
+    for (const std::string& k : keys) collect_differences(a[k], b[k], path.empty() ? k : path + "." + k, out);
+    return;
+  }
+  auto text = [](const YAML::Node& n) {
+    if (!n) return std::string("(none)");
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return std::string(e.c_str());
+  };
+  const std::string ta = text(a), tb = text(b);
+  if (ta != tb) out->push_back(path + ": " + ta + " -> " + tb);
+}
+
+}  // namespace
+
+std::vector<std::string> differing_settings(const std::string& yaml_a, const std::string& yaml_b) {
+  std::vector<std::string> out;
+  collect_differences(YAML::Load(yaml_a), YAML::Load(yaml_b), "", &out);
+  return out;
 }
 
 }  // namespace meshlm

@@ -108,4 +108,8 @@ struct RunConfig {
   static RunConfig read(ConfigReader& r);
 };
 
+// The settings two resolved configs disagree on, as "key.path: a -> b"
+// (a key only one has: "(none)" on the other side), in key order.
+std::vector<std::string> differing_settings(const std::string& yaml_a, const std::string& yaml_b);
+
 }  // namespace meshlm

@@ -144,6 +144,43 @@ std::string choose_start(const TrainRunOptions& o) {
   return "";
 }
 
+std::string without_first_line(const std::string& text) {
+  const std::size_t end = text.find('\n');
+  return end == std::string::npos ? "" : text.substr(end + 1);
+}
+
+// A resume reads the run's own config.yaml, the overrides on top (e.g.
+// train.steps to extend it). A --config beside it must resolve to the same
+// settings: an edited or another file would otherwise change the run
+// halfway without a word (--override-config lets it, on purpose).
+RunConfig run_config_of(const TrainRunOptions& o) {
+  const fs::path own = fs::path(o.run_dir) / "config.yaml";
+  if (!o.resume || !fs::exists(own)) {
+    MESHLM_CHECK(!o.config.empty(), (o.resume ? o.run_dir + ": no config.yaml to resume from: pass --config"
+                                              : std::string("train: no --config (it may be left out with --resume, "
+                                                            "which reads RUN/config.yaml)")));
+    return RunConfig::from_file(o.config, o.overrides);
+  }
+  RunConfig run = RunConfig::from_file(own.string(), o.overrides);
+  std::ifstream in(own);
+  std::string source_line;  // "# resolved from FILE": the run's first source, kept
+  std::getline(in, source_line);
+  if (source_line.rfind("# ", 0) == 0) run.resolved_yaml = source_line + "\n" + without_first_line(run.resolved_yaml);
+  if (o.config.empty()) return run;
+  RunConfig given = RunConfig::from_file(o.config, o.overrides);
+  if (o.override_config) return given;
+  const std::vector<std::string> differ =
+      differing_settings(without_first_line(run.resolved_yaml), without_first_line(given.resolved_yaml));
+  std::string list;
+  for (const auto& d : differ) list += "\n  " + d;
+  MESHLM_CHECK(differ.empty(), o.config << " sets " << differ.size() << " setting(s) otherwise than the run's "
+                                        << own.string() << " (run -> --config):" << list
+                                        << "\nleave out --config to continue the run as it was, or pass "
+                                           "--override-config to continue it with "
+                                        << o.config);
+  return run;
+}
+
 // The last check, then the first write: the folder can be made and written;
 // config.yaml replaced whole (written aside, then renamed).
 void write_run_config(const std::string& run_dir, const std::string& yaml) {
@@ -268,7 +305,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   MESHLM_CHECK(!o.run_dir.empty(), "train: no run folder (--run-dir)");
   // Everything that can be wrong is checked before anything in the run
   // folder is written: a start that fails leaves an earlier run as it was.
-  const RunConfig c = RunConfig::from_file(o.config, o.overrides);
+  const RunConfig c = run_config_of(o);
   check_dataset("train.train_data", c.train.train_data);
   if (!c.train.eval_data.empty()) check_dataset("train.eval_data", c.train.eval_data);
   check_against_data(c);

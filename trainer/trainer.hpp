@@ -4,17 +4,20 @@
 #include <string>
 #include <vector>
 
-#include "core/training_probe.hpp"
+#include "core/probe_request.hpp"
 
 namespace meshlm {
 
 struct TrainRunOptions {
-  std::string config;    // run config (configs/train/*.yaml)
+  std::string config;    // run config (configs/train/*.yaml); with resume it may be empty: RUN/config.yaml
   std::string run_dir;   // where the run lives; created
   bool resume = false;   // continue the run in run_dir from its newest checkpoint
   std::vector<std::string> overrides;
   bool quiet = false;
   long stop_after = 0;   // stop (with a checkpoint) after this many steps of this invocation; 0: run to the end
+  // With resume: let `config` replace the settings in RUN/config.yaml (else
+  // a config that differs from them is refused, naming the settings).
+  bool override_config = false;
 };
 
 struct TrainSummary {

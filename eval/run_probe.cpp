@@ -1,4 +1,4 @@
-#include "eval/training_probe.hpp"
+#include "eval/run_probe.hpp"
 
 #include <cmath>
 #include <filesystem>

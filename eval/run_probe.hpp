@@ -7,7 +7,7 @@
 #pragma once
 
 #include "core/probe_log.hpp"
-#include "core/training_probe.hpp"
+#include "core/probe_request.hpp"
 
 namespace meshlm {
 
