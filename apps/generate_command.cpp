@@ -66,6 +66,7 @@ int run_generate(const GenerateOptions& o) {
   MESHLM_CHECK(o.batch > 0, "--batch must be positive (got " << o.batch << ")");
   const std::vector<std::string>& inputs = o.points.empty() ? o.meshes : o.points;
   const std::vector<std::string> outputs = output_paths(o, inputs);
+  require_trained_decoder(o.checkpoint);
   MeshGenerator generator(resolve_model_file(o.checkpoint), o.model_config);
   // The encoder sees as many points as in training, made from a mesh as the
   // run's dataset made them (its surface, count and seed for that file name).

@@ -15,6 +15,7 @@
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "core/machine_share.hpp"
+#include "core/run_folder.hpp"
 #include "data/dataset.hpp"
 #include "data/io/load_quantized.hpp"
 #include "data/io/mesh_io.hpp"
@@ -174,34 +175,19 @@ void match_all_conditions(EvalSummary* s, const std::vector<Mesh>& truths, const
 
 }  // namespace
 
-namespace {
-
-// The run folder a checkpoint path belongs to (a run folder, a step folder
-// RUN/checkpoints/step_N, or a model file in one), or "" outside any.
-fs::path run_folder_of(const std::string& checkpoint) {
-  fs::path p = fs::absolute(checkpoint);
-  if (fs::is_regular_file(p)) p = p.parent_path();
-  for (int up = 0; up < 3 && !p.empty(); ++up, p = p.parent_path())
-    if (fs::exists(p / "config.yaml")) return p;
-  return {};
-}
-
-}  // namespace
-
 int training_points(const std::string& checkpoint, int fallback) {
-  const fs::path run = run_folder_of(checkpoint);
-  if (run.empty()) return fallback;
-  return ConfigReader::from_file((run / "config.yaml").string()).child("train").get("points", fallback);
+  const auto run = RunFolder::containing(checkpoint);
+  return run ? run->train_points() : fallback;
 }
 
 TrainingSampling training_sampling(const std::string& checkpoint) {
   TrainingSampling t;
-  const fs::path run = run_folder_of(checkpoint);
-  if (run.empty()) {
+  const auto run = RunFolder::containing(checkpoint);
+  if (!run) {
     t.note = checkpoint + " is not in a run folder: sampling with prepare's defaults";
     return t;
   }
-  const std::string data = ConfigReader::from_file((run / "config.yaml").string()).child("train").get("train_data", std::string());
+  const std::string data = run->train_data();
   if (data.empty() || !fs::exists(data)) {
     t.note = "the run's training data (" + data + ") is not here: sampling with prepare's defaults";
     return t;
@@ -209,6 +195,10 @@ TrainingSampling training_sampling(const std::string& checkpoint) {
   t.sampling = DatasetReader(data).layout().sampling;
   t.from_dataset = data;
   return t;
+}
+
+void require_trained_decoder(const std::string& checkpoint) {
+  if (const auto run = RunFolder::containing(checkpoint)) run->require_trained_decoder(checkpoint);
 }
 
 long first_difference(const std::vector<int>& generated, const std::vector<int>& truth) {
@@ -227,6 +217,7 @@ EvalOptions resolve_options(const EvalOptions& options) {
   EvalOptions o = options;
   // Fewer or more points than in training change the encoder's prefix: the
   // condition the model learned is the one of its training point count.
+  require_trained_decoder(o.checkpoint);
   if (o.points <= 0) o.points = training_points(o.checkpoint, kDefaultEncoderPoints);
   MESHLM_CHECK(!o.data.empty(), "eval: no eval dataset (--data)");
   if (!o.retrieval.empty()) DatasetReader check(o.retrieval);  // throws naming the file, before anything is written

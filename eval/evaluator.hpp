@@ -168,4 +168,8 @@ struct TrainingSampling {
 };
 TrainingSampling training_sampling(const std::string& checkpoint);
 
+// Throws when `checkpoint` is in a run that trained only its encoder
+// (train.objective occupancy): generating from it would score noise.
+void require_trained_decoder(const std::string& checkpoint);
+
 }  // namespace meshlm

@@ -82,6 +82,7 @@ SelfSampleSummary run_self_sample(const SelfSampleOptions& o) {
   SelfSampleSummary s;
   s.limits = soup_limits(real_meshes, bins, o.quantile);
   s.real = real.size();
+  require_trained_decoder(o.checkpoint);
   const int points = o.points > 0 ? o.points : training_points(o.checkpoint, kDefaultEncoderPoints);
 
   DatasetWriter out(o.out, real.layout());

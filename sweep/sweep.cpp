@@ -21,6 +21,7 @@
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "core/number_format.hpp"
+#include "core/run_folder.hpp"
 #include "sweep/sweep_rows.hpp"
 #include "sweep/sweep_table.hpp"
 #include "trainer/metrics_log.hpp"
@@ -158,22 +159,11 @@ struct SignalForwarding {
   }
 };
 
-// Step and training tokens of a run's newest checkpoint (0, 0 without one).
-std::pair<long, long> trained_so_far(const fs::path& run_dir) {
-  const std::string last = latest_checkpoint(run_dir.string());
-  if (last.empty()) return {0, 0};
-  long tokens = 0;
-  std::ifstream in(fs::path(last) / "state.json");
-  const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
-  if (!s.is_discarded()) tokens = s.value("tokens", 0L);
-  return {checkpoint_step(last), tokens};
-}
-
 // Finished means the newest checkpoint spent the budget (its last step or its
 // token budget): a training stopped by a signal also exits with status 0.
 bool training_complete(const fs::path& run_dir, const SweepVariant& v) {
-  const auto [step, tokens] = trained_so_far(run_dir);
-  return step >= v.train_steps || (v.train_max_tokens > 0 && tokens >= v.train_max_tokens);
+  const RunFolder::Progress p = RunFolder::at(run_dir).progress();
+  return p.step >= v.train_steps || (v.train_max_tokens > 0 && p.tokens >= v.train_max_tokens);
 }
 
 }  // namespace
@@ -258,7 +248,7 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
       } else if (fs::exists(dir / "done.json")) {
         // A finished run of another length (the base config changed since) would
         // be evaluated as if it were this sweep's.
-        const long trained = trained_so_far(dir).first;
+        const long trained = RunFolder::at(dir).progress().step;
         MESHLM_CHECK(training_complete(dir, v) && (v.train_max_tokens > 0 || trained == v.train_steps),
                      dir.string() << ": finished with " << trained << " steps, but variant '" << v.name << "' now asks for "
                                   << v.train_steps << " steps" << (v.train_max_tokens > 0 ? " or " + std::to_string(v.train_max_tokens) + " tokens" : "")

@@ -5,10 +5,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
+#include "eval/evaluator.hpp"
 #include "model/model_file.hpp"
 #include "model/occupancy.hpp"
 #include "model/weights.hpp"
@@ -141,6 +143,16 @@ TEST_CASE("occupancy pretraining resumes bit for bit, logs val_iou, optimizes th
     else CHECK(torch::equal(t, before.at(name)));
   }
   CHECK(changed_encoder > 10);
+  // So eval, generate and self-sample refuse it by name, before writing
+  // anything, instead of scoring the untrained decoder's noise.
+  for (const std::string& where : {dir.path("a"), latest_checkpoint(dir.path("a"))})
+    CHECK_THROWS_WITH(require_trained_decoder(where), Catch::Contains(where) && Catch::Contains("decoder was never trained") &&
+                                                          Catch::Contains("eval-occupancy"));
+  const std::string out = dir.path("eval-out");
+  CHECK(std::system((std::string(MESHLM_BINARY) + " eval --checkpoint " + dir.path("a") + " --data " + dir.path("data/eval.h5") +
+                     " --out " + out + " > " + dir.path("eval.log") + " 2>&1").c_str()) != 0);
+  CHECK_THAT(test::slurp(dir.path("eval.log")), Catch::Contains("decoder was never trained"));
+  CHECK_FALSE(std::filesystem::exists(out));
 }
 
 TEST_CASE("mesh training from a pretrained encoder: frozen stays bit for bit, fine-tuned moves", "[pretrain][init]") {
