@@ -16,7 +16,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   const auto& tok = *tokenizers[data[0] % tokenizers.size()];
   std::vector<int> tokens;
-  for (std::size_t i = 1; i + 1 < size; i += 2) tokens.push_back(static_cast<std::int16_t>(data[i] | (data[i + 1] << 8)) % 200);
+  // Any value of the tokenizer's alphabet (bpt's and edgebreaker's block,
+  // reference and label tokens lie above 4096), and a few outside it.
+  const int span = tok.alphabet_size() + 6;
+  for (std::size_t i = 1; i + 1 < size; i += 2)
+    tokens.push_back(static_cast<int>((data[i] | (data[i + 1] << 8)) % span) - 3);
   try {
     const meshlm::QuantizedMesh m = tok.decode(tokens);
     for (Eigen::Index f = 0; f < m.faces.rows(); ++f)

@@ -49,14 +49,24 @@ TEST_CASE("decode survives random and mutated sequences", "[decode][property]") 
   test::RandomMeshes gen(99);
   for (const auto& name : tokenizer_names()) {
     const auto t = make_tokenizer(name);
+    // The whole alphabet, and most often the tokens beside the edges of its
+    // sections (where a fresh grammar's role changes: coordinates, '&', bpt's
+    // blocks and references, edgebreaker's labels), where off-by-one
+    // mistakes live.
     std::uniform_int_distribution<int> any(-3, t->alphabet_size() + 3);
-    std::uniform_int_distribution<int> near_special(124, 134);
+    const auto fresh = t->grammar();
+    std::vector<int> edges = {0, t->alphabet_size()};
+    for (int v = 1; v < t->alphabet_size(); ++v)
+      if (fresh->role_of(v) != fresh->role_of(v - 1)) edges.push_back(v);
+    std::uniform_int_distribution<std::size_t> pick_edge(0, edges.size() - 1);
+    std::uniform_int_distribution<int> offset(-3, 3);
+    auto near_special = [&](std::mt19937& r) { return edges[pick_edge(r)] + offset(r); };
     int decoded = 0, rejected = 0;
     for (int i = 0; i < 3000; ++i) {
       std::vector<int> tokens;
       if (i % 2 == 0) {
         const int n = std::uniform_int_distribution<int>(0, 60)(rng);
-        for (int k = 0; k < n; ++k) tokens.push_back(k % 3 == 0 ? near_special(rng) : any(rng) % 140);
+        for (int k = 0; k < n; ++k) tokens.push_back(k % 3 == 0 ? near_special(rng) : any(rng));
       } else {  // a valid sequence with a few tokens changed, dropped or cut
         tokens = t->encode(gen.next()).tokens;
         const int edits = std::uniform_int_distribution<int>(1, 3)(rng);
@@ -79,9 +89,11 @@ TEST_CASE("decode survives random and mutated sequences", "[decode][property]") 
         ++rejected;
       }
     }
-    INFO(name << ": decoded " << decoded << ", rejected " << rejected);
+    INFO(name << ": decoded " << decoded << ", rejected " << rejected << "; alphabet " << t->alphabet_size() << ", "
+              << edges.size() << " section edges");
     CHECK(decoded > 0);
     CHECK(rejected > 0);
+    if (t->alphabet_size() > 128) CHECK(edges.size() >= 3);  // coordinates and at least one kind of special token
   }
 }
 
