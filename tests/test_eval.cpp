@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include <signal.h>
@@ -234,6 +235,43 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   { std::ofstream(ckpt + "/model.safetensors", std::ios::app) << "garbage"; }
   o.checkpoint = ckpt;
   CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("model.safetensors"));
+}
+
+// Two batches (16 rows, then the rest), whose rows end at different steps:
+// a row that ends early leaves the batch while the others go on, and every
+// sample must still draw what it draws alone.
+TEST_CASE("eval --batch 16 gives the samples of --batch 1 on 17+ shapes whose generations end at different steps",
+          "[eval][batch]") {
+  TempDir dir;
+  test::prepare_data(dir, 22);
+  const std::string config = test::write_config(dir);
+  run_training({config, dir.path("run"), false, {"train.steps=30", "train.eval_every=1000"}, true, 0});
+  EvalOptions o;
+  o.checkpoint = dir.path("run");
+  o.data = dir.path("data/train.h5");
+  o.samples = 200;
+  o.points = 128;
+  o.progress = false;
+  o.sampling.max_tokens = 150;
+  o.batch = 16;
+  o.out = dir.path("batched");
+  const EvalSummary batched = run_evaluation(o);
+  o.batch = 1;
+  o.out = dir.path("single");
+  const EvalSummary single = run_evaluation(o);
+  REQUIRE(batched.rows.size() >= 17);
+  REQUIRE(single.rows.size() == batched.rows.size());
+  std::set<long> lengths;
+  for (std::size_t i = 0; i < batched.rows.size(); ++i) {
+    INFO("sample " << i);
+    lengths.insert(batched.rows[i].generated_tokens);
+    CHECK(single.rows[i].generated_tokens == batched.rows[i].generated_tokens);
+    CHECK(single.rows[i].status == batched.rows[i].status);
+    CHECK(single.rows[i].first_difference == batched.rows[i].first_difference);
+    if (batched.rows[i].decoded) CHECK(single.rows[i].metrics.cd == batched.rows[i].metrics.cd);
+  }
+  INFO(lengths.size() << " distinct generation lengths");
+  CHECK(lengths.size() >= 4);
 }
 
 TEST_CASE("first_difference: where a generation leaves its ground truth", "[eval]") {
