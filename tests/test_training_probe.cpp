@@ -3,11 +3,14 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
 #include "data/dataset.hpp"
 #include "eval/evaluator.hpp"
@@ -69,16 +72,32 @@ TEST_CASE("train.probe: held-out CD at each probe against training hours, kept o
   TrainRunOptions o{config, dir.path("run"), false, overrides, true, 5};
   CHECK(run_training(o, run_probe).interrupted);
   REQUIRE(read_probe_lines(dir.path("run/probe.jsonl")).size() == 1);
+  // The first part's training time as the checkpoint keeps it, made 1000 s
+  // (manifest rewritten) so that hours that restarted at the resume could
+  // not pass for carried-over ones.
+  const std::string step5 = dir.path("run/checkpoints/step_5");
+  nlohmann::json state = nlohmann::json::parse(test::slurp(step5 + "/state.json"));
+  const double first_seconds = state["train_seconds"].get<double>();
+  CHECK(read_probe_lines(dir.path("run/probe.jsonl"))[0].hours == Approx(first_seconds / 3600).epsilon(1e-12));
+  state["train_seconds"] = 1000.0;
+  { std::ofstream(step5 + "/state.json") << state.dump(2) << "\n"; }
+  write_manifest(step5, {"model.safetensors", "optimizer.pt", "rng.pt", "state.json"});
   o.resume = true;
   o.stop_after = 0;
+  const auto t0 = std::chrono::steady_clock::now();
   run_training(o, run_probe);
+  const double resumed_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const std::vector<ProbeLine> lines = read_probe_lines(dir.path("run/probe.jsonl"));
   REQUIRE(lines.size() == 2);
   CHECK(lines[0].step == 5);
   CHECK(lines[1].step == 10);
   CHECK(lines[0].hours > 0);
-  CHECK(lines[1].hours > lines[0].hours);  // the resumed run's hours start where the first stopped
+  // The resumed run's hours start where the checkpoint's stopped.
+  CHECK(lines[1].hours * 3600 > 1000);
+  CHECK(lines[1].hours * 3600 < 1000 + resumed_wall);
+  const nlohmann::json state10 = nlohmann::json::parse(test::slurp(dir.path("run/checkpoints/step_10/state.json")));
+  CHECK(lines[1].hours == Approx(state10["train_seconds"].get<double>() / 3600).epsilon(1e-12));
   for (const ProbeLine& l : lines) {
     CHECK(l.samples == 2);
     CHECK(l.floor_cd > 0);
@@ -91,8 +110,9 @@ TEST_CASE("train.probe: held-out CD at each probe against training hours, kept o
   // gives the same CD.
   const EvalSummary s = run_evaluation(eval_as_probe(dir, "run/checkpoints/step_10", "eval10", true));
   CHECK(s.samples == 2);
-  if (lines[1].decoded > 0) CHECK(s.cd == lines[1].cd);
+  REQUIRE(lines[1].decoded > 0);  // else the CDs below would both be NaN, and equal by nothing
   CHECK(s.decoded == lines[1].decoded);
+  CHECK(s.cd == lines[1].cd);
 
   // A trainer started without a probe refuses a config that asks for one,
   // before it writes anything.
