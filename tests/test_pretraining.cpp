@@ -11,6 +11,7 @@
 #include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
 #include "eval/evaluator.hpp"
+#include "eval/occupancy_eval.hpp"
 #include "model/model_file.hpp"
 #include "model/occupancy.hpp"
 #include "model/weights.hpp"
@@ -153,6 +154,25 @@ TEST_CASE("occupancy pretraining resumes bit for bit, logs val_iou, optimizes th
                      " --out " + out + " > " + dir.path("eval.log") + " 2>&1").c_str()) != 0);
   CHECK_THAT(test::slurp(dir.path("eval.log")), Catch::Contains("decoder was never trained"));
   CHECK_FALSE(std::filesystem::exists(out));
+  // eval-occupancy scores it: per-shape IoU whose mean is the summary's,
+  // and a reconstruction per shown shape.
+  OccupancyEvalOptions occ;
+  occ.checkpoint = dir.path("a");
+  occ.data = dir.path("data/eval.h5");
+  occ.out = dir.path("occ");
+  occ.grid = 16;
+  occ.report_samples = 1;
+  occ.threads = 1;
+  const OccupancyEvalSummary scored = run_occupancy_evaluation(occ);
+  REQUIRE(scored.shapes >= 1);
+  REQUIRE(scored.per_shape_iou.size() == static_cast<std::size_t>(scored.shapes));
+  double sum = 0;
+  for (const double iou : scored.per_shape_iou) {
+    CHECK((iou >= 0 && iou <= 1));
+    sum += iou;
+  }
+  CHECK(scored.iou.mean == Approx(sum / scored.shapes));
+  for (const char* file : {"summary.json", "shapes.csv", "report.html"}) CHECK(std::filesystem::exists(dir.path("occ") + "/" + file));
 }
 
 TEST_CASE("mesh training from a pretrained encoder: frozen stays bit for bit, fine-tuned moves", "[pretrain][init]") {

@@ -31,7 +31,9 @@ Mesh iso_surface(const std::vector<float>& values, int n, double lo, double hi, 
   std::vector<openvdb::Vec3I> tris;
   std::vector<openvdb::Vec4I> quads;
   openvdb::tools::volumeToMesh(*grid, points, tris, quads, -iso, 0.0);
-  return mesh_from_vdb_polygons(points, tris, quads, [&](double world, int) { return lo + world; });
+  // The occupied side is below the iso-value after the negation: OpenVDB's
+  // own winding points the normals outward.
+  return mesh_from_vdb_polygons(points, tris, quads, [&](double world, int) { return lo + world; }, false);
 }
 
 }  // namespace meshlm

@@ -121,8 +121,13 @@ Mesh WatertightVolume::surface() const {
   std::vector<openvdb::Vec4I> out_quads;
   openvdb::tools::volumeToMesh(*v.udf, out_points, out_tris, out_quads, v.iso, 0.0);
   // volumeToMesh returns world coordinates; back to the input frame.
-  Mesh out = mesh_from_vdb_polygons(out_points, out_tris, out_quads,
-                                    [&](double world, int c) { return (world - 1.0) / v.scale + v.centre(c); });
+  // Reversed, as every prepared dataset has it: the outer shell's faces
+  // point into the shape, and so do the normals of clouds sampled from it
+  // (points source "watertight"). Whether the reference's shell (skimage's
+  // marching cubes of |sdf|) is wound so is not yet checked; turning it
+  // would change every prepared cloud, so it waits for that check.
+  Mesh out = mesh_from_vdb_polygons(
+      out_points, out_tris, out_quads, [&](double world, int c) { return (world - 1.0) / v.scale + v.centre(c); }, true);
   MESHLM_CHECK(out.faces.rows() > 0, "watertight_surface: the iso-surface is empty");
   return out;
 }
