@@ -55,14 +55,14 @@ CORPUS ?= corpus/meshes
 sweep-cpu-data: build
 	@if [ "$(CORPUS)" = corpus/meshes ] && [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
 	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input $(CORPUS) \
-	  --output sweep-data/tokenization-cpu data.eval_size=32 data.eval_max_fraction=0.5 data.max_faces=100
+	  --out sweep-data/tokenization-cpu data.eval_size=32 data.eval_max_fraction=0.5 data.max_faces=100
 
 # Encoder pretraining data: make corpus's meshes (built when missing) with
 # occupancy samples, 20% held out; then the pretraining run.
 PRETRAIN_DIR ?= runs/pretrain-occupancy
 pretrain-data: build
 	@if [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
-	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input corpus/meshes --output pretrain-data/corpus
+	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input corpus/meshes --out pretrain-data/corpus
 
 pretrain: pretrain-data
 	$(BUILD_DIR)/meshlm train --config configs/train/pretrain-occupancy.yaml --run-dir $(PRETRAIN_DIR) \
@@ -76,10 +76,10 @@ pretrain: pretrain-data
 GEN_DIR ?= generalization-data
 generalization-data: build
 	@if [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
-	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input corpus/meshes --output $(GEN_DIR)/shapes \
+	$(BUILD_DIR)/meshlm prepare --quiet --config configs/data/default.yaml --input corpus/meshes --out $(GEN_DIR)/shapes \
 	  data.occupancy.resolution=32
-	$(BUILD_DIR)/meshlm select-records --input $(GEN_DIR)/shapes/train.h5 --output $(GEN_DIR)/meshes/train.h5 --min-faces 40 --max-faces 100
-	$(BUILD_DIR)/meshlm select-records --input $(GEN_DIR)/shapes/eval.h5 --output $(GEN_DIR)/meshes/eval.h5 --min-faces 40 --max-faces 100
+	$(BUILD_DIR)/meshlm select-records --data $(GEN_DIR)/shapes/train.h5 --out $(GEN_DIR)/meshes/train.h5 --min-faces 40 --max-faces 100
+	$(BUILD_DIR)/meshlm select-records --data $(GEN_DIR)/shapes/eval.h5 --out $(GEN_DIR)/meshes/eval.h5 --min-faces 40 --max-faces 100
 	$(BUILD_DIR)/meshlm train --config configs/train/pretrain-occupancy.yaml --run-dir $(GEN_DIR)/encoder \
 	  train.train_data=$(GEN_DIR)/shapes/train.h5 train.eval_data=$(GEN_DIR)/shapes/eval.h5 \
 	  $$([ -d $(GEN_DIR)/encoder/checkpoints ] && echo --resume)

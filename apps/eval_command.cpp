@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "apps/commands.hpp"
+#include "apps/renamed_flags.hpp"
 #include "apps/sampling_flags.hpp"
 #include "apps/torch_commands.hpp"
 #include "data/mesh/point_cloud.hpp"
@@ -26,7 +27,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--samples", o->samples, "metric samples per mesh (the paper: 10000; 100000 for finer edges)")
       ->capture_default_str();
   sub->add_option("--faces-scale", o->faces_scale, "face-count condition: scale x ground-truth faces")->capture_default_str();
-  sub->add_option("--points", o->points, "encoder points per sample (0: the run's train.points, else " + std::to_string(kDefaultEncoderPoints) + ")")
+  sub->add_option(flag_names("eval", "--num-points"), o->points, "encoder points per sample (0: the run's train.points, else " + std::to_string(kDefaultEncoderPoints) + ")")
       ->capture_default_str();
   sub->add_option("--perplexity-batches", o->perplexity_batches, "teacher-forced batches for perplexity (0: all)")
       ->capture_default_str();
@@ -63,7 +64,7 @@ std::function<int()> add_eval_occupancy_command(CLI::App& app) {
   sub->add_option("--checkpoint", o->checkpoint, "pretraining run folder, checkpoint folder or model file")->required();
   sub->add_option("--data", o->data, "prepared split with occupancy samples (.h5)")->required();
   sub->add_option("--out", o->out, "report folder")->capture_default_str();
-  sub->add_option("--points", o->points, "encoder points per shape (0: the run's train.points)")->capture_default_str();
+  sub->add_option(flag_names("eval-occupancy", "--num-points"), o->points, "encoder points per shape (0: the run's train.points)")->capture_default_str();
   sub->add_option("--limit", o->limit, "shapes scored (0: all)")->capture_default_str();
   sub->add_option("--grid", o->grid, "reconstruction grid per axis")->capture_default_str();
   sub->add_option("--report-samples", o->report_samples, "reconstructions shown in report.html")->capture_default_str();

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
+#include "apps/renamed_flags.hpp"
 #include "core/error.hpp"
 #include "data/prepare/prepare.hpp"
 #include "data/prepare/select_records.hpp"
@@ -30,7 +31,7 @@ std::function<int()> add_prepare_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("prepare", "Turn asset folders into HDF5 datasets (filters, dedup, SDF check, points)");
   sub->add_option("--config", o->config, "data config (configs/data/*.yaml)")->required();
   sub->add_option("--input", o->inputs, "asset folder or file (repeatable; replaces data.inputs)");
-  sub->add_option("--output", o->output, "output folder (replaces data.output)");
+  sub->add_option(flag_names("prepare", "--out"), o->output, "output folder (replaces data.output)");
   sub->add_option("--shard", o->shard, "i/n: prepare only shard i of n (then merge-datasets)");
   sub->add_flag("--quiet", o->quiet, "no progress bar");
   sub->add_option("overrides", o->overrides, "key=value settings, e.g. data.sdf.threshold=0.03");
@@ -61,7 +62,7 @@ std::function<int()> add_merge_datasets_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("merge-datasets", "Join prepare shard files into train.h5 / eval.h5");
-  sub->add_option("--output", o->output, "output folder")->required();
+  sub->add_option(flag_names("merge-datasets", "--out"), o->output, "output folder")->required();
   sub->add_option("--eval-size", o->eval_size)->capture_default_str();
   sub->add_option("--seed", o->seed)->capture_default_str();
   sub->add_option("--dedup-tolerance", o->tolerance)->capture_default_str();
@@ -79,8 +80,8 @@ std::function<int()> add_select_records_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("select-records", "Copy a prepared file's records within a face-count range (its split kept)");
-  sub->add_option("--input", o->input, "prepared .h5 (train.h5 or eval.h5)")->required();
-  sub->add_option("--output", o->output, "new .h5")->required();
+  sub->add_option(flag_names("select-records", "--data"), o->input, "prepared .h5 (train.h5 or eval.h5)")->required();
+  sub->add_option(flag_names("select-records", "--out"), o->output, "new .h5")->required();
   sub->add_option("--min-faces", o->filter.min_faces, "fewest faces kept")->capture_default_str();
   sub->add_option("--max-faces", o->filter.max_faces, "most faces kept (0: no bound)")->capture_default_str();
   sub->add_option("--limit", o->filter.limit, "keep at most this many, in file order (0: all)")->capture_default_str();

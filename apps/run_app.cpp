@@ -3,6 +3,7 @@
 #include <iostream>
 #include <map>
 
+#include "apps/renamed_flags.hpp"
 #include "core/error.hpp"
 
 namespace meshlm::cli {
@@ -20,6 +21,7 @@ int run_app(CLI::App& app, const std::vector<CommandAdder>& adders, int argc, ch
     auto action = adder(app);
     actions[app.get_subcommands({})[before]] = action;
   }
+  warn_renamed_flags(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

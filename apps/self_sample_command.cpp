@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "apps/commands.hpp"
+#include "apps/renamed_flags.hpp"
 #include "apps/sampling_flags.hpp"
 #include "apps/torch_commands.hpp"
 #include "eval/self_sample.hpp"
@@ -23,7 +24,7 @@ std::function<int()> add_self_sample_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--limit", o->limit, "prompts used (0: all)")->capture_default_str();
   sub->add_option("--batch", o->batch, "decoder rows generated together (prompts x candidates)")->capture_default_str();
-  sub->add_option("--points", o->points, "encoder points per prompt (0: the run's train.points)")->capture_default_str();
+  sub->add_option(flag_names("self-sample", "--num-points"), o->points, "encoder points per prompt (0: the run's train.points)")->capture_default_str();
   add_sampling_flags(sub, &o->sampling, "sampling seed (prompt i uses seed + i, its candidate c seed + i + c * 2^24)");
   sub->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no line per prompt");
   return [o] {

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "apps/commands.hpp"
+#include "apps/renamed_flags.hpp"
 #include "apps/tokenizer_flags.hpp"
 #include "core/statistics.hpp"
 #include "data/prepare/tokenize_files.hpp"
@@ -58,7 +59,7 @@ std::function<int()> add_tokenize_command(CLI::App& app) {
   sub->add_option("--method", opt->method, joined_tokenizer_names(" | ") + " | all")->capture_default_str();
   add_tokenizer_flags(sub, &opt->tokenizer);
   sub->add_option("--axes", opt->axes, "vertex sort keys, primary first (reference: zyx)")->capture_default_str();
-  sub->add_option("--output", opt->output, "write one JSON object per mesh per line to this file");
+  sub->add_option(flag_names("tokenize", "--out"), opt->output, "write one JSON object per mesh per line to this file");
   sub->add_flag("--strict", opt->strict, "exit 1 on any failed mesh or round trip");
   sub->add_option("paths", opt->paths, "mesh files or folders")->required();
   return [opt] { return run(*opt); };

@@ -21,7 +21,7 @@ for n in $counts; do
   rm -rf "$work/in-$n" "$work/out-$n"
   "$inputs_tool" "$dataset" "$n" "$work/in-$n" > /dev/null
   /usr/bin/time -f '%M %e' -o "$work/time-$n" "$meshlm" prepare --quiet --config configs/data/default.yaml \
-    --input "$work/in-$n" --output "$work/out-$n" "$@" > "$work/log-$n" 2>&1
+    --input "$work/in-$n" --out "$work/out-$n" "$@" > "$work/log-$n" 2>&1
   read -r rss_kb seconds < "$work/time-$n"
   kept=$(sed -n 's/^  "kept": \([0-9]*\),$/\1/p' "$work/out-$n/report.json")
   awk -v n="$n" -v k="$kept" -v s="$seconds" -v m="$rss_kb" \

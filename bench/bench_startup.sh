@@ -28,7 +28,7 @@ for what in help tokenize; do
       if [ "$what" = help ]; then
         seconds "$bin" --help >> "$out/$side"
       else
-        seconds "$bin" tokenize --method amt --output "$out/tokens.jsonl" "$meshes" >> "$out/$side"
+        seconds "$bin" tokenize --method amt --out "$out/tokens.jsonl" "$meshes" >> "$out/$side"
       fi
     done
   done

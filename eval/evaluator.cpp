@@ -405,7 +405,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   o.out = work.string();
   const std::string model_file = resolve_model_file(o.checkpoint);
   const DatasetReader dataset(o.data);  // throws naming the file
-  MESHLM_CHECK(o.points <= dataset.points_per_mesh(), "eval: --points " << o.points << " is more than the "
+  MESHLM_CHECK(o.points <= dataset.points_per_mesh(), "eval: --num-points " << o.points << " is more than the "
                                                           << dataset.points_per_mesh() << " points per mesh that "
                                                           << o.data << " stores");
   std::error_code ec;

@@ -24,10 +24,10 @@ if [ -z "$(find "$OUT/assets" -name '*.obj' -print -quit)" ]; then
 fi
 echo "demo: $(find "$OUT/assets" -name '*.obj' | wc -l) meshes in $OUT/assets"
 
-"$BUILD_DIR/meshlm" tokenize --method all --output "$OUT/tokens.jsonl" "$OUT/assets" | tee "$OUT/report.txt"
+"$BUILD_DIR/meshlm" tokenize --method all --out "$OUT/tokens.jsonl" "$OUT/assets" | tee "$OUT/report.txt"
 "$BUILD_DIR/meshlm" detokenize --method amt --out "$OUT/decoded" "$OUT/tokens.jsonl"
 # Meshes of 40..200 faces: a dozen for training, three held out.
-"$BUILD_DIR/meshlm" prepare --quiet --config configs/data/default.yaml --input "$OUT/assets" --output "$OUT/prepared" \
+"$BUILD_DIR/meshlm" prepare --quiet --config configs/data/default.yaml --input "$OUT/assets" --out "$OUT/prepared" \
   data.eval_size=3 data.max_faces=200
 # A fresh run each time: the demo owns demo-out/run.
 rm -rf "$OUT/run"

@@ -285,7 +285,7 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
     j.args = {o.meshlm, "eval", "--checkpoint", (out / "runs" / j.run).string(), "--data", v.eval.data, "--out", dir.string(),
               "--quiet", "--limit", std::to_string(v.eval.limit), "--samples", std::to_string(v.eval.samples),
               "--faces-scale", format_fixed(v.eval.faces_scale, 4), "--seed", std::to_string(v.eval.seed), "--threads",
-              std::to_string(threads), "--points", std::to_string(v.eval.points)};
+              std::to_string(threads), "--num-points", std::to_string(v.eval.points)};
     if (v.eval.greedy) j.args.push_back("--greedy");
     if (v.eval.candidates != 1) j.args.insert(j.args.end(), {"--candidates", std::to_string(v.eval.candidates)});
     if (!v.eval.retrieval.empty()) j.args.insert(j.args.end(), {"--retrieval", v.eval.retrieval});

@@ -7,7 +7,9 @@
 #include <sstream>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sys/wait.h>
 
 #include "data/io/load_quantized.hpp"
@@ -47,7 +49,7 @@ TEST_CASE("meshlm tokenize writes JSONL, reports bad files and carries on", "[cl
   dir.file("in/sub/quad.obj", kQuad);
   dir.file("in/broken.obj", "v 0 0 0\nf 1 2 3\n");
   const std::string out = dir.path("tokens.jsonl");
-  const Run r = run("tokenize --method amt --output " + out + " " + dir.path("in"));
+  const Run r = run("tokenize --method amt --out " + out + " " + dir.path("in"));
   INFO(r.output);
   CHECK(r.status == 0);
   CHECK_THAT(r.output, Catch::Contains("broken.obj") && Catch::Contains("failed: 1"));
@@ -85,7 +87,7 @@ TEST_CASE("meshlm detokenize writes OBJs and names undecodable lines", "[cli]") 
   TempDir dir;
   const std::string mesh = dir.file("tetra.obj", kTetra);
   const std::string jsonl = dir.path("t.jsonl");
-  REQUIRE(run("tokenize --method amt_swap --output " + jsonl + " " + mesh).status == 0);
+  REQUIRE(run("tokenize --method amt_swap --out " + jsonl + " " + mesh).status == 0);
   {
     std::ofstream app(jsonl, std::ios::app);
     app << R"({"name": "bad.obj", "tokens": [1, 2, 3, 129]})" << "\n";
@@ -100,7 +102,7 @@ TEST_CASE("meshlm detokenize writes OBJs and names undecodable lines", "[cli]") 
 
   // Without the broken JSON line it succeeds, and the OBJ is the same mesh.
   const std::string clean_jsonl = dir.path("c.jsonl");
-  REQUIRE(run("tokenize --method amt_swap --output " + clean_jsonl + " " + mesh).status == 0);
+  REQUIRE(run("tokenize --method amt_swap --out " + clean_jsonl + " " + mesh).status == 0);
   const Run ok = run("detokenize --method amt_swap --out " + dir.path("out2") + " " + clean_jsonl);
   INFO(ok.output);
   CHECK(ok.status == 0);
@@ -184,4 +186,60 @@ TEST_CASE("meshlm formats lists exactly the extensions load_mesh reads", "[cli][
   dir.file("m.xyz", "1 2 3\n");
   const Run bad = run("tokenize --method amt " + dir.path("m.xyz"));
   CHECK(bad.output.find(".pmd") != std::string::npos);
+}
+
+// One meaning per flag name: across every subcommand's --help, a flag name
+// takes one kind of value (TEXT, INT, FLOAT or none). Before, `--points` was
+// a list of .npy files in generate and a count in eval.
+TEST_CASE("every flag name takes one kind of value across the subcommands", "[cli]") {
+  const Run top = run("--help");
+  REQUIRE(top.status == 0);
+  std::vector<std::string> commands;
+  {
+    std::istringstream in(top.output.substr(top.output.find("Subcommands:")));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream words(line);
+      std::string name;
+      if (words >> name) commands.push_back(name);
+    }
+  }
+  REQUIRE(commands.size() >= 16);
+  const std::regex option(R"(^  (?:-[a-z],)?(--[a-z0-9-]+)(?:,--[a-z0-9-]+)*(?: ([A-Z]+))?)");
+  std::map<std::string, std::pair<std::string, std::string>> kind_of;  // flag -> (kind, first command)
+  long flags = 0;
+  for (const std::string& command : commands) {
+    const Run help = run(command + " --help");
+    INFO(command);
+    REQUIRE(help.status == 0);
+    std::istringstream in(help.output);
+    for (std::string line; std::getline(in, line);) {
+      std::smatch m;
+      if (!std::regex_search(line, m, option) || m[1] == "--help") continue;
+      ++flags;
+      const std::string kind = m[2].matched ? m[2].str() : "none";
+      const auto [it, inserted] = kind_of.emplace(m[1].str(), std::make_pair(kind, command));
+      INFO(m[1].str() << " in " << command << ": " << kind << "; in " << it->second.second << ": " << it->second.first);
+      CHECK(it->second.first == kind);
+    }
+  }
+  CHECK(flags >= 100);
+  // The spellings replaced are second names only, never a flag's own.
+  CHECK(kind_of.count("--output") == 0);
+  CHECK(kind_of.at("--out").first == "TEXT");
+  CHECK(kind_of.at("--num-points").first == "INT");
+}
+
+TEST_CASE("a replaced flag spelling still works for a release, and says what replaces it", "[cli]") {
+  TempDir dir;
+  dir.file("in/t.obj", kTetra);
+  const std::string out = dir.path("tokens.jsonl");
+  const Run r = run("tokenize --method amt --output " + out + " " + dir.path("in/t.obj"));
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("meshlm tokenize: --output is deprecated") && Catch::Contains("use --out"));
+  CHECK(std::filesystem::exists(out));
+  const Run now = run("tokenize --method amt --out " + out + " " + dir.path("in/t.obj"));
+  CHECK(now.status == 0);
+  CHECK_THAT(now.output, !Catch::Contains("deprecated"));
 }

@@ -224,7 +224,7 @@ TEST_CASE("meshlm eval: generations, metrics, failures counted, a report", "[eva
   // missing eval set, a corrupt checkpoint.
   EvalOptions too_many = o;
   too_many.points = 100000;
-  CHECK_THROWS_WITH(run_evaluation(too_many), Catch::Contains("--points 100000") && Catch::Contains("eval.h5"));
+  CHECK_THROWS_WITH(run_evaluation(too_many), Catch::Contains("--num-points 100000") && Catch::Contains("eval.h5"));
   too_many = o;
   too_many.sampling.max_tokens = 1000000;
   CHECK_THROWS_WITH(run_evaluation(too_many), Catch::Contains("--max-tokens 1000000 is beyond the model's positions"));
