@@ -373,14 +373,11 @@ void print_sample(long i, long count, const SampleResult& row, double elapsed) {
 void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const EvalOptions& o) {
   const ModelConfig& config = generator.config();
   MeshLM model(generator.model());
-  LoaderConfig lc;
-  lc.tokenizer = config.tokenizer;
-  lc.tokenizer_options = config.tokenizer_options();
+  LoaderConfig lc = config.loader_settings();
   lc.batch_size = 1;
   // Every sample the positions hold counts; the training-time ratio filter
   // (which uncompressed tokenizers raise above 1) does not apply here.
   lc.max_seq_ratio = std::numeric_limits<double>::infinity();
-  lc.max_tokens = config.max_mesh_tokens() - 2;
   lc.prefetch = 2;
   const TeacherForcedLoss tf = teacher_forced_loss(model, o.data, lc, o.perplexity_batches, o.points, o.sampling.bfloat16);
   summary->perplexity = std::exp(tf.mean_loss);

@@ -158,4 +158,13 @@ TokenizerOptions ModelConfig::tokenizer_options() const {
   return o;
 }
 
+LoaderConfig ModelConfig::loader_settings() const {
+  LoaderConfig c;
+  c.tokenizer = tokenizer;
+  c.tokenizer_options = tokenizer_options();
+  c.prefix_tokens = prefix_length();
+  c.max_tokens = max_mesh_tokens() - 2;  // bos and eos take two positions
+  return c;
+}
+
 }  // namespace meshlm

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/config_reader.hpp"
+#include "data/loader.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
@@ -71,6 +72,11 @@ struct ModelConfig {
 
   // What every tokenizer of this model is made with.
   TokenizerOptions tokenizer_options() const;
+  // What a loader needs to feed this model, the one place it is derived:
+  // tokenizer and its options, the prefix each packed sample carries, and
+  // the longest token sequence its positions hold (bos and eos included).
+  // Training and eval's perplexity add their own batch settings.
+  LoaderConfig loader_settings() const;
   int cond_length() const { return encoder.num_latents + 1; }
   int prefix_length() const { return cond_length() + (face_count_condition ? 1 : 0); }
   // Longest mesh-token sequence (bos ... eos) the positions allow.

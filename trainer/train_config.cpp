@@ -161,11 +161,13 @@ RunConfig RunConfig::read(ConfigReader& r) {
   }
   c.loader.occupancy = c.train.occupancy();
   c.loader.occupancy_queries = c.train.occupancy_queries;
-  c.loader.tokenizer = c.model.tokenizer;
-  c.loader.tokenizer_options = c.model.tokenizer_options();
+  const LoaderConfig fed = c.model.loader_settings();
+  c.loader.tokenizer = fed.tokenizer;
+  c.loader.tokenizer_options = fed.tokenizer_options;
+  c.loader.prefix_tokens = fed.prefix_tokens;
+  c.loader.max_tokens = fed.max_tokens;
   c.loader.batch_size = c.train.batch_size;
   c.loader.tokens_per_batch = c.train.tokens_per_batch;
-  c.loader.prefix_tokens = c.model.prefix_length();
   MESHLM_CHECK(c.train.tokens_per_batch == 0 || c.train.tokens_per_batch >= c.model.max_positions(),
                c.where.at("train.tokens_per_batch") << " " << c.train.tokens_per_batch << " is below the model's " << c.model.max_positions()
                                          << " positions: the longest sample would not fit");
@@ -173,7 +175,6 @@ RunConfig RunConfig::read(ConfigReader& r) {
                c.where.at("train.max_tokens") << " " << c.train.max_tokens << " is below one batch's "
                                               << c.train.tokens_per_batch << " tokens (train.tokens_per_batch)");
   c.loader.seed = c.train.seed;
-  c.loader.max_tokens = c.model.max_mesh_tokens() - 2;  // bos and eos take two positions
   c.resolved_yaml = run_config_yaml(c);
   return c;
 }
