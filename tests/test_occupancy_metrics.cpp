@@ -8,9 +8,11 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 #include "data/mesh/iso_surface.hpp"
+#include "data/mesh/surface_sampling.hpp"
 #include "data/mesh/watertight.hpp"
 #include "model/occupancy.hpp"
 #include "tests/test_assets.hpp"
@@ -80,10 +82,10 @@ TEST_CASE("marching cubes of a ball's field: vertices on the sphere, its area, n
   CHECK(iso_surface(std::vector<float>(field.size(), -1.f), n, -1, 1, 0.0).faces.rows() == 0);
 }
 
-// The shell prepare samples its clouds from keeps the winding every
-// prepared dataset has (inward; data/mesh/watertight.cpp says why): a
-// change here changes every cloud's normals, so it must be deliberate.
-TEST_CASE("the watertight shell is wound as the prepared datasets have it", "[occupancy][iso-surface]") {
+// The shell prepare samples its clouds from is wound outward, as the
+// reference's (skimage's marching cubes of |sdf|): the normals of every
+// cloud sampled from it depend on this. It was wound inward before.
+TEST_CASE("the watertight shell is wound outward, as the reference's", "[occupancy][iso-surface]") {
   auto signed_volume = [](const Mesh& m) {
     double v = 0;
     for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
@@ -93,5 +95,37 @@ TEST_CASE("the watertight shell is wound as the prepared datasets have it", "[oc
   Mesh sphere = test::icosphere();
   sphere.vertices *= 0.5 / sphere.vertices.rowwise().norm().maxCoeff();
   CHECK(signed_volume(sphere) > 0);  // the input, wound outward
-  CHECK(signed_volume(WatertightVolume(sphere, 32).surface()) < 0);
+  CHECK(signed_volume(WatertightVolume(sphere, 32).surface()) > 0);
+}
+
+// The watertight surface is the iso-surface of the unsigned distance, so a
+// closed ball gives two shells, as the reference's (marching cubes of
+// |sdf|): the outer one's normals point away from the ball, the inner
+// one's toward its centre (both away from the surface between them).
+TEST_CASE("a ball's cloud: outward normals from the mesh, and from the watertight shells away from the surface", "[occupancy][points]") {
+  Mesh sphere = test::icosphere();
+  sphere.vertices *= 0.5 / sphere.vertices.rowwise().norm().maxCoeff();
+  SurfaceSampling s;
+  s.resolution = 32;
+  s.points = 500;
+  s.source = "mesh";
+  const PointCloud on_mesh = stored_cloud(sphere, "ball", s);
+  for (Eigen::Index i = 0; i < on_mesh.rows(); ++i) REQUIRE(on_mesh.row(i).head<3>().dot(on_mesh.row(i).tail<3>()) > 0);
+  s.source = "watertight";
+  const PointCloud shells = stored_cloud(sphere, "ball", s);
+  double outward_min = 1e9, inward_max = 0;
+  long outward = 0;
+  for (Eigen::Index i = 0; i < shells.rows(); ++i) {
+    const double radius = shells.row(i).head<3>().norm();
+    if (shells.row(i).head<3>().dot(shells.row(i).tail<3>()) > 0) {
+      ++outward;
+      outward_min = std::min(outward_min, radius);
+    } else {
+      inward_max = std::max(inward_max, radius);
+    }
+  }
+  INFO(outward << " of " << shells.rows() << " outward; outward from radius " << outward_min << ", inward up to " << inward_max);
+  CHECK(outward > shells.rows() / 2);  // the outer shell is the larger
+  CHECK(outward < shells.rows());
+  CHECK(inward_max < outward_min);    // outward normals exactly on the outer shell
 }

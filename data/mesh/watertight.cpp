@@ -121,13 +121,13 @@ Mesh WatertightVolume::surface() const {
   std::vector<openvdb::Vec4I> out_quads;
   openvdb::tools::volumeToMesh(*v.udf, out_points, out_tris, out_quads, v.iso, 0.0);
   // volumeToMesh returns world coordinates; back to the input frame.
-  // Reversed, as every prepared dataset has it: the outer shell's faces
-  // point into the shape, and so do the normals of clouds sampled from it
-  // (points source "watertight"). Whether the reference's shell (skimage's
-  // marching cubes of |sdf|) is wound so is not yet checked; turning it
-  // would change every prepared cloud, so it waits for that check.
+  // OpenVDB's own winding: normals away from the band around the surface,
+  // so the outer shell faces outward, as the reference's shell does
+  // (skimage 0.19's marching cubes of |sdf|, measured on a ball: every outer
+  // face outward). The normals of clouds sampled from it (points source
+  // "watertight") are the reference's; before, they were reversed.
   Mesh out = mesh_from_vdb_polygons(
-      out_points, out_tris, out_quads, [&](double world, int c) { return (world - 1.0) / v.scale + v.centre(c); }, true);
+      out_points, out_tris, out_quads, [&](double world, int c) { return (world - 1.0) / v.scale + v.centre(c); }, false);
   MESHLM_CHECK(out.faces.rows() > 0, "watertight_surface: the iso-surface is empty");
   return out;
 }

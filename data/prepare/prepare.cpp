@@ -81,7 +81,7 @@ void put_value(std::ostream& out, const T& v) {
 std::string PrepareConfig::asset_settings_key() const {
   std::ostringstream out;
   out.precision(17);
-  out << "v3";
+  out << "v4";  // v4: the watertight shell wound outward (its clouds' normals turned)
   for_each_setting(*this, [&](const std::string& section, const char* key, const auto& value, bool per_asset) {
     if (!per_asset) return;
     out << ' ' << (section.empty() ? "" : section + ".") << key << '=';
