@@ -101,6 +101,13 @@ pid_t child_of(pid_t parent) {
   return -1;
 }
 
+// True once `path` has `lines` lines (a run's metrics.jsonl: steps
+// logged), false after a minute.
+bool wait_for_lines(const std::string& path, long lines) {
+  for (int i = 0; i < 3000 && lines_of(path) < lines; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return lines_of(path) >= lines;
+}
+
 // The child of `parent` whose environment has RANK=`rank` (launch's ranks).
 pid_t rank_child_of(pid_t parent, int rank) {
   for (const auto& e : std::filesystem::directory_iterator("/proc")) {
@@ -170,9 +177,7 @@ TEST_CASE("launch --nproc 2: a stopped rank times the other out, and launch kill
        config, "--run-dir", dir.path("run"), "train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000",
        "train.log_every=1", "train.eval_every=100000", "train.threads=1", "distributed.timeout_s=5"},
       log);
-  for (int i = 0; i < 3000 && lines_of(dir.path("run/metrics.jsonl")) < 3; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  REQUIRE(lines_of(dir.path("run/metrics.jsonl")) >= 3);
+  REQUIRE(wait_for_lines(dir.path("run/metrics.jsonl"), 3));
   const pid_t stopped = rank_child_of(launch.pid, 1);
   REQUIRE(stopped > 0);
   REQUIRE(kill(stopped, SIGSTOP) == 0);
@@ -240,9 +245,7 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
   const auto long_cmd = train(dir.path("long"), {"train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000"});
   const ChildProcess a2 = hosts.launch(0, port, long_cmd, dir.path("a2.log")),
                      b2 = hosts.launch(1, port, long_cmd, dir.path("b2.log"));
-  for (int i = 0; i < 3000 && lines_of(dir.path("long/metrics.jsonl")) < 3; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  REQUIRE(lines_of(dir.path("long/metrics.jsonl")) >= 3);
+  REQUIRE(wait_for_lines(dir.path("long/metrics.jsonl"), 3));
   const pid_t victim = child_of(b2.pid);
   REQUIRE(victim > 0);
   REQUIRE(kill(victim, SIGKILL) == 0);
@@ -269,9 +272,7 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
     auto silent_cmd = train(run, {"train.steps=100000", "train.batch_size=1", "train.checkpoint_every=100000",
                                   "distributed.timeout_s=10"});
     const ChildProcess a3 = hosts.launch(0, port, silent_cmd, log_a3), b3 = hosts.launch(1, port, silent_cmd, run + "-b.log");
-    for (int i = 0; i < 3000 && lines_of(run + "/metrics.jsonl") < 3; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    REQUIRE(lines_of(run + "/metrics.jsonl") >= 3);
+    REQUIRE(wait_for_lines(run + "/metrics.jsonl", 3));
     const pid_t silent = child_of(b3.pid);
     REQUIRE(silent > 0);
     if (std::string(fault) == "sigstop") REQUIRE(kill(silent, SIGSTOP) == 0);
