@@ -33,7 +33,7 @@ Mesh iso_surface(const std::vector<float>& values, int n, double lo, double hi, 
   openvdb::tools::volumeToMesh(*grid, points, tris, quads, -iso, 0.0);
   // The occupied side is below the iso-value after the negation: OpenVDB's
   // own winding points the normals outward.
-  return mesh_from_vdb_polygons(points, tris, quads, [&](double world, int) { return lo + world; }, false);
+  return mesh_from_vdb_polygons(points, tris, quads, [&](double world, int) { return lo + world; });
 }
 
 }  // namespace meshlm

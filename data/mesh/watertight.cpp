@@ -126,8 +126,8 @@ Mesh WatertightVolume::surface() const {
   // (skimage 0.19's marching cubes of |sdf|, measured on a ball: every outer
   // face outward). The normals of clouds sampled from it (points source
   // "watertight") are the reference's; before, they were reversed.
-  Mesh out = mesh_from_vdb_polygons(
-      out_points, out_tris, out_quads, [&](double world, int c) { return (world - 1.0) / v.scale + v.centre(c); }, false);
+  Mesh out = mesh_from_vdb_polygons(out_points, out_tris, out_quads,
+                                    [&](double world, int c) { return (world - 1.0) / v.scale + v.centre(c); });
   MESHLM_CHECK(out.faces.rows() > 0, "watertight_surface: the iso-surface is empty");
   return out;
 }
