@@ -1,9 +1,11 @@
 // meshlm train: one config-driven training run.
+#include <algorithm>
 #include <cstdio>
 
 #include "apps/commands.hpp"
 #include "apps/torch_commands.hpp"
 #include "eval/run_probe.hpp"
+#include "trainer/train_config.hpp"
 #include "trainer/trainer.hpp"
 
 namespace meshlm::cli {
@@ -19,6 +21,13 @@ std::function<int()> add_train_command(CLI::App& app) {
   sub->add_flag("--quiet", o->quiet, "no console log lines");
   sub->add_option("--stop-after", o->stop_after, "stop with a checkpoint after N steps of this invocation (resume later)");
   sub->add_option("overrides", o->overrides, "section.key=value settings, e.g. train.steps=50");
+  std::string settings = "\nSettings of a run config (section.key=value; the default after '='):\n";
+  for (const SettingRow& row : run_config_settings()) {
+    std::string entry = "  " + row.key + "=" + (row.value.empty() ? "\"\"" : row.value);
+    entry.resize(std::max<std::size_t>(entry.size() + 1, 44), ' ');
+    settings += entry + row.doc + "\n";
+  }
+  sub->footer(settings);
   return [o] {
     // train.probe.*: the generations on held-out shapes, scored as eval scores them.
     const TrainSummary s = run_training(*o, run_probe);

@@ -23,7 +23,8 @@ T ConfigReader::get(const std::string& key, const T& fallback) {
     MESHLM_FAIL(where(key) << ": expected " << (std::is_same<T, bool>::value       ? "true or false"
                                                  : std::is_integral<T>::value        ? "an integer"
                                                  : std::is_floating_point<T>::value ? "a number"
-                                                                                     : "a string")
+                                                 : std::is_same<T, std::string>::value ? "a string"
+                                                                                       : "a list of the right length")
                            << ", got '" << YAML::Dump(value) << "'");
   }
 }

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "core/settings_table.hpp"
 #include "data/mesh/clean.hpp"
 #include "data/mesh/quantize.hpp"
 
@@ -14,16 +15,7 @@ namespace meshlm {
 
 LoaderConfig LoaderConfig::read(ConfigReader r) {
   LoaderConfig c;
-  c.shuffle = r.get("shuffle", c.shuffle);
-  ConfigReader a = r.child("augment");
-  c.augment = a.get("enabled", c.augment);
-  c.scale_min = a.get("scale_min", c.scale_min);
-  c.scale_max = a.get("scale_max", c.scale_max);
-  c.rotate = a.get("rotate", c.rotate);
-  c.shift_scale = a.get("shift_scale", c.shift_scale);
-  c.resample_points = r.get("resample_points", c.resample_points);
-  c.max_seq_ratio = r.get("max_seq_ratio", c.max_seq_ratio);
-  c.prefetch = r.get("prefetch", c.prefetch);
+  read_settings(r, [&](auto&& f) { for_each_setting(c, f); });
   c.validate();
   return c;
 }

@@ -52,6 +52,21 @@ struct LoaderConfig {
   // its volume and near points); 0: all. Set from train.occupancy.queries.
   int occupancy_queries = 0;
 
+  // The settings of the `loader:` mapping (core/settings_table.hpp); the
+  // others are derived from the model and train settings.
+  template <typename Config, typename F>
+  static void for_each_setting(Config& c, F&& f) {
+    f("", "shuffle", c.shuffle, "a fresh seeded order every epoch");
+    f("", "resample_points", c.resample_points, "another random subset of each stored cloud every epoch");
+    f("", "max_seq_ratio", c.max_seq_ratio, "drop training samples whose tokens / 9F reach it");
+    f("", "prefetch", c.prefetch, "batches made ahead");
+    f("augment", "enabled", c.augment, "random scale, rotation and shift of each training sample");
+    f("augment", "scale_min", c.scale_min, "smallest scale per axis");
+    f("augment", "scale_max", c.scale_max, "largest scale per axis");
+    f("augment", "rotate", c.rotate, "a random rotation about the vertical axis");
+    f("augment", "shift_scale", c.shift_scale, "largest shift per axis (the normalized mesh spans 1)");
+  }
+
   // The same without augmentation, point resampling or shuffling: how
   // validation and evaluation read a split.
   LoaderConfig for_scoring() const {

@@ -54,14 +54,14 @@ struct ModelConfig {
   DecoderConfig decoder;
   EncoderConfig encoder;
   std::string tokenizer = "amt";
-  int bins = 128;
-  // bpt's and edgebreaker's knobs (TokenizerOptions, whose defaults these
-  // are); the other tokenizers ignore them. Block, references and reach
-  // change the alphabet, so a checkpoint keeps them.
-  int bpt_block = 16;
-  int bpt_refs = 32;
-  std::string bpt_centre = "ring_most_faces";  // most_faces | ring_most_faces | lowest
-  int edgebreaker_reach = 32;
+  // bins, and bpt's and edgebreaker's knobs: TokenizerOptions' defaults (the
+  // other tokenizers ignore the knobs). Block, references and reach change
+  // the alphabet, so a checkpoint keeps them.
+  int bins = TokenizerOptions{}.bins;
+  int bpt_block = TokenizerOptions{}.bpt_block;
+  int bpt_refs = TokenizerOptions{}.bpt_refs;
+  std::string bpt_centre = bpt_centre_name(TokenizerOptions{}.bpt_centre);  // most_faces | ring_most_faces | lowest
+  int edgebreaker_reach = TokenizerOptions{}.edgebreaker_reach;
   int max_faces = 1600;
   double max_seq_ratio = 0.70;
   // Face-count condition (paper, not in the public code): one embedded token
@@ -69,6 +69,43 @@ struct ModelConfig {
   bool face_count_condition = false;
   double face_count_drop_prob = 0.1;
   double face_count_noise = 0.1;  // relative std-dev of the count's noise in training
+
+  // Every setting of the `model:` mapping, once (core/settings_table.hpp).
+  template <typename Config, typename F>
+  static void for_each_setting(Config& c, F&& f) {
+    f("", "tokenizer", c.tokenizer, "how meshes become tokens (meshlm formats lists them)");
+    f("", "bins", c.bins, "coordinate quantization levels per axis");
+    f("", "bpt_block", c.bpt_block, "bpt and edgebreaker: cells per axis of a coordinate block");
+    f("", "bpt_refs", c.bpt_refs, "bpt: recently written vertices a reference token can name (0: none)");
+    f("", "bpt_centre", c.bpt_centre, "bpt: how the next patch centre is chosen");
+    f("", "edgebreaker_reach", c.edgebreaker_reach, "edgebreaker: border places an S label can reach either way");
+    f("", "max_faces", c.max_faces, "largest mesh the positions are sized for");
+    f("", "max_seq_ratio", c.max_seq_ratio, "tokens per 9 faces the positions hold");
+    f("", "face_count_condition", c.face_count_condition, "one embedded face-count token after the point prefix");
+    f("", "face_count_drop_prob", c.face_count_drop_prob, "training share with the condition replaced by 'none'");
+    f("", "face_count_noise", c.face_count_noise, "relative noise of the face count in training");
+    f("decoder", "layers", c.decoder.layers, "OPT decoder blocks");
+    f("decoder", "hidden", c.decoder.hidden, "width of the residual stream");
+    f("decoder", "heads", c.decoder.heads, "attention heads (divide hidden)");
+    f("decoder", "ffn", c.decoder.ffn, "width of the feed-forward layer");
+    f("decoder", "pre_layer_norm", c.decoder.pre_layer_norm, "layer norm before each block (OPT-350M: false)");
+    f("decoder", "dropout", c.decoder.dropout, "dropout on the residual branches");
+    f("decoder", "attention_dropout", c.decoder.attention_dropout, "dropout on the attention weights");
+    f("decoder", "attention", c.decoder.attention, "fused (linear memory) or reference (matmul and softmax)");
+    f("encoder", "width", c.encoder.width, "point encoder width");
+    f("encoder", "heads", c.encoder.heads, "point encoder attention heads (divide width)");
+    f("encoder", "num_latents", c.encoder.num_latents, "latent tokens of the prefix (plus a shape embedding)");
+    f("encoder", "encoder_layers", c.encoder.encoder_layers, "self-attention blocks after the cross-attention");
+    f("encoder", "decoder_layers", c.encoder.decoder_layers, "blocks of the latents' transformer");
+    f("encoder", "embed_dim", c.encoder.embed_dim, "width of the KL bottleneck");
+    f("encoder", "num_freqs", c.encoder.num_freqs, "Fourier frequencies of the point embedding");
+    f("encoder", "include_pi", c.encoder.include_pi, "Fourier frequencies scaled by pi");
+    f("encoder", "qkv_bias", c.encoder.qkv_bias, "biases on the attention projections");
+    f("encoder", "point_queries", c.encoder.point_queries, "latents start from farthest-point samples of the cloud");
+    f("encoder", "trainable", c.encoder.trainable, "the encoder's weights are optimized (false: frozen)");
+    f("encoder", "occupancy_decoder", c.encoder.occupancy_decoder, "build the occupancy head of pretraining");
+    f("encoder", "init", c.encoder.init, "model file whose encoder weights the run starts from");
+  }
 
   // What every tokenizer of this model is made with.
   TokenizerOptions tokenizer_options() const;

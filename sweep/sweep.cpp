@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "core/number_format.hpp"
 #include "core/run_folder.hpp"
+#include "core/settings_table.hpp"
 #include "sweep/sweep_rows.hpp"
 #include "sweep/sweep_table.hpp"
 #include "trainer/metrics_log.hpp"
@@ -35,15 +36,7 @@ namespace {
 
 SweepEval read_eval(ConfigReader r, const SweepEval& defaults) {
   SweepEval e = defaults;
-  e.data = r.get("data", e.data);
-  e.limit = r.get("limit", e.limit);
-  e.samples = r.get("samples", e.samples);
-  e.faces_scale = r.get("faces_scale", e.faces_scale);
-  e.seed = r.get("seed", e.seed);
-  e.greedy = r.get("greedy", e.greedy);
-  e.candidates = r.get("candidates", e.candidates);
-  e.points = r.get("points", e.points);
-  e.retrieval = r.get("retrieval", e.retrieval);
+  read_settings(r, [&](auto&& f) { SweepEval::for_each_setting(e, f); });
   MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0 && e.points >= 0 && e.candidates >= 1,
                r.where("eval") << ": limit, samples, faces_scale, points, candidates out of range");
   return e;

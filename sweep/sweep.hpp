@@ -44,6 +44,20 @@ struct SweepEval {
   // A training split for the retrieval baseline beside the variant's row
   // ("train": the run's own train.train_data; "": none).
   std::string retrieval;
+
+  // The `eval:` mapping of a sweep or variant (core/settings_table.hpp).
+  template <typename Config, typename F>
+  static void for_each_setting(Config& c, F&& f) {
+    f("", "data", c.data, "split to evaluate on (default: the run's train.eval_data)");
+    f("", "limit", c.limit, "shapes evaluated");
+    f("", "samples", c.samples, "surface samples per shape for CD");
+    f("", "faces_scale", c.faces_scale, "the face-count condition times this");
+    f("", "seed", c.seed, "sampling seed");
+    f("", "greedy", c.greedy, "greedy decoding");
+    f("", "candidates", c.candidates, "samples per shape, the one nearest the input cloud kept");
+    f("", "points", c.points, "encoder points per sample (0: the run's train.points)");
+    f("", "retrieval", c.retrieval, "training split of the retrieval row (train: the run's)");
+  }
 };
 
 struct SweepVariant {

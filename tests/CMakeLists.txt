@@ -63,6 +63,7 @@ add_executable(meshlm_model_tests
   test_weight_average.cpp
   test_training_probe.cpp
   test_shipped_configs.cpp
+  test_settings_table.cpp
   test_candidates.cpp
   test_self_sample.cpp
   test_occupancy_metrics.cpp

@@ -5,52 +5,13 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/settings_table.hpp"
 
 namespace meshlm {
 
 TrainConfig TrainConfig::read(ConfigReader r) {
   TrainConfig c;
-  c.train_data = r.get("train_data", c.train_data);
-  c.eval_data = r.get("eval_data", c.eval_data);
-  c.steps = r.get("steps", c.steps);
-  c.max_tokens = r.get("max_tokens", c.max_tokens);
-  c.batch_size = r.get("batch_size", c.batch_size);
-  c.pack = r.get("pack", c.pack);
-  c.tokens_per_batch = r.get("tokens_per_batch", c.tokens_per_batch);
-  c.grad_accum = r.get("grad_accum", c.grad_accum);
-  c.points = r.get("points", c.points);
-  c.lr = r.get("lr", c.lr);
-  c.warmup_start_lr = r.get("warmup_start_lr", c.warmup_start_lr);
-  c.min_lr = r.get("min_lr", c.min_lr);
-  c.warmup_steps = r.get("warmup_steps", c.warmup_steps);
-  c.weight_decay = r.get("weight_decay", c.weight_decay);
-  const std::vector<double> betas = r.get("betas", std::vector<double>{c.betas[0], c.betas[1]});
-  MESHLM_CHECK(betas.size() == 2, r.where("betas") << ": needs two numbers");
-  c.betas = {betas[0], betas[1]};
-  c.grad_clip = r.get("grad_clip", c.grad_clip);
-  c.ema_decay = r.get("ema_decay", c.ema_decay);
-  c.eval_every = r.get("eval_every", c.eval_every);
-  c.eval_batches = r.get("eval_batches", c.eval_batches);
-  c.log_every = r.get("log_every", c.log_every);
-  c.checkpoint_every = r.get("checkpoint_every", c.checkpoint_every);
-  c.keep_last = r.get("keep_last", c.keep_last);
-  c.seed = r.get("seed", c.seed);
-  c.threads = r.get("threads", c.threads);
-  c.precision = r.get("precision", c.precision);
-  c.objective = r.get("objective", c.objective);
-  ConfigReader occupancy = r.child("occupancy");
-  c.occupancy_near_weight = occupancy.get("near_weight", c.occupancy_near_weight);
-  c.occupancy_kl_weight = occupancy.get("kl_weight", c.occupancy_kl_weight);
-  c.occupancy_queries = occupancy.get("queries", c.occupancy_queries);
-  c.occupancy_sample_posterior = occupancy.get("sample_posterior", c.occupancy_sample_posterior);
-  ConfigReader probe = r.child("probe");
-  c.probe_data = probe.get("data", c.probe_data);
-  c.probe_shapes = probe.get("shapes", c.probe_shapes);
-  c.probe_every = probe.get("every", c.probe_every);
-  c.probe_samples = probe.get("samples", c.probe_samples);
-  c.probe_greedy = probe.get("greedy", c.probe_greedy);
-  c.probe_seen_data = probe.get("seen_data", c.probe_seen_data);
-  c.init = r.get("init", c.init);
+  read_settings(r, [&](auto&& f) { for_each_setting(c, f); });
   if (c.probe_seen_data == "train") c.probe_seen_data = c.train_data;
   c.validate();
   return c;
@@ -91,44 +52,16 @@ std::string run_config_yaml(const RunConfig& c) {
   const TrainConfig& t = c.train;
   YAML::Emitter y;
   y << YAML::BeginMap << YAML::Key << "train" << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "train_data" << YAML::Value << t.train_data << YAML::Key << "eval_data" << YAML::Value << t.eval_data;
-  y << YAML::Key << "steps" << YAML::Value << t.steps << YAML::Key << "max_tokens" << YAML::Value << t.max_tokens;
-  y << YAML::Key << "batch_size" << YAML::Value << t.batch_size << YAML::Key << "pack" << YAML::Value << t.pack;
-  y << YAML::Key << "tokens_per_batch" << YAML::Value << t.tokens_per_batch << YAML::Key << "grad_accum" << YAML::Value << t.grad_accum;
-  y << YAML::Key << "points" << YAML::Value << t.points;
-  y << YAML::Key << "lr" << YAML::Value << t.lr << YAML::Key << "warmup_start_lr" << YAML::Value << t.warmup_start_lr;
-  y << YAML::Key << "min_lr" << YAML::Value << t.min_lr << YAML::Key << "warmup_steps" << YAML::Value << t.warmup_steps;
-  y << YAML::Key << "weight_decay" << YAML::Value << t.weight_decay;
-  y << YAML::Key << "betas" << YAML::Value << YAML::Flow << YAML::BeginSeq << t.betas[0] << t.betas[1] << YAML::EndSeq;
-  y << YAML::Key << "grad_clip" << YAML::Value << t.grad_clip << YAML::Key << "ema_decay" << YAML::Value << t.ema_decay;
-  y << YAML::Key << "eval_every" << YAML::Value << t.eval_every << YAML::Key << "eval_batches" << YAML::Value << t.eval_batches;
-  y << YAML::Key << "log_every" << YAML::Value << t.log_every << YAML::Key << "checkpoint_every" << YAML::Value << t.checkpoint_every;
-  y << YAML::Key << "keep_last" << YAML::Value << t.keep_last << YAML::Key << "seed" << YAML::Value << t.seed;
-  y << YAML::Key << "threads" << YAML::Value << t.threads << YAML::Key << "precision" << YAML::Value << t.precision
-    << YAML::Comment(t.precision_used() + " on " + (cpu_features().model_name.empty() ? "this CPU" : cpu_features().model_name) +
-                     " (" + cpu_features().flags() + ")");
-  y << YAML::Key << "objective" << YAML::Value << t.objective << YAML::Key << "init" << YAML::Value << t.init;
-  y << YAML::Key << "occupancy" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  y << YAML::Key << "near_weight" << YAML::Value << t.occupancy_near_weight << YAML::Key << "kl_weight" << YAML::Value
-    << t.occupancy_kl_weight;
-  y << YAML::Key << "queries" << YAML::Value << t.occupancy_queries << YAML::Key << "sample_posterior" << YAML::Value
-    << t.occupancy_sample_posterior << YAML::EndMap;
-  y << YAML::Key << "probe" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  y << YAML::Key << "data" << YAML::Value << t.probe_data << YAML::Key << "shapes" << YAML::Value << t.probe_shapes;
-  y << YAML::Key << "every" << YAML::Value << t.probe_every << YAML::Key << "samples" << YAML::Value << t.probe_samples;
-  y << YAML::Key << "greedy" << YAML::Value << t.probe_greedy << YAML::Key << "seen_data" << YAML::Value << t.probe_seen_data
-    << YAML::EndMap;
-  y << YAML::EndMap;
-  const LoaderConfig& l = c.loader;
-  y << YAML::Key << "loader" << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "shuffle" << YAML::Value << l.shuffle << YAML::Key << "resample_points" << YAML::Value << l.resample_points;
-  y << YAML::Key << "max_seq_ratio" << YAML::Value << l.max_seq_ratio << YAML::Key << "prefetch" << YAML::Value << l.prefetch;
-  y << YAML::Key << "augment" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  y << YAML::Key << "enabled" << YAML::Value << l.augment << YAML::Key << "scale_min" << YAML::Value << l.scale_min;
-  y << YAML::Key << "scale_max" << YAML::Value << l.scale_max << YAML::Key << "rotate" << YAML::Value << l.rotate;
-  y << YAML::Key << "shift_scale" << YAML::Value << l.shift_scale << YAML::EndMap << YAML::EndMap;
-  y << YAML::Key << "distributed" << YAML::Value << YAML::BeginMap << YAML::Key << "timeout_s" << YAML::Value
-    << c.distributed_timeout_s << YAML::EndMap << YAML::EndMap;
+  emit_settings(y, [&](auto&& f) { TrainConfig::for_each_setting(t, f); }, [&](const std::string& section, const char* key) {
+    if (!section.empty() || std::string(key) != "precision") return std::string();
+    const CpuFeatures& cpu = cpu_features();
+    return t.precision_used() + " on " + (cpu.model_name.empty() ? "this CPU" : cpu.model_name) + " (" + cpu.flags() + ")";
+  });
+  y << YAML::EndMap << YAML::Key << "loader" << YAML::Value << YAML::BeginMap;
+  emit_settings(y, [&](auto&& f) { LoaderConfig::for_each_setting(c.loader, f); });
+  y << YAML::EndMap << YAML::Key << "distributed" << YAML::Value << YAML::BeginMap;
+  emit_settings(y, [&](auto&& f) { RunConfig::for_each_distributed_setting(c, f); });
+  y << YAML::EndMap << YAML::EndMap;
   return "# resolved from " + c.source + "\n" + c.model.to_yaml() + "\n" + y.c_str() + "\n";
 }
 
@@ -151,7 +84,7 @@ RunConfig RunConfig::read(ConfigReader& r) {
   c.where["train.occupancy.queries"] = train.where("occupancy.queries");  // not child(): a second reader would leave the first one's keys unread
   c.loader = LoaderConfig::read(r.child("loader"));
   ConfigReader distributed = r.child("distributed");
-  c.distributed_timeout_s = distributed.get("timeout_s", c.distributed_timeout_s);
+  read_settings(distributed, [&](auto&& f) { for_each_distributed_setting(c, f); });
   MESHLM_CHECK(c.distributed_timeout_s > 0, distributed.where("timeout_s") << " must be a positive number of seconds");
   r.finish();
   if (c.train.occupancy()) {
@@ -200,6 +133,16 @@ void collect_differences(const YAML::Node& a, const YAML::Node& b, const std::st
 }
 
 }  // namespace
+
+std::vector<SettingRow> run_config_settings() {
+  RunConfig c;
+  std::vector<SettingRow> rows = list_settings("model", [&](auto&& f) { ModelConfig::for_each_setting(c.model, f); });
+  for (auto part : {list_settings("train", [&](auto&& f) { TrainConfig::for_each_setting(c.train, f); }),
+                    list_settings("loader", [&](auto&& f) { LoaderConfig::for_each_setting(c.loader, f); }),
+                    list_settings("distributed", [&](auto&& f) { RunConfig::for_each_distributed_setting(c, f); })})
+    rows.insert(rows.end(), part.begin(), part.end());
+  return rows;
+}
 
 std::vector<std::string> differing_settings(const std::string& yaml_a, const std::string& yaml_b) {
   std::vector<std::string> out;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/config_reader.hpp"
+#include "core/settings_table.hpp"
 #include "core/cpu_features.hpp"
 #include "data/loader.hpp"
 #include "model/model_config.hpp"
@@ -82,6 +83,48 @@ struct TrainConfig {
   bool bfloat16() const { return precision_used() == "bfloat16"; }
   bool budget_spent(long step, long tokens) const { return step >= steps || (max_tokens > 0 && tokens >= max_tokens); }
 
+  // Every setting of the `train:` mapping, once (core/settings_table.hpp).
+  template <typename Config, typename F>
+  static void for_each_setting(Config& c, F&& f) {
+    f("", "train_data", c.train_data, "prepared .h5 to train on");
+    f("", "eval_data", c.eval_data, "prepared .h5 for val_loss (and eval's default split)");
+    f("", "steps", c.steps, "optimizer steps (the upper bound when max_tokens is set)");
+    f("", "max_tokens", c.max_tokens, "stop once this many training tokens are seen (0: steps alone)");
+    f("", "batch_size", c.batch_size, "samples per process and micro-step");
+    f("", "pack", c.pack, "a micro-batch's samples end to end in one row, no padding");
+    f("", "tokens_per_batch", c.tokens_per_batch, "packed: as many samples as fit this many positions (0: batch_size)");
+    f("", "grad_accum", c.grad_accum, "micro-steps per optimizer step");
+    f("", "points", c.points, "points of each cloud fed to the encoder");
+    f("", "lr", c.lr, "peak learning rate, after warmup");
+    f("", "warmup_start_lr", c.warmup_start_lr, "learning rate at step 0");
+    f("", "min_lr", c.min_lr, "learning rate at the end of the cosine decay");
+    f("", "warmup_steps", c.warmup_steps, "linear warmup steps");
+    f("", "weight_decay", c.weight_decay, "AdamW weight decay");
+    f("", "betas", c.betas, "AdamW betas");
+    f("", "grad_clip", c.grad_clip, "gradient norm clip (0: off)");
+    f("", "ema_decay", c.ema_decay, "weight average kept for evaluation (0: off)");
+    f("", "eval_every", c.eval_every, "steps between val_loss measurements");
+    f("", "eval_batches", c.eval_batches, "batches of eval_data per val_loss");
+    f("", "log_every", c.log_every, "steps between metrics.jsonl lines");
+    f("", "checkpoint_every", c.checkpoint_every, "steps between checkpoints");
+    f("", "keep_last", c.keep_last, "checkpoints kept");
+    f("", "seed", c.seed, "seed of weights, data order and augmentation");
+    f("", "threads", c.threads, "intra-op threads (0: all cores)");
+    f("", "precision", c.precision, "auto (bfloat16 where the CPU has bfloat16 units), float32 or bfloat16");
+    f("", "objective", c.objective, "mesh (next-token loss) or occupancy (encoder pretraining)");
+    f("", "init", c.init, "start from every weight of this run folder, checkpoint or model file");
+    f("occupancy", "near_weight", c.occupancy_near_weight, "weight of the near-surface queries' loss");
+    f("occupancy", "kl_weight", c.occupancy_kl_weight, "weight of the latents' KL term");
+    f("occupancy", "queries", c.occupancy_queries, "stored queries per sample and step (0: all)");
+    f("occupancy", "sample_posterior", c.occupancy_sample_posterior, "decode posterior samples instead of the mean");
+    f("probe", "data", c.probe_data, "held-out .h5 whose first shapes are generated after checkpoints");
+    f("probe", "shapes", c.probe_shapes, "shapes per probe");
+    f("probe", "every", c.probe_every, "steps between probes (0: every checkpoint)");
+    f("probe", "samples", c.probe_samples, "surface samples per shape for the probe's CD");
+    f("probe", "greedy", c.probe_greedy, "greedy decoding (false: eval's sampling)");
+    f("probe", "seen_data", c.probe_seen_data, "a second probe set from the training split (train: train_data)");
+  }
+
   static TrainConfig read(ConfigReader section);
   void validate() const;
 };
@@ -102,11 +145,21 @@ struct RunConfig {
   // it is open (check_against_data in the trainer), by key path.
   std::map<std::string, std::string> where;
 
+  // The `distributed:` mapping's settings (core/settings_table.hpp).
+  template <typename Config, typename F>
+  static void for_each_distributed_setting(Config& c, F&& f) {
+    f("", "timeout_s", c.distributed_timeout_s, "seconds a rank waits in a collective before naming the missing ranks");
+  }
+
   static RunConfig from_file(const std::string& path, const std::vector<std::string>& overrides);
   // As from_file, from a reader (finished here): r.asked() then lists the
   // keys read.
   static RunConfig read(ConfigReader& r);
 };
+
+// Every setting a run config can hold, with its default and doc line, in the
+// order RUN/config.yaml writes them (train --help lists them).
+std::vector<SettingRow> run_config_settings();
 
 // The settings two resolved configs disagree on, as "key.path: a -> b"
 // (a key only one has: "(none)" on the other side), in key order.

@@ -49,6 +49,12 @@ TokenizerOptions::BptCentre parse_bpt_centre(const std::string& name) {
   MESHLM_FAIL("unknown bpt centre rule '" << name << "' (valid: most_faces, ring_most_faces, lowest)");
 }
 
+std::string bpt_centre_name(TokenizerOptions::BptCentre rule) {
+  for (const auto& [r, n] : bpt_centre_names())
+    if (r == rule) return n;
+  MESHLM_FAIL("bpt centre rule " << static_cast<int>(rule) << " has no name");
+}
+
 std::unique_ptr<Tokenizer> make_tokenizer(const std::string& name, const TokenizerOptions& options) {
   auto it = registry().find(name);
   if (it == registry().end()) MESHLM_FAIL("unknown tokenizer '" << name << "' (valid: " << joined_tokenizer_names(", ") << ")");

@@ -104,6 +104,8 @@ std::string joined_tokenizer_names(const std::string& separator);
 // bpt's centre rules by their config names (most_faces, ring_most_faces,
 // lowest); throws Error listing them for another name.
 TokenizerOptions::BptCentre parse_bpt_centre(const std::string& name);
+// The config name of a rule (its inverse).
+std::string bpt_centre_name(TokenizerOptions::BptCentre rule);
 
 // Throws Error listing the valid names when `name` is unknown.
 std::unique_ptr<Tokenizer> make_tokenizer(const std::string& name, const TokenizerOptions& options = {});
