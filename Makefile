@@ -11,7 +11,7 @@ FUZZ_SECONDS ?= 60
 CMAKE_ARGS ?=
 SANITIZE_DIR ?= build-sanitize
 
-.PHONY: all deps configure build test test-sanitize check-docs demo bench fuzz clean sweep-cpu-data sweep-cpu corpus pretrain-data pretrain generalization-data
+.PHONY: all deps configure build test test-sanitize check-docs commands-doc demo bench fuzz clean sweep-cpu-data sweep-cpu corpus pretrain-data pretrain generalization-data
 
 all: build
 
@@ -40,6 +40,10 @@ test-sanitize: deps
 # Every path and link in README.md and docs/ points at something that exists.
 check-docs:
 	@bash scripts/check_docs.sh
+
+# docs/commands.md's reference part rewritten from every --help (ctest checks it).
+commands-doc: build
+	@sh scripts/write_commands_doc.sh $(BUILD_DIR)
 
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR) $(DEMO_DIR)

@@ -96,6 +96,11 @@ add_test(NAME tests:no-semicolon-in-a-test-name
 add_test(NAME docs:every-path-and-link-resolves
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs.sh ${PROJECT_SOURCE_DIR})
 
+# docs/commands.md's reference part is every subcommand's --help as the
+# binary prints it (scripts/write_commands_doc.sh rewrites it).
+add_test(NAME docs:commands-match-help
+         COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/write_commands_doc.sh --check ${CMAKE_BINARY_DIR})
+
 # The scripts whose figures the docs quote, on folders with known answers.
 add_test(NAME scripts:per-shape-summary-known-answers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_per_shape_summary.py)
