@@ -102,5 +102,7 @@ add_test(NAME docs:commands-match-help
          COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/write_commands_doc.sh --check ${CMAKE_BINARY_DIR})
 
 # The scripts whose figures the docs quote, on folders with known answers.
+add_test(NAME scripts:convert-shapevae-bit-for-bit-in-both-layouts
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_convert_shapevae.py $<TARGET_FILE:meshlm>)
 add_test(NAME scripts:per-shape-summary-known-answers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_per_shape_summary.py)
