@@ -3,8 +3,12 @@ add_executable(bench_tokenizers bench_tokenizers.cpp)
 target_link_libraries(bench_tokenizers PRIVATE meshlm_io meshlm_tokenizers benchmark::benchmark)
 target_include_directories(bench_tokenizers PRIVATE ${PROJECT_SOURCE_DIR})
 
+# The CPU's own FMA peak, which the model benchmarks print their rates against.
+add_library(meshlm_machine_peak STATIC machine_peak.cpp)
+target_link_libraries(meshlm_machine_peak PUBLIC meshlm_core)
+
 add_executable(bench_model bench_model.cpp)
-target_link_libraries(bench_model PRIVATE meshlm_model)
+target_link_libraries(bench_model PRIVATE meshlm_model meshlm_machine_peak)
 target_precompile_headers(bench_model REUSE_FROM meshlm_model)
 target_compile_definitions(bench_model PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -39,7 +43,7 @@ add_executable(edgebreaker_choices edgebreaker_choices.cpp)
 target_link_libraries(edgebreaker_choices PRIVATE meshlm_prepare)
 
 add_executable(bench_generation bench_generation.cpp)
-target_link_libraries(bench_generation PRIVATE meshlm_model)
+target_link_libraries(bench_generation PRIVATE meshlm_model meshlm_machine_peak)
 target_precompile_headers(bench_generation REUSE_FROM meshlm_model)
 target_compile_definitions(bench_generation PRIVATE MESHLM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -3,7 +3,9 @@
 // runs it) on random weights, every row decoding `tokens` tokens, beside the
 // roofline of a decode step: the bytes it must read (weights once per step,
 // each row's keys and values) at the memory bandwidth measured in the same
-// run, and its FLOPs at the GEMM rate measured in the same run.
+// run, and its FLOPs at the GEMM rate measured in the same run; the CPU's
+// FMA peak (bench/machine_peak.hpp) heads the output, and each step's
+// model arithmetic is printed as a share of it.
 //
 //   build/bench/bench_generation [--model tiny|opt-125m] [--tokens N] [--batches 1,4,16] [--rounds R]
 #include <torch/torch.h>
@@ -17,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/machine_peak.hpp"
 #include "core/statistics.hpp"
 #include "model/generator.hpp"
 
@@ -110,9 +113,11 @@ int main(int argc, char** argv) {
               "%d threads, OPENBLAS_CORETYPE=%s\n",
               name.c_str(), static_cast<long long>(params), weight_bytes / 1e6, tokens, c.prefix_length(),
               torch::get_num_threads(), std::getenv("OPENBLAS_CORETYPE") ? std::getenv("OPENBLAS_CORETYPE") : "(unset)");
+  const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
+  std::printf("%s", bench::describe(peak).c_str());
   std::printf("read bandwidth %.1f GB/s (sum of 256 MB)\n", bandwidth);
-  std::printf("%6s %12s %9s %12s %12s %12s %12s %10s\n", "batch", "tokens/s", "x batch1", "ms/step", "model ms", "roofline ms",
-              "GEMM GF/s", "bytes/step");
+  std::printf("%6s %12s %9s %12s %12s %12s %12s %10s %8s\n", "batch", "tokens/s", "x batch1", "ms/step", "model ms", "roofline ms",
+              "GEMM GF/s", "bytes/step", "of peak");
   double base = 0;
   for (int b : batches) {
     const torch::Tensor prefix_t = model->encode_prefix(torch::rand({b, 256, 6}) - 0.5);
@@ -139,11 +144,13 @@ int main(int argc, char** argv) {
     const double gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn);
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
     const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
-    std::printf("%6d %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM\n", b, rate, rate / base, b / rate * 1e3, median(raw),
-                roofline_ms, gemm, bytes / 1e6);
+    // The decoder step's arithmetic per second against the float32 FMA peak.
+    const double step_gflops = flops / (median(raw) * 1e-3) / 1e9;
+    std::printf("%6d %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM %7.1f%%\n", b, rate, rate / base, b / rate * 1e3, median(raw),
+                roofline_ms, gemm, bytes / 1e6, peak.float32_all_cores > 0 ? 100 * step_gflops / peak.float32_all_cores : 0.0);
   }
   std::printf("(medians of %d runs per batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
               "alone; roofline = max(bytes / bandwidth, FLOPs / GEMM "
-              "rate at that batch))\n", rounds);
+              "rate at that batch); of peak: the model step's FLOPs per second against the float32 FMA peak on all cores)\n", rounds);
   return 0;
 }

@@ -1,12 +1,15 @@
 // Model throughput on this machine, printed as a table:
-//   - the GEMM rate (float32 matrix products), the yardstick for the rest;
+//   - the CPU's own peak (bench/machine_peak.hpp: an FMA loop on one core and
+//     on all), which every rate below is also printed as a share of;
+//   - the GEMM rate (float32 matrix products);
 //   - decoding 2k tokens with the KV cache against recomputing everything;
 //   - a training step (decoder forward + backward + AdamW) at T = 1024 and
 //     4096, float32 and bfloat16, next to the same step in PyTorch eager
 //     (bench/eager_step.py, run by this benchmark with Debian's python3-torch).
 //
-//   build/bench/bench_model [--quick] [--rounds N]
-//   (--quick: tiny only, shorter decode; N alternating rounds, default 5)
+//   build/bench/bench_model [--quick] [--rounds N] [--peak]
+//   (--quick: tiny only, shorter decode; N alternating rounds, default 5;
+//   --peak: the machine's peak alone)
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -19,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/machine_peak.hpp"
 #include "core/statistics.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
@@ -173,10 +177,11 @@ double eager_step_seconds(const ModelConfig& c, int length, int vocab, bool bf16
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, peak_only = false;
   int rounds = 5;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    if (std::strcmp(argv[i], "--peak") == 0) peak_only = true;
     if (std::strcmp(argv[i], "--rounds") == 0 && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
   }
   // LibTorch's default can be 1 here; use every core unless MESHLM_THREADS says otherwise.
@@ -184,11 +189,21 @@ int main(int argc, char** argv) {
   torch::set_num_threads(threads ? std::atoi(threads) : static_cast<int>(std::thread::hardware_concurrency()));
   const char* coretype = std::getenv("OPENBLAS_CORETYPE");
   std::printf("threads: %d   OPENBLAS_CORETYPE: %s\n", torch::get_num_threads(), coretype ? coretype : "(unset)");
+  const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
+  std::printf("%s", bench::describe(peak).c_str());
+  if (peak_only) return 0;
+  // A bfloat16 rate is read against the bfloat16 units where the CPU has
+  // them, else against float32's (emulated bfloat16 runs on those).
+  auto share = [&](double gflops, bool bf16) {
+    const double limit = bf16 && peak.bfloat16_all_cores > 0 ? peak.bfloat16_all_cores : peak.float32_all_cores;
+    return limit > 0 ? 100 * gflops / limit : 0.0;
+  };
   const double gemm = gemm_gflops(1024, 1024, 1024);
   const double gemm_ffn = gemm_gflops(1281, 768, 3072);
   const double gemm_bf16 = gemm_gflops(1281, 768, 3072, torch::kBFloat16);
-  std::printf("GEMM float32 1024^3: %.1f GFLOP/s   1281x768x3072: %.1f GFLOP/s   bfloat16 1281x768x3072: %.1f GFLOP/s\n\n",
-              gemm, gemm_ffn, gemm_bf16);
+  std::printf("GEMM float32 1024^3: %.1f GFLOP/s (%.0f%% of peak)   1281x768x3072: %.1f (%.0f%%)   "
+              "bfloat16 1281x768x3072: %.1f (%.0f%%)\n\n",
+              gemm, share(gemm, false), gemm_ffn, share(gemm_ffn, false), gemm_bf16, share(gemm_bf16, true));
 
   std::vector<std::string> models = quick ? std::vector<std::string>{"tiny"} : std::vector<std::string>{"tiny", "opt-125m"};
   const int decode_tokens = quick ? 512 : 2048;
@@ -205,8 +220,8 @@ int main(int argc, char** argv) {
   std::vector<StepCase> steps = quick ? std::vector<StepCase>{{"tiny", 1024}, {"tiny", 4096}}
                                       : std::vector<StepCase>{{"tiny", 1024}, {"tiny", 4096}, {"opt-125m", 1024}, {"opt-125m", 4096}};
   std::printf("\nTraining step (decoder forward + backward + AdamW, batch 1; GFLOP/s of the causal model's matmuls):\n");
-  std::printf("%-9s %5s %5s | %9s %9s %8s %7s | %9s %9s %8s | %8s\n", "model", "T", "prec", "meshlm s", "tok/s",
-              "GFLOP/s", "of GEMM", "eager s", "tok/s", "GFLOP/s", "speedup");
+  std::printf("%-9s %5s %5s | %9s %9s %8s %7s %7s | %9s %9s %8s | %8s\n", "model", "T", "prec", "meshlm s", "tok/s",
+              "GFLOP/s", "of GEMM", "of peak", "eager s", "tok/s", "GFLOP/s", "speedup");
   std::fflush(stdout);
   for (const auto& sc : steps) {
     for (bool bf16 : {false, true}) {
@@ -221,8 +236,9 @@ int main(int argc, char** argv) {
         if (e > 0) eager_s.push_back(e);
       }
       const StepResult mine = step_result(c, sc.length, mine_step.vocab(), median(mine_s));
-      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% | ", sc.model.c_str(), sc.length, bf16 ? "bf16" : "fp32",
-                  mine.seconds, mine.tokens_per_s, mine.gflops, 100 * mine.gflops / (bf16 ? gemm_bf16 : gemm_ffn));
+      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, bf16 ? "bf16" : "fp32",
+                  mine.seconds, mine.tokens_per_s, mine.gflops, 100 * mine.gflops / (bf16 ? gemm_bf16 : gemm_ffn),
+                  share(mine.gflops, bf16));
       if (!eager_s.empty()) {
         const StepResult eager = step_result(c, sc.length, mine_step.vocab(), median(eager_s));
         std::printf("%9.3f %9.1f %8.1f | %7.2fx\n", eager.seconds, eager.tokens_per_s, eager.gflops, eager.seconds / mine.seconds);
@@ -233,6 +249,7 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("medians of %d alternating rounds (meshlm step, eager step in its own process); \"of GEMM\" against the "
-              "GEMM rate of the step's precision\n", rounds);
+              "GEMM rate of the step's precision, \"of peak\" against the FMA peak on all cores (bfloat16: its dot-product "
+              "peak where the CPU has one)\n", rounds);
   return 0;
 }
