@@ -1,8 +1,14 @@
 // meshlm launch: N local processes of one meshlm command with the variables
 // torchrun sets, for data-parallel training on one machine or, with
 // --nnodes / --node-rank, one of several machines.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <chrono>
@@ -12,24 +18,19 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "apps/launch.hpp"
 #include "core/child_process.hpp"
 #include "core/error.hpp"
 
 namespace meshlm::cli {
 namespace {
 
-struct LaunchOptions {
-  int nproc = 2, nnodes = 1, node_rank = 0;
-  std::string master_addr = "127.0.0.1";
-  int master_port = 29500;
-  double grace_s = 30;
-  std::vector<std::string> command;
-};
-
 std::vector<pid_t> g_children;
 void forward_signal(int sig) {
   for (pid_t p : g_children) kill(p, sig);
 }
+
+}  // namespace
 
 int run_launch(const LaunchOptions& o) {
   MESHLM_CHECK(o.nproc >= 1 && o.nnodes >= 1 && o.node_rank >= 0 && o.node_rank < o.nnodes,
@@ -89,7 +90,21 @@ int run_launch(const LaunchOptions& o) {
   return status;
 }
 
-}  // namespace
+int free_local_port() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  MESHLM_CHECK(fd >= 0, "launch: cannot open a socket to find a free port: " << std::strerror(errno));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof a;
+  const bool ok = bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+  const int err = errno;
+  close(fd);
+  MESHLM_CHECK(ok, "launch: no free port on 127.0.0.1: " << std::strerror(err));
+  return ntohs(a.sin_port);
+}
 
 std::function<int()> add_launch_command(CLI::App& app) {
   auto o = std::make_shared<LaunchOptions>();

@@ -1,8 +1,10 @@
 // meshlm train: one config-driven training run.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 #include "apps/commands.hpp"
+#include "apps/launch.hpp"
 #include "apps/torch_commands.hpp"
 #include "eval/run_probe.hpp"
 #include "trainer/train_config.hpp"
@@ -29,6 +31,24 @@ std::function<int()> add_train_command(CLI::App& app) {
   }
   sub->footer(settings);
   return [o] {
+    // train.local_ranks > 1: this process starts the ranks (this command
+    // again, with torchrun's variables) and waits for them, as launch does.
+    if (std::getenv("WORLD_SIZE") == nullptr) {
+      const int ranks = local_ranks_of(*o);
+      if (ranks > 1) {
+        LaunchOptions l;
+        l.nproc = ranks;
+        l.master_port = free_local_port();
+        l.command = {"train", "--run-dir", o->run_dir};
+        if (!o->config.empty()) l.command.insert(l.command.end(), {"--config", o->config});
+        if (o->resume) l.command.push_back("--resume");
+        if (o->override_config) l.command.push_back("--override-config");
+        if (o->quiet) l.command.push_back("--quiet");
+        if (o->stop_after > 0) l.command.insert(l.command.end(), {"--stop-after", std::to_string(o->stop_after)});
+        l.command.insert(l.command.end(), o->overrides.begin(), o->overrides.end());
+        return run_launch(l);
+      }
+    }
     // train.probe.*: the generations on held-out shapes, scored as eval scores them.
     const TrainSummary s = run_training(*o, run_probe);
     std::printf("%s after %ld steps: last loss %.4f%s\n", s.interrupted ? "interrupted" : "finished", s.steps, s.last_loss,

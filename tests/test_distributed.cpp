@@ -140,6 +140,47 @@ TEST_CASE("two processes with batch b give the losses of one process with batch 
   CHECK(std::filesystem::exists(dir.path("two/checkpoints/step_5/manifest.json")));
 }
 
+// train.local_ranks: a training that starts its own ranks is the launch of
+// above with batch_size split between them, one run folder, and it resumes.
+TEST_CASE("train.local_ranks 2 splits batch_size between two processes it starts, and resumes", "[distributed]") {
+  TempDir dir;
+  prepare_divisible(dir, 2);
+  const std::string config = test::write_config(dir);
+  const std::string common = " train.steps=5 train.log_every=1 train.eval_every=100 train.checkpoint_every=1 model.decoder.dropout=0 "
+                             "train.threads=1 train.batch_size=2";
+  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one") + common) == 0);
+  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("ranks") + common + " train.local_ranks=2 --stop-after 3") == 0);
+  CHECK(losses(dir.path("ranks")).size() == 3);
+  REQUIRE(run("train --quiet --resume --run-dir " + dir.path("ranks")) == 0);  // its own config.yaml: local_ranks 2
+  const auto one = losses(dir.path("one"));
+  test::check_curves_match(losses(dir.path("ranks")), one, 5, 1e-5);
+  CHECK(one[0] != one[4]);
+  const std::string written = slurp(dir.path("ranks/config.yaml"));
+  CHECK(written.find("local_ranks: 2") != std::string::npos);
+  CHECK(written.find("batch_size: 2") != std::string::npos);  // the training's batch, not a rank's
+  CHECK(std::filesystem::exists(dir.path("ranks/checkpoints/step_5/manifest.json")));
+}
+
+TEST_CASE("train.local_ranks is refused with a batch it does not divide, and under a launch of another size", "[distributed][bad-input]") {
+  TempDir dir;
+  test::prepare_data(dir, 8);
+  const std::string config = test::write_config(dir);
+  const std::string log = dir.path("err.log");
+  auto fails_with = [&](const std::string& args, const std::string& text) {
+    const int code = std::system((std::string(MESHLM_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+    INFO(slurp(log));
+    CHECK(code != 0);
+    CHECK(slurp(log).find(text) != std::string::npos);
+  };
+  fails_with("train --quiet --config " + config + " --run-dir " + dir.path("a") + " train.local_ranks=2 train.batch_size=3",
+             "train.batch_size (3) must be a multiple of train.local_ranks (2)");
+  CHECK_FALSE(std::filesystem::exists(dir.path("a")));
+  const std::string port = std::to_string(29500 + (getpid() + 7) % 2000);
+  fails_with("launch --nproc 2 --master-port " + port + " -- train --quiet --config " + config + " --run-dir " + dir.path("b") +
+                 " train.local_ranks=4 train.batch_size=4",
+             "train.local_ranks 4 in a group of 2 processes");
+}
+
 TEST_CASE("torchrun variables: read, and refused when malformed", "[distributed]") {
   auto with_env = [](const char* rank, const char* world) {
     setenv("RANK", rank, 1);

@@ -27,6 +27,12 @@ void TrainConfig::validate() const {
                "train.eval_every, log_every, checkpoint_every, eval_batches, keep_last must be positive");
   MESHLM_CHECK(ema_decay >= 0 && ema_decay < 1, "train.ema_decay must be in [0, 1) (0: no weight average), got " << ema_decay);
   MESHLM_CHECK(threads >= 0, "train.threads must not be negative");
+  MESHLM_CHECK(local_ranks >= 1, "train.local_ranks must be at least 1 (1: one process), got " << local_ranks);
+  MESHLM_CHECK(batch_size % local_ranks == 0, "train.batch_size (" << batch_size << ") must be a multiple of train.local_ranks ("
+                                                                   << local_ranks << "): each process takes batch_size / local_ranks");
+  MESHLM_CHECK(local_ranks == 1 || tokens_per_batch == 0,
+               "train.local_ranks " << local_ranks << " with train.tokens_per_batch: a token budget works with one process only so "
+                                    "far (use train.batch_size with train.pack: true)");
   MESHLM_CHECK(max_tokens >= 0, "train.max_tokens must not be negative (0: no token budget)");
   MESHLM_CHECK(tokens_per_batch >= 0, "train.tokens_per_batch must not be negative (0: batch_size samples)");
   resolve_precision(precision, "train.precision");  // throws on anything but auto, float32, bfloat16

@@ -22,7 +22,12 @@ struct TrainConfig {
   // reach it (0: off). `steps` stays the upper bound; the schedule runs on
   // whichever budget is further spent, so that it ends where training ends.
   long max_tokens = 0;
-  int batch_size = 1;   // per process, per micro-step
+  int batch_size = 1;   // per micro-step: per process under meshlm launch, shared by the local_ranks processes
+  // Data-parallel processes this training starts on its own machine, a
+  // thread each, splitting batch_size between them (train launches itself):
+  // on 2 cores two one-thread processes ran 1.39x the tokens/s of one
+  // two-thread process (bench/results-launch-vs-one.txt). 1: one process.
+  int local_ranks = 1;
   // Packed training: a micro-batch's samples end to end in one row (prefix
   // and tokens per sample, attention inside each), no padding. With
   // tokens_per_batch > 0 a micro-batch is as many samples as fit that many
@@ -90,7 +95,8 @@ struct TrainConfig {
     f("", "eval_data", c.eval_data, "prepared .h5 for val_loss (and eval's default split)");
     f("", "steps", c.steps, "optimizer steps (the upper bound when max_tokens is set)");
     f("", "max_tokens", c.max_tokens, "stop once this many training tokens are seen (0: steps alone)");
-    f("", "batch_size", c.batch_size, "samples per process and micro-step");
+    f("", "batch_size", c.batch_size, "samples per micro-step (under meshlm launch: per process)");
+    f("", "local_ranks", c.local_ranks, "processes on this machine, a thread each, sharing batch_size (1: one)");
     f("", "pack", c.pack, "a micro-batch's samples end to end in one row, no padding");
     f("", "tokens_per_batch", c.tokens_per_batch, "packed: as many samples as fit this many positions (0: batch_size)");
     f("", "grad_accum", c.grad_accum, "micro-steps per optimizer step");

@@ -301,6 +301,8 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
 
 }  // namespace
 
+int local_ranks_of(const TrainRunOptions& o) { return run_config_of(o).train.local_ranks; }
+
 TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   MESHLM_CHECK(!o.run_dir.empty(), "train: no run folder (--run-dir)");
   // Everything that can be wrong is checked before anything in the run
@@ -315,6 +317,12 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   }
   if (!c.train.probe_seen_data.empty()) check_dataset("train.probe.seen_data", c.train.probe_seen_data);
   const DistributedEnv env = DistributedEnv::from_environment();
+  // train.local_ranks: `meshlm train` started these ranks itself (apps/
+  // train_command.cpp); anything else is a launch whose size would not match.
+  MESHLM_CHECK(c.train.local_ranks == 1 || (env.world_size == c.train.local_ranks && env.local_world_size == env.world_size),
+               "train.local_ranks " << c.train.local_ranks << " in a group of " << env.world_size
+                                    << " processes: meshlm train starts its local ranks itself; under meshlm launch use "
+                                       "train.local_ranks: 1 and a per-process train.batch_size");
   // Rank 0 alone owns the run folder: config, metrics, checkpoints.
   const bool main_rank = env.rank == 0;
   std::string resume_from;
@@ -330,7 +338,8 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   std::optional<MachineShare> share;
   if (c.train.threads == 0) share.emplace(cores);
-  int threads = c.train.threads > 0 ? c.train.threads : share->threads();
+  // With local ranks, train.threads is the training's total.
+  int threads = c.train.threads > 0 ? std::max(1, c.train.threads / c.train.local_ranks) : share->threads();
   torch::set_num_threads(threads);
   if (main_rank && !o.quiet && c.train.precision != c.train.precision_used())
     std::printf("train.precision %s: %s on this CPU (%s)\n", c.train.precision.c_str(), c.train.precision_used().c_str(),
@@ -363,6 +372,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   LoaderConfig shard = c.loader;  // this rank's share of the training split
   shard.rank = env.rank;
   shard.world_size = env.world_size;
+  shard.batch_size = c.train.batch_size / c.train.local_ranks;  // local ranks share batch_size
   Loader loader(c.train.train_data, shard);
   MESHLM_CHECK(loader.samples_per_epoch() > 0, c.train.train_data << ": no samples");
   loader.start_epoch(state.epoch, state.position_in_epoch);

@@ -37,4 +37,9 @@ struct TrainSummary {
 // CLI passes eval's; a run with train.probe.data and no probe is refused.
 TrainSummary run_training(const TrainRunOptions& options, const ProbeHook& probe = {});
 
+// train.local_ranks of the config this invocation would run (a resume's
+// own config.yaml, the overrides on top): above 1, the CLI starts that many
+// processes of itself, each calling run_training as one rank.
+int local_ranks_of(const TrainRunOptions& options);
+
 }  // namespace meshlm
