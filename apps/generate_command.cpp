@@ -175,7 +175,7 @@ std::function<int()> add_init_model_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("init-model", torch_command_description("init-model"));
   sub->add_option("--config", *config, "model config (configs/model/*.yaml)")->required();
   sub->add_option("--out", *out, "output .safetensors")->required();
-  sub->add_option("--seed", *seed)->capture_default_str();
+  sub->add_option("--seed", *seed, "seed of the initial weights")->capture_default_str();
   return [config, out, seed] {
     write_initialized_model(*config, *out, *seed);
     std::printf("wrote %s\n", out->c_str());

@@ -63,9 +63,10 @@ std::function<int()> add_merge_datasets_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("merge-datasets", "Join prepare shard files into train.h5 / eval.h5");
   sub->add_option(flag_names("merge-datasets", "--out"), o->output, "output folder")->required();
-  sub->add_option("--eval-size", o->eval_size)->capture_default_str();
-  sub->add_option("--seed", o->seed)->capture_default_str();
-  sub->add_option("--dedup-tolerance", o->tolerance)->capture_default_str();
+  sub->add_option("--eval-size", o->eval_size, "held-out meshes (at most a fifth of the kept ones)")->capture_default_str();
+  sub->add_option("--seed", o->seed, "seed of the train / eval split")->capture_default_str();
+  sub->add_option("--dedup-tolerance", o->tolerance, "duplicates: same counts and sorted vertices within this in every coordinate (the mesh spans 1)")
+      ->capture_default_str();
   sub->add_option("inputs", o->inputs, "shard .h5 files")->required();
   return [o] {
     print_summary(merge_datasets(o->inputs, o->output, o->eval_size, o->seed, o->tolerance));

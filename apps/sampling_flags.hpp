@@ -14,9 +14,10 @@ namespace meshlm::cli {
 inline void add_sampling_flags(CLI::App* sub, SamplingOptions* s, const char* seed_help) {
   sub->add_option("--seed", s->seed, seed_help)->capture_default_str();
   sub->add_flag("--greedy", s->greedy, "argmax instead of sampling");
-  sub->add_option("--temperature", s->temperature)->capture_default_str();
-  sub->add_option("--top-k", s->top_k)->capture_default_str();
-  sub->add_option("--top-p", s->top_p)->capture_default_str();
+  sub->add_option("--temperature", s->temperature, "divides the logits before sampling (below 1: surer)")->capture_default_str();
+  sub->add_option("--top-k", s->top_k, "sample among the k likeliest tokens (0: all)")->capture_default_str();
+  sub->add_option("--top-p", s->top_p, "sample within the smallest set of tokens whose probability reaches p")
+      ->capture_default_str();
   sub->add_option("--max-tokens", s->max_tokens, "token limit per generation (0: the model's)")->capture_default_str();
   sub->add_flag("--bf16", s->bfloat16, "bfloat16 autocast");
   sub->add_option("--candidates", s->candidates,

@@ -191,7 +191,7 @@ TEST_CASE("meshlm formats lists exactly the extensions load_mesh reads", "[cli][
 // One meaning per flag name: across every subcommand's --help, a flag name
 // takes one kind of value (TEXT, INT, FLOAT or none). Before, `--points` was
 // a list of .npy files in generate and a count in eval.
-TEST_CASE("every flag name takes one kind of value across the subcommands", "[cli]") {
+TEST_CASE("every flag name takes one kind of value across the subcommands, and every flag has a help line", "[cli]") {
   const Run top = run("--help");
   REQUIRE(top.status == 0);
   std::vector<std::string> commands;
@@ -213,11 +213,23 @@ TEST_CASE("every flag name takes one kind of value across the subcommands", "[cl
     const Run help = run(command + " --help");
     INFO(command);
     REQUIRE(help.status == 0);
+    std::vector<std::string> lines;
     std::istringstream in(help.output);
-    for (std::string line; std::getline(in, line);) {
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const std::string& line = lines[i];
       std::smatch m;
       if (!std::regex_search(line, m, option) || m[1] == "--help") continue;
       ++flags;
+      // Every flag has a help line: after the flag (two spaces or more), or
+      // on the next line when the flag fills the 30-wide column.
+      const std::size_t gap = line.find("  ", 2);
+      std::string after = gap == std::string::npos ? "" : line.substr(gap);
+      if (after.empty() && line.size() > 30 && line[29] == ' ') after = line.substr(30);  // a flag exactly 28 wide
+      const bool next_is_help = i + 1 < lines.size() && lines[i + 1].rfind(std::string(30, ' '), 0) == 0 &&
+                                lines[i + 1].find_first_not_of(' ') != std::string::npos;
+      INFO(line);
+      CHECK((after.find_first_not_of(' ') != std::string::npos || next_is_help));
       const std::string kind = m[2].matched ? m[2].str() : "none";
       const auto [it, inserted] = kind_of.emplace(m[1].str(), std::make_pair(kind, command));
       INFO(m[1].str() << " in " << command << ": " << kind << "; in " << it->second.second << ": " << it->second.first);
