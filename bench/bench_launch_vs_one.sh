@@ -1,9 +1,11 @@
 #!/bin/sh
 # One training process using every core against `meshlm launch --nproc N`
-# with one thread per rank, alternating rounds, on the same run config and
+# with one thread per rank (batch_size each: N times the batch), and against
+# `train.local_ranks=N` (the same N processes sharing batch_size: the same
+# batch as one process), alternating rounds, on the same run config and
 # overrides: tokens per second of each (metrics.jsonl's, every rank's
-# tokens), and their ratio. Issue 38 part 3 and issue 39 part 2 ask for it
-# on the machine at hand.
+# tokens), and their ratios to one process. Issue 38 part 3 and issue 39
+# part 2 ask for it on the machine at hand.
 #   bench/bench_launch_vs_one.sh CONFIG STEPS ROUNDS [OVERRIDE ...]
 #   e.g. bench/bench_launch_vs_one.sh configs/train/generalization-cpu.yaml 300 2 model.tokenizer=edgebreaker \
 #          model.encoder.init=generalization-data/encoder model.encoder.trainable=false
@@ -29,8 +31,11 @@ while [ "$r" -le "$rounds" ]; do
   "$bin" train $common --run-dir "$work/one-$r" train.threads="$cores" "$@" > /dev/null
   # shellcheck disable=SC2086
   "$bin" launch --nproc "$cores" --master-port "$port" -- train $common --run-dir "$work/ranks-$r" train.threads=1 "$@" > /dev/null
-  one=$(rate "$work/one-$r") ranks=$(rate "$work/ranks-$r")
-  echo "round $r: one process of $cores threads $one tokens/s; launch --nproc $cores (1 thread each) $ranks tokens/s;" \
-    "ratio $(/usr/bin/python3 -c "print(f'{$ranks / $one:.2f}')")"
+  # shellcheck disable=SC2086
+  "$bin" train $common --run-dir "$work/local-$r" train.threads="$cores" train.local_ranks="$cores" "$@" > /dev/null
+  one=$(rate "$work/one-$r") ranks=$(rate "$work/ranks-$r") local=$(rate "$work/local-$r")
+  echo "round $r: one process of $cores threads $one tokens/s;" \
+    "launch --nproc $cores (1 thread each) $ranks tokens/s, $(/usr/bin/python3 -c "print(f'{$ranks / $one:.2f}')")x;" \
+    "train.local_ranks=$cores $local tokens/s, $(/usr/bin/python3 -c "print(f'{$local / $one:.2f}')")x"
   r=$((r + 1))
 done
