@@ -90,6 +90,12 @@ int wait_for(pid_t pid, double seconds) {
   return -1;
 }
 
+// Cleanup of a process a test may not find: kill(-1, ...) would signal every
+// process the user owns (it once ended a training beside the suite).
+void kill_found(pid_t pid, int sig) {
+  if (pid > 0) kill(pid, sig);
+}
+
 // The first child process of `parent` (launch's training process).
 pid_t child_of(pid_t parent) {
   for (const auto& e : std::filesystem::directory_iterator("/proc")) {
@@ -226,9 +232,9 @@ TEST_CASE("launch --nproc 2: a stopped rank times the other out, and launch kill
   const int exit_code = wait_for(launch.pid, 60);
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (exit_code < 0) {  // do not leave them running
-    kill(stopped, SIGKILL);
-    kill(rank_child_of(launch.pid, 0), SIGKILL);
-    kill(launch.pid, SIGKILL);
+    kill_found(stopped, SIGKILL);
+    kill_found(rank_child_of(launch.pid, 0), SIGKILL);
+    kill_found(launch.pid, SIGKILL);
     wait_for(launch.pid, 10);
   }
   INFO("launch after " << waited << " s: " << slurp(log));
@@ -294,7 +300,7 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
   const int survivor = wait_for(a2.pid, 60);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (survivor < 0) {  // do not leave it running
-    kill(child_of(a2.pid), SIGKILL);
+    kill_found(child_of(a2.pid), SIGKILL);
     wait_for(a2.pid, 10);
   }
   std::ifstream la(dir.path("a2.log"));
@@ -322,10 +328,10 @@ TEST_CASE("two hosts (network namespaces): the losses of one process, and a dead
     const int exit_a = wait_for(a3.pid, 40);
     const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     if (exit_a < 0) {
-      kill(child_of(a3.pid), SIGKILL);
+      kill_found(child_of(a3.pid), SIGKILL);
       wait_for(a3.pid, 10);
     }
-    kill(silent, SIGKILL);
+    kill_found(silent, SIGKILL);
     wait_for(b3.pid, 30);
     if (std::string(fault) == "link-down") sh("ip -n " + hosts.ns[1] + " link set " + hosts.dev[1] + " up");
     std::ifstream la3(log_a3);
