@@ -2,7 +2,7 @@
 # are: `meshlm` runs the commands that need no model without loading
 # LibTorch and hands the others to `meshlm-torch` (apps/torch_commands.hpp).
 add_library(meshlm_cli_common OBJECT run_app.cpp tokenize_command.cpp detokenize_command.cpp prepare_command.cpp
-            compare_command.cpp launch_command.cpp corpus_command.cpp formats_command.cpp)
+            compare_command.cpp launch_command.cpp corpus_command.cpp formats_command.cpp neighbours_command.cpp)
 target_link_libraries(meshlm_cli_common PUBLIC meshlm_prepare meshlm_io meshlm_tokenizers meshlm_metrics meshlm_core CLI11::CLI11
                       PRIVATE nlohmann_json::nlohmann_json)
 

@@ -24,5 +24,6 @@ std::function<int()> add_compare_command(CLI::App& app);
 std::function<int()> add_self_sample_command(CLI::App& app);
 std::function<int()> add_corpus_manifest_command(CLI::App& app);
 std::function<int()> add_formats_command(CLI::App& app);
+std::function<int()> add_neighbours_command(CLI::App& app);
 
 }  // namespace meshlm::cli

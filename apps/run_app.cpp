@@ -11,7 +11,7 @@ namespace meshlm::cli {
 std::vector<CommandAdder> torch_free_commands() {
   return {add_tokenize_command,  add_detokenize_command,     add_prepare_command,         add_merge_datasets_command,
           add_select_records_command, add_compare_command, add_launch_command, add_corpus_manifest_command,
-          add_formats_command};
+          add_formats_command, add_neighbours_command};
 }
 
 int run_app(CLI::App& app, const std::vector<CommandAdder>& adders, int argc, char** argv) {

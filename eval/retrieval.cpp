@@ -1,6 +1,8 @@
 #include "eval/retrieval.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <map>
 #include <mutex>
 
 #include "core/error.hpp"
@@ -52,6 +54,8 @@ long RetrievalIndex::size() const { return static_cast<long>(entries_.size()); }
 
 const Mesh& RetrievalIndex::mesh(long index) const { return entries_.at(static_cast<std::size_t>(index)).mesh; }
 
+const std::string& RetrievalIndex::uid(long index) const { return entries_.at(static_cast<std::size_t>(index)).uid; }
+
 double RetrievalIndex::distance(const Points3& query, const PointIndex& query_index, std::size_t entry, bool clouds) const {
   const Entry& e = entries_[entry];
   return mean_nearest_distance(query, clouds ? *e.cloud : *e.surface) +
@@ -62,11 +66,35 @@ Points3 RetrievalIndex::query_surface(const Mesh& mesh) const {
   return sample_surface(mesh, options_.points, options_.seed + 7777777).leftCols<3>();
 }
 
-RetrievalMatch RetrievalIndex::nearest(const Points3& query, bool clouds) const {
+std::vector<double> RetrievalIndex::distances(const Points3& query, bool clouds) const {
   const PointIndex query_index(query);
   std::vector<double> distance(entries_.size());
   parallel_for(entries_.size(), options_.threads,
                [&](std::size_t i) { distance[i] = this->distance(query, query_index, i, clouds); });
+  return distance;
+}
+
+std::vector<RetrievalMatch> RetrievalIndex::nearest_other_clouds(long index, int k) const {
+  MESHLM_CHECK(index >= 0 && index < size(), "retrieval: record " << index << " of " << size());
+  const Entry& self = entries_[static_cast<std::size_t>(index)];
+  const std::vector<double> distance = distances(self.cloud_points, true);
+  std::vector<RetrievalMatch> others;
+  for (std::size_t i = 0; i < entries_.size(); ++i)
+    if (static_cast<long>(i) != index && entries_[i].uid != self.uid)
+      others.push_back({static_cast<long>(i), entries_[i].uid, distance[i]});
+  MESHLM_CHECK(k >= 1 && static_cast<std::size_t>(k) <= others.size(),
+               "retrieval: " << k << " neighbours asked of record '" << self.uid << "', which has " << others.size()
+                             << " other records to choose from");
+  // Ties by index, so that the order does not depend on the sort.
+  std::partial_sort(others.begin(), others.begin() + k, others.end(), [](const RetrievalMatch& a, const RetrievalMatch& b) {
+    return a.distance != b.distance ? a.distance < b.distance : a.index < b.index;
+  });
+  others.resize(static_cast<std::size_t>(k));
+  return others;
+}
+
+RetrievalMatch RetrievalIndex::nearest(const Points3& query, bool clouds) const {
+  const std::vector<double> distance = distances(query, clouds);
   RetrievalMatch best;
   best.distance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < distance.size(); ++i)
@@ -88,5 +116,31 @@ double RetrievalIndex::copy_floor(long index) const {
 }
 
 RetrievalMatch RetrievalIndex::nearest_mesh(const Mesh& mesh) const { return nearest(query_surface(mesh), false); }
+
+ReferenceNeighbours find_reference_neighbours(const std::string& train_h5, const std::vector<std::string>& held_out, int k,
+                                              const RetrievalOptions& options) {
+  std::map<std::string, std::string> held;  // uid -> its held-out file
+  for (const std::string& h : held_out) {
+    const DatasetReader reader(h);
+    for (long i = 0; i < reader.size(); ++i) held.emplace(reader.read(i).uid, h);
+  }
+  const RetrievalIndex index(train_h5, options);
+  for (long i = 0; i < index.size(); ++i) {
+    auto it = held.find(index.uid(i));
+    MESHLM_CHECK(it == held.end(), train_h5 << ": record " << i << " ('" << index.uid(i) << "') is also in the held-out split "
+                                            << it->second << ": a held-out mesh would become a reference");
+  }
+  ReferenceNeighbours table;
+  for (long i = 0; i < index.size(); ++i) {
+    ReferenceNeighbours::Row row;
+    row.uid = index.uid(i);
+    for (const RetrievalMatch& m : index.nearest_other_clouds(i, k)) {
+      row.neighbours.push_back(m.uid);
+      row.distances.push_back(m.distance);
+    }
+    table.rows.push_back(std::move(row));
+  }
+  return table;
+}
 
 }  // namespace meshlm

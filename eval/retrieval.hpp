@@ -4,11 +4,13 @@
 // says whether the model copied or made something new.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "data/mesh/mesh.hpp"
+#include "data/reference_neighbours.hpp"
 #include "data/mesh/point_cloud.hpp"
 #include "data/mesh/point_index.hpp"
 
@@ -36,6 +38,11 @@ class RetrievalIndex {
   // The training record whose stored cloud is nearest to `cloud` (a stored
   // cloud of the same dataset kind, the [-0.5, 0.5] frame).
   RetrievalMatch nearest_cloud(const PointCloud& cloud) const;
+  // The k training records whose stored clouds are nearest to record
+  // `index`'s, nearest first, leaving out the record itself and any other
+  // record of its uid (leave-one-out: a training mesh's references for
+  // model.reference, issue 41). Throws when fewer than k others exist.
+  std::vector<RetrievalMatch> nearest_other_clouds(long index, int k) const;
   // The training mesh whose surface is nearest to `mesh`'s.
   RetrievalMatch nearest_mesh(const Mesh& mesh) const;
   // What an exact copy of training mesh `index` scores in nearest_mesh (the
@@ -43,14 +50,22 @@ class RetrievalIndex {
   // points than the metrics, so this floor is higher than theirs.
   double copy_floor(long index) const;
   const Mesh& mesh(long index) const;
+  const std::string& uid(long index) const;
 
  private:
   RetrievalMatch nearest(const Points3& query, bool clouds) const;
+  std::vector<double> distances(const Points3& query, bool clouds) const;
   double distance(const Points3& query, const PointIndex& query_index, std::size_t entry, bool clouds) const;
   Points3 query_surface(const Mesh& mesh) const;  // nearest_mesh's sampling of a mesh
   struct Entry;
   std::vector<Entry> entries_;
   RetrievalOptions options_;
 };
+
+// Every training record's k nearest other records by stored cloud (the
+// references of model.reference), in file order. A record whose uid is in a
+// `held_out` split is refused (a held-out mesh would become a reference).
+ReferenceNeighbours find_reference_neighbours(const std::string& train_h5, const std::vector<std::string>& held_out, int k,
+                                              const RetrievalOptions& options = {});
 
 }  // namespace meshlm

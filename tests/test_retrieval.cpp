@@ -6,6 +6,7 @@
 #include "data/io/mesh_io.hpp"
 #include "data/mesh/quantize.hpp"
 #include "data/prepare/prepare.hpp"
+#include "data/reference_neighbours.hpp"
 #include "eval/retrieval.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_assets.hpp"
@@ -67,4 +68,78 @@ TEST_CASE("retrieval finds a planted copy of a training mesh, by cloud and by su
     CHECK(by_surface.distance < 1.5 * floor);
   }
   CHECK_THROWS_WITH(RetrievalIndex(dir.path("none.h5")), Catch::Contains("none.h5"));
+}
+
+// model.reference's training references (issue 41): leave-one-out, nearest
+// first, never the mesh itself or a held-out uid.
+TEST_CASE("reference neighbours: the nearest other training meshes, never itself or a held-out uid", "[retrieval][reference]") {
+  TempDir dir;
+  dir.file("train/.keep", "");
+  dir.file("held/.keep", "");
+  for (int i = 0; i < 6; ++i) write_obj(dir.path("train/t" + std::to_string(i) + ".obj"), shape(i));
+  // A near twin of t3 (5% longer along x, which prepare's normalization
+  // keeps: not a duplicate): each other's nearest.
+  Mesh twin = shape(3);
+  twin.vertices.col(0) *= 1.05;
+  write_obj(dir.path("train/twin_of_3.obj"), twin);
+  write_obj(dir.path("held/h0.obj"), shape(0));
+  run_prepare(quick(dir.path("train"), dir.path("train_data")));
+  run_prepare(quick(dir.path("held"), dir.path("held_data")));
+  const std::string train = dir.path("train_data/train.h5");
+  const RetrievalOptions options{512, 0, 1};
+  const RetrievalIndex index(train, options);
+  REQUIRE(index.size() == 7);
+  for (long i = 0; i < index.size(); ++i) {
+    INFO(index.uid(i));
+    const std::vector<RetrievalMatch> near = index.nearest_other_clouds(i, 3);
+    REQUIRE(near.size() == 3);
+    for (const RetrievalMatch& m : near) {
+      CHECK(m.index != i);
+      CHECK(m.uid != index.uid(i));
+      CHECK(m.uid == index.uid(m.index));
+    }
+    CHECK(near[0].distance <= near[1].distance);
+    CHECK(near[1].distance <= near[2].distance);
+    // Nearest first means no other record is nearer than the third.
+    const RetrievalMatch best = index.nearest_cloud(DatasetReader(train).read(i).points);
+    CHECK(best.index == i);  // a record's own cloud is its nearest, which leave-one-out leaves out
+    if (index.uid(i) == "t3") CHECK(near[0].uid == "twin_of_3");
+    if (index.uid(i) == "twin_of_3") CHECK(near[0].uid == "t3");
+  }
+  CHECK_THROWS_WITH(index.nearest_other_clouds(0, 7), Catch::Contains("6 other records"));
+
+  // The file: every training uid once, k neighbours each, read back equal.
+  const ReferenceNeighbours table = find_reference_neighbours(train, {dir.path("held_data/train.h5")}, 2, options);
+  REQUIRE(table.rows.size() == 7);
+  table.write(dir.path("train.neighbours.tsv"));
+  const ReferenceNeighbours back = ReferenceNeighbours::read(dir.path("train.neighbours.tsv"));
+  REQUIRE(back.rows.size() == 7);
+  for (std::size_t r = 0; r < back.rows.size(); ++r) {
+    CHECK(back.rows[r].uid == table.rows[r].uid);
+    CHECK(back.rows[r].neighbours == table.rows[r].neighbours);
+    CHECK(back.rows[r].distances[0] == Approx(table.rows[r].distances[0]).epsilon(1e-8));
+    CHECK(back.rows[r].neighbours.size() == 2);
+  }
+
+  // A training split that holds a held-out uid is refused, naming it.
+  dir.file("leak/.keep", "");
+  write_obj(dir.path("leak/t1.obj"), shape(1));
+  run_prepare(quick(dir.path("leak"), dir.path("leak_data")));
+  CHECK_THROWS_WITH(find_reference_neighbours(train, {dir.path("leak_data/train.h5")}, 2, options),
+                    Catch::Contains("'t1'") && Catch::Contains("held-out"));
+}
+
+TEST_CASE("a neighbours file that is not one is refused by file and line", "[retrieval][reference][bad-input]") {
+  TempDir dir;
+  const std::string header = "uid\tneighbours\tdistances\n";
+  auto refused = [&](const std::string& text, const std::string& want) {
+    dir.file("n.tsv", text);
+    CHECK_THROWS_WITH(ReferenceNeighbours::read(dir.path("n.tsv")), Catch::Contains(want));
+  };
+  refused("uid,neighbours\n", "n.tsv:1: not a neighbours file");
+  refused(header + "a\tb;c\t0.1\n", "n.tsv:2: 2 neighbours and 1 distances");
+  refused(header + "a\tb\t0.1\nc\tc\t0.2\n", "n.tsv:3: 'c' names itself");
+  refused(header + "a\tb\tnear\n", "n.tsv:2: distance 'near' is not a number");
+  refused(header + "a\tb\n", "n.tsv:2: expected 3 tab-separated fields");
+  CHECK_THROWS_WITH(ReferenceNeighbours::read(dir.path("missing.tsv")), Catch::Contains("missing.tsv"));
 }
