@@ -23,6 +23,9 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--out", o->out, "report folder")->capture_default_str();
   sub->add_option("--retrieval", o->retrieval,
                   "training split (.h5): the retrieval baseline beside the generations, and each generation's nearest training mesh");
+  sub->add_option("--reference", o->reference,
+                  "model.reference: nearest (retrieval's pick) or random (a seeded random training mesh) as each shape's reference")
+      ->capture_default_str();
   sub->add_option("--limit", o->limit, "samples to generate (0: all)")->capture_default_str();
   sub->add_option("--samples", o->samples, "metric samples per mesh (the paper: 10000; 100000 for finer edges)")
       ->capture_default_str();
@@ -51,6 +54,9 @@ std::function<int()> add_eval_command(CLI::App& app) {
                   "(a copy of it: %.3fe-2)\n",
                   s.retrieval_cd * 100, s.retrieval_ecd * 100, s.retrieval_nc, s.nearest_train_cd * 100,
                   s.nearest_train_floor * 100);
+    if (s.has_reference)
+      std::printf("references (%s): generations lie %.3fe-2 from theirs, a copy %.3fe-2 (per shape %.2fx the copy floor)\n",
+                  s.reference_pick.c_str(), s.reference_cd * 100, s.reference_floor * 100, s.reference_ratio);
     const std::filesystem::path out(o->out);
     std::printf("report: %s\n", (out / "report.html").string().c_str());
     std::printf("summary: %s, per sample: %s\n", (out / "summary.json").string().c_str(), (out / "samples.csv").string().c_str());

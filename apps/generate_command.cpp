@@ -86,9 +86,19 @@ int run_generate(const GenerateOptions& o) {
     ro.seed = o.sampling.seed;
     retrieval = std::make_unique<RetrievalIndex>(o.retrieval, ro);
   }
+  // model.reference: each input edits its retrieved training mesh.
+  std::vector<QuantizedMesh> references;
+  if (generator.config().has_reference()) {
+    MESHLM_CHECK(retrieval, o.checkpoint << " edits a reference (model.reference: nearest): give the training split with --retrieval TRAIN.h5");
+    for (std::size_t i = 0; i < clouds.size(); ++i) {
+      const RetrievalMatch m = retrieval->nearest_cloud(cloud_in_mesh_frame(clouds[i]));
+      references.push_back(quantize_and_clean(retrieval->mesh(m.index), generator.config().bins, m.uid));
+      std::printf("%s: reference: training mesh '%s'\n", inputs[i].c_str(), m.uid.c_str());
+    }
+  }
   // Input i samples with seed + i (its candidate c with candidate_seed), whatever the batch size.
   const std::vector<CandidateSet> sets = generate_candidates(generator, clouds, std::vector<int>(clouds.size(), o.faces),
-                                                             o.sampling, o.sampling.candidates, o.batch);
+                                                             o.sampling, o.sampling.candidates, o.batch, references);
   std::string first_failure;
   long failures = 0;
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -162,7 +172,8 @@ std::function<int()> add_generate_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--batch", o->batch, "decoder rows generated together (inputs, or inputs x candidates)")->capture_default_str();
   sub->add_option("--retrieval", o->retrieval,
-                  "training split (.h5): its mesh nearest the input cloud is one more candidate; written when it scores best");
+                  "training split (.h5): its mesh nearest the input cloud is one more candidate; written when it scores best "
+                  "(and, for a model.reference model, the mesh each input edits)");
   add_sampling_flags(sub, &o->sampling, "sampling seed (input i uses seed + i, its candidate c seed + i + c * 2^24)");
   sub->add_flag("!--no-mask", o->sampling.use_grammar, "do not mask tokens the grammar forbids");
   return [o] { return run_generate(*o); };

@@ -11,27 +11,29 @@ namespace meshlm::cli {
 
 std::function<int()> add_neighbours_command(CLI::App& app) {
   struct Options {
-    std::string data, out;
+    std::string data, out, references;
     std::vector<std::string> held_out;
     int k = 3, points = 1024, threads = 0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("neighbours", "Each training mesh's nearest other training meshes by point-cloud Chamfer");
-  sub->add_option("--data", o->data, "the training split (.h5)")->required();
+  sub->add_option("--data", o->data, "the training split (.h5), or with --references the split whose references are found")->required();
+  sub->add_option("--references", o->references,
+                  "the training split (.h5) the references come from, for another split's rows (validation's references)");
   sub->add_option("--out", o->out, "neighbours file written (default: the split's name with .neighbours.tsv)");
   sub->add_option("--k", o->k, "neighbours per mesh, nearest first")->capture_default_str();
   sub->add_option("--held-out", o->held_out, "held-out splits (.h5) whose uids the training split must not hold");
   sub->add_option("--num-points", o->points, "points of each stored cloud compared")->capture_default_str();
   sub->add_option("--threads", o->threads, "threads (0: all cores)")->capture_default_str();
   return [o] {
-    std::string out = o->out;
-    if (out.empty()) {
-      const std::string::size_type dot = o->data.rfind(".h5");
-      out = (dot == std::string::npos ? o->data : o->data.substr(0, dot)) + ".neighbours.tsv";
-    }
-    const ReferenceNeighbours table = find_reference_neighbours(o->data, o->held_out, o->k, RetrievalOptions{o->points, 0, o->threads});
+    const std::string out = o->out.empty() ? neighbours_path_for(o->data) : o->out;
+    const RetrievalOptions options{o->points, 0, o->threads};
+    const ReferenceNeighbours table = o->references.empty()
+                                          ? find_reference_neighbours(o->data, o->held_out, o->k, options)
+                                          : find_reference_neighbours(o->references, o->held_out, o->k, options, o->data);
     table.write(out);
-    std::printf("neighbours: %zu meshes of %s, %d each, in %s\n", table.rows.size(), o->data.c_str(), o->k, out.c_str());
+    std::printf("neighbours: %zu meshes of %s, %d each from %s, in %s\n", table.rows.size(), o->data.c_str(), o->k,
+                (o->references.empty() ? o->data : o->references).c_str(), out.c_str());
     return 0;
   };
 }

@@ -16,6 +16,9 @@ struct ProbeRequest {
   int samples = 2048;        // surface samples per mesh for the metrics
   bool greedy = true;        // else eval's sampling, seed 0: a function of the weights either way
   int threads = 1;           // the run's current thread count
+  // The training split for a model.reference run: retrieval's pick from it
+  // is each probed shape's reference ("" for other models).
+  std::string retrieval;
   // "" for the held-out set (RUN/probe/, probe.jsonl), "seen" for the
   // training shapes (RUN/probe-seen/, probe-seen.jsonl).
   std::string set;

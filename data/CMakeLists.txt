@@ -6,7 +6,7 @@ add_subdirectory(tokenizers)
 
 # meshlm_data: the HDF5 dataset and the loader that augments, tokenizes and
 # batches its records.
-add_library(meshlm_data dataset.cpp loader.cpp reference_neighbours.cpp)
+add_library(meshlm_data dataset.cpp loader.cpp reference_corruption.cpp reference_neighbours.cpp)
 target_link_libraries(meshlm_data PUBLIC meshlm_tokenizers meshlm_mesh meshlm_core PRIVATE ${HDF5_LIBRARIES})
 target_include_directories(meshlm_data PRIVATE ${HDF5_INCLUDE_DIRS})
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -10,6 +11,7 @@
 #include "core/settings_table.hpp"
 #include "data/mesh/clean.hpp"
 #include "data/mesh/quantize.hpp"
+#include "data/reference_corruption.hpp"
 
 namespace meshlm {
 
@@ -32,12 +34,73 @@ void LoaderConfig::validate() const {
   // checkpoint's position in the epoch is rank 0's.
   MESHLM_CHECK(tokens_per_batch == 0 || world_size == 1,
                "train.tokens_per_batch works with one process only so far; use train.batch_size with train.pack: true");
+  MESHLM_CHECK(reference_corrupt_share >= 0 && reference_corrupt_share <= 1,
+               "loader.reference_corrupt_share must be in [0, 1], got " << reference_corrupt_share);
+  MESHLM_CHECK(!reference || !occupancy, "model.reference trains meshes, not occupancy");
 }
 
 Loader::Loader(const std::string& dataset, const LoaderConfig& config)
     : config_(config), reader_(std::make_unique<DatasetReader>(dataset)) {
   config_.validate();
   tokenizer_ = make_tokenizer(config.tokenizer, config.tokenizer_options);
+  if (config_.reference) index_references();
+}
+
+void Loader::index_references() {
+  if (!config_.reference_data.empty() && config_.reference_data != reader_->path())
+    reference_reader_ = std::make_unique<DatasetReader>(config_.reference_data);
+  const DatasetReader& refs = reference_reader_ ? *reference_reader_ : *reader_;
+  std::map<std::string, long> by_uid;
+  for (long i = 0; i < refs.size(); ++i) by_uid.emplace(refs.read(i).uid, i);
+  std::map<std::string, const ReferenceNeighbours::Row*> rows;
+  for (const ReferenceNeighbours::Row& r : config_.reference_table.rows) rows.emplace(r.uid, &r);
+  const bool same = !reference_reader_;
+  reference_indices_.resize(static_cast<std::size_t>(reader_->size()));
+  for (long i = 0; i < reader_->size(); ++i) {
+    const std::string uid = reader_->read(i).uid;
+    const auto row = rows.find(uid);
+    MESHLM_CHECK(row != rows.end(), reader_->path() << ": record " << i << " ('" << uid
+                                                    << "') has no row in the neighbours file (meshlm neighbours writes it)");
+    for (const std::string& n : row->second->neighbours) {
+      const auto at = by_uid.find(n);
+      MESHLM_CHECK(at != by_uid.end(), "the neighbours of '" << uid << "' name '" << n << "', which is not in " << refs.path()
+                                                              << ": references come from the training split only");
+      MESHLM_CHECK(!(same && at->second == i), "the neighbours of '" << uid << "' name the record itself");
+      reference_indices_[static_cast<std::size_t>(i)].push_back(at->second);
+    }
+  }
+}
+
+void Loader::make_reference(long index, int epoch, const Mesh& own, const Eigen::Matrix3d& linear, const Eigen::Vector3d& shift,
+                            Sample* out) const {
+  // Its own stream: the sample's augmentation draws stay what they were without references.
+  std::seed_seq seq{static_cast<std::uint64_t>(config_.seed), static_cast<std::uint64_t>(epoch),
+                    static_cast<std::uint64_t>(index), std::uint64_t{17}};
+  std::mt19937_64 rng(seq);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Mesh m;
+  if (u(rng) < config_.reference_corrupt_share) {
+    m = corrupt_reference(own, rng);
+    out->reference_is_copy = true;
+    out->reference_uid = out->uid;
+  } else {
+    const std::vector<long>& choices = reference_indices_[static_cast<std::size_t>(index)];
+    const std::size_t pick = config_.reference_draw ? static_cast<std::size_t>(u(rng) * static_cast<double>(choices.size())) % choices.size() : 0;
+    DatasetRecord r = (reference_reader_ ? *reference_reader_ : *reader_).read(choices[pick]);
+    m = std::move(r.mesh);
+    out->reference_uid = r.uid;
+  }
+  // The sample's own augmentation, so that reference and target stand as
+  // they do in evaluation: both in the frame of the stored meshes.
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i) m.vertices.row(i) = (linear * m.vertices.row(i).transpose() + shift).transpose();
+  const Eigen::RowVector3d extent = m.vertices.colwise().maxCoeff() - m.vertices.colwise().minCoeff();
+  if (m.faces.rows() == 0 || !(extent.maxCoeff() > 0)) return;
+  const QuantizedMesh q = clean(quantize(normalize_to_unit_box(m), config_.tokenizer_options.bins));
+  if (q.faces.rows() == 0) return;
+  Encoded e = tokenizer_->encode(q);
+  // Cut whole, never mid-face: a reference too long for the positions is left out.
+  if (config_.max_tokens > 0 && static_cast<long>(e.tokens.size()) > config_.max_tokens) return;
+  out->reference = std::move(e);
 }
 
 Loader::~Loader() { stop(); }
@@ -139,6 +202,7 @@ bool Loader::make_sample(long index, int epoch, Sample* out) const {
   }
   out->uid = r.uid;
   out->encoded = std::move(e);
+  if (config_.reference) make_reference(index, epoch, r.mesh, linear, shift, out);
   const EncoderFrame frame = encoder_frame(p);
   out->points = normalize_for_encoder(p);
   if (config_.occupancy) {
@@ -216,9 +280,11 @@ void Loader::produce(int epoch, long skip) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         ++(ok ? stats_.samples : stats_.dropped);
+        if (ok && config_.reference && s.reference.tokens.empty()) ++stats_.empty_references;
       }
       if (ok && by_tokens) {
-        const long c = config_.prefix_tokens + static_cast<long>(s.encoded.tokens.size()) + 2;
+        long c = config_.prefix_tokens + static_cast<long>(s.encoded.tokens.size()) + 2;
+        if (config_.reference) c += static_cast<long>(s.reference.tokens.size()) + 2;
         if (!batch.empty() && cost + c > config_.tokens_per_batch && !emit(k)) return;
         cost += c;
       }

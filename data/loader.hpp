@@ -15,6 +15,7 @@
 
 #include "core/config_reader.hpp"
 #include "data/dataset.hpp"
+#include "data/reference_neighbours.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 
 namespace meshlm {
@@ -51,6 +52,18 @@ struct LoaderConfig {
   // half near (a fresh seeded subset every epoch, as Michelangelo samples
   // its volume and near points); 0: all. Set from train.occupancy.queries.
   int occupancy_queries = 0;
+  // model.reference (issue 41): every sample also carries a reference's
+  // tokens: one of its rows' neighbours in `reference_table`, read from
+  // `reference_data` (the training split; "" : the loader's own dataset) and
+  // given the sample's augmentation; or, in a share of samples, a corrupted
+  // copy of the sample's own mesh, so that the model learns to edit. A
+  // neighbour that is not in reference_data is refused: references come
+  // from the training split only.
+  bool reference = false;
+  std::string reference_data;
+  ReferenceNeighbours reference_table;
+  double reference_corrupt_share = 0.1;
+  bool reference_draw = true;  // one of a row's neighbours drawn per sample; false: the nearest
 
   // The settings of the `loader:` mapping (core/settings_table.hpp); the
   // others are derived from the model and train settings.
@@ -60,6 +73,8 @@ struct LoaderConfig {
     f("", "resample_points", c.resample_points, "another random subset of each stored cloud every epoch");
     f("", "max_seq_ratio", c.max_seq_ratio, "drop training samples whose tokens / 9F reach it");
     f("", "prefetch", c.prefetch, "batches made ahead");
+    f("", "reference_corrupt_share", c.reference_corrupt_share,
+      "model.reference: share of samples whose reference is a corrupted copy of the target");
     f("augment", "enabled", c.augment, "random scale, rotation and shift of each training sample");
     f("augment", "scale_min", c.scale_min, "smallest scale per axis");
     f("augment", "scale_max", c.scale_max, "largest scale per axis");
@@ -71,7 +86,8 @@ struct LoaderConfig {
   // validation and evaluation read a split.
   LoaderConfig for_scoring() const {
     LoaderConfig c = *this;
-    c.augment = c.resample_points = c.shuffle = false;
+    c.augment = c.resample_points = c.shuffle = c.reference_draw = false;
+    c.reference_corrupt_share = 0;
     return c;
   }
 
@@ -89,10 +105,17 @@ struct Sample {
   QueryPoints queries;
   std::vector<std::uint8_t> labels;
   int uniform_queries = 0;
+  // With LoaderConfig::reference: the reference's tokens (empty when it did
+  // not fit the positions or had no faces left), which mesh it is, and
+  // whether it is a corrupted copy of this sample's own mesh.
+  Encoded reference;
+  std::string reference_uid;
+  bool reference_is_copy = false;
 };
 
 struct LoaderStats {
   long samples = 0, dropped = 0;  // dropped: token ratio reached max_seq_ratio, or nothing left
+  long empty_references = 0;      // references left empty: too long for the positions, or no faces
 };
 
 class Loader {
@@ -124,9 +147,16 @@ class Loader {
   std::vector<Eigen::Index> query_rows(int uniform, int total, long index, int epoch) const;
   void stop();
   void produce(int epoch, long skip);
+  // Resolves every record's neighbours to indices into the reference data.
+  void index_references();
+  // The reference of sample `index`, given its augmentation (linear, shift).
+  void make_reference(long index, int epoch, const Mesh& own, const Eigen::Matrix3d& linear, const Eigen::Vector3d& shift,
+                      Sample* out) const;
 
   LoaderConfig config_;
   std::unique_ptr<DatasetReader> reader_;
+  std::unique_ptr<DatasetReader> reference_reader_;       // null: the references are in reader_
+  std::vector<std::vector<long>> reference_indices_;       // per record, its neighbours, nearest first
   std::unique_ptr<Tokenizer> tokenizer_;
   std::thread thread_;
   mutable std::mutex mutex_;

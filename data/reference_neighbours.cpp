@@ -21,6 +21,11 @@ std::vector<std::string> split(const std::string& text, char sep) {
 
 }  // namespace
 
+std::string neighbours_path_for(const std::string& dataset) {
+  const std::string::size_type dot = dataset.rfind(".h5");
+  return (dot == std::string::npos ? dataset : dataset.substr(0, dot)) + ".neighbours.tsv";
+}
+
 void ReferenceNeighbours::write(const std::string& path) const {
   std::ostringstream out;
   out.precision(9);

@@ -10,6 +10,10 @@
 
 namespace meshlm {
 
+// Where a split's neighbours file lives unless named: beside it, the
+// split's name with .neighbours.tsv (TRAIN.h5 -> TRAIN.neighbours.tsv).
+std::string neighbours_path_for(const std::string& dataset);
+
 struct ReferenceNeighbours {
   struct Row {
     std::string uid;

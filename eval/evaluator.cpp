@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <random>
 #include <thread>
 
 #include "core/atomic_file.hpp"
@@ -113,6 +114,12 @@ void summarize(EvalSummary* s, const BootstrapOptions& b) {
       if (r.gt_faces > 0) gt.push_back(static_cast<double>(r.gt_vertices) / static_cast<double>(r.gt_faces));
     if (!gen.empty()) s->median_v_per_f = median(gen);
     if (!gt.empty()) s->gt_median_v_per_f = median(gt);
+  }
+  if (s->has_reference) {
+    s->reference_cd = mean_with_interval(s, "reference_cd", decoded, [](R r) { return r.reference_cd; }, b);
+    s->reference_floor = mean_with_interval(s, "reference_floor", decoded, [](R r) { return r.reference_floor; }, b);
+    s->reference_ratio =
+        mean_with_interval(s, "reference_ratio", decoded, [](R r) { return r.reference_cd / r.reference_floor; }, b);
   }
   if (s->candidates > 1) s->oracle_cd = mean_with_interval(s, "oracle_cd", s->rows, [](R r) { return r.oracle_cd; }, b);
   s->floor_cd = mean_with_interval(s, "floor_cd", s->rows, [](R r) { return r.floor.cd; }, b);
@@ -228,6 +235,8 @@ EvalOptions resolve_options(const EvalOptions& options) {
                "eval: --candidates must lie in 1.." << kMaxCandidates << " (got " << o.sampling.candidates << ")");
   MESHLM_CHECK(!(o.sampling.greedy && o.sampling.candidates > 1),
                "eval: --candidates " << o.sampling.candidates << " with --greedy: greedy decoding draws the same mesh every time");
+  MESHLM_CHECK(o.reference == "nearest" || o.reference == "random",
+               "eval: --reference must be nearest or random, got '" << o.reference << "'");
   return o;
 }
 
@@ -254,6 +263,18 @@ void add_retrieval(SampleResult* row, const DatasetRecord& record, const PointCl
   write_obj(mesh_path, retrieved);
 }
 
+// model.reference: the training record shape `index` (uid `uid`, cloud
+// `cloud`) edits, by EvalOptions::reference; never a record of its own uid.
+long reference_record(const RetrievalIndex& index, const std::string& uid, const PointCloud& cloud, long i, const EvalOptions& o) {
+  if (o.reference == "nearest") return index.nearest_cloud(cloud, uid).index;
+  std::mt19937_64 rng(o.sampling.seed + static_cast<std::uint64_t>(i) * 7919 + 1);
+  for (int tries = 0; tries < 1000; ++tries) {
+    const long pick = static_cast<long>(rng() % static_cast<std::uint64_t>(index.size()));
+    if (index.uid(pick) != uid) return pick;
+  }
+  MESHLM_FAIL("eval: no training record other than '" << uid << "' to take as a reference");
+}
+
 // One record before its generation: the ground truth as the model sees it,
 // its numbers and sampling floor, and the face count the model is asked for.
 struct PendingSample {
@@ -262,6 +283,7 @@ struct PendingSample {
   GroundTruth gt;
   SampleResult row;
   int faces = -1;
+  long reference = -1;  // model.reference: the training record it edits
 };
 
 PendingSample prepare_sample(long i, DatasetRecord record, const ModelConfig& config, const Tokenizer& tokenizer,
@@ -307,6 +329,10 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
   row.gt_boundary_edges = boundary_edge_share(gt.mesh.faces);
   row.gt_near_misses = near_miss_share(gt.mesh, config.bins);
   auto t_metric = std::chrono::steady_clock::now();
+  if (p.reference >= 0) {
+    row.reference_uid = retrieval->uid(p.reference);
+    write_obj((fs::path(o.out) / "meshes" / (stem + ".ref.obj")).string(), retrieval->mesh(p.reference));
+  }
   if (retrieval) {
     add_retrieval(&row, p.record, input, gt.mesh, *retrieval, config, metric_options, score_seed,
                   (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string());
@@ -331,6 +357,10 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
       row.nearest_train_uid = copy.uid;
       row.nearest_train_cd = copy.distance;
       row.nearest_train_floor = retrieval->copy_floor(copy.index);
+    }
+    if (p.reference >= 0) {
+      row.reference_cd = retrieval->mesh_distance(generated, p.reference);
+      row.reference_floor = retrieval->copy_floor(p.reference);
     }
     *generation = generated;
     write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);
@@ -370,11 +400,21 @@ void print_sample(long i, long count, const SampleResult& row, double elapsed) {
 
 // Perplexity under teacher forcing on the whole split (not only --limit),
 // with the generator's model (loaded once).
-void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const EvalOptions& o) {
+void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const EvalOptions& o, const RetrievalIndex* retrieval) {
   const ModelConfig& config = generator.config();
   MeshLM model(generator.model());
   LoaderConfig lc = config.loader_settings();
   lc.batch_size = 1;
+  if (config.has_reference()) {
+    // Each shape's tokens after the reference its generation edited.
+    const DatasetReader data(o.data);
+    for (long i = 0; i < data.size(); ++i) {
+      const DatasetRecord r = data.read(i);
+      const long pick = reference_record(*retrieval, r.uid, r.points, i, o);
+      lc.reference_table.rows.push_back({r.uid, {retrieval->uid(pick)}, {0.0}});
+    }
+    lc.reference_data = o.retrieval;
+  }
   // Every sample the positions hold counts; the training-time ratio filter
   // (which uncompressed tokenizers raise above 1) does not apply here.
   lc.max_seq_ratio = std::numeric_limits<double>::infinity();
@@ -424,7 +464,11 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     ro.threads = o.threads;
     retrieval = std::make_unique<RetrievalIndex>(o.retrieval, ro);
   }
+  MESHLM_CHECK(!generator.config().has_reference() || retrieval,
+               "eval: " << model_file << " edits a reference (model.reference: nearest): give the training split with --retrieval TRAIN.h5");
   EvalSummary summary;
+  summary.has_reference = generator.config().has_reference();
+  if (summary.has_reference) summary.reference_pick = o.reference;
   summary.has_retrieval = retrieval != nullptr;
   summary.retrieval_data = o.retrieval;
   summary.tokenizer = generator.config().tokenizer;
@@ -449,16 +493,22 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     std::vector<PendingSample> pending;
     std::vector<PointCloud> inputs;
     std::vector<int> faces;
+    std::vector<QuantizedMesh> references;
     for (long i = first; i < first + n; ++i) {
       pending.push_back(prepare_sample(i, dataset.read(i), config, *tokenizer, o, metric_options, &summary));
-      inputs.push_back(encoder_points(pending.back().record.points, o.points));
-      faces.push_back(pending.back().faces);
+      PendingSample& p = pending.back();
+      inputs.push_back(encoder_points(p.record.points, o.points));
+      faces.push_back(p.faces);
+      if (summary.has_reference) {
+        p.reference = reference_record(*retrieval, p.record.uid, p.record.points, i, o);
+        references.push_back(quantize_and_clean(retrieval->mesh(p.reference), config.bins, retrieval->uid(p.reference)));
+      }
     }
     SamplingOptions sampling = o.sampling;
     sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(first);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<CandidateSet> generated =
-        generate_candidates(generator, inputs, faces, sampling, candidate_count, o.batch);
+        generate_candidates(generator, inputs, faces, sampling, candidate_count, o.batch, references);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary.generation_seconds += seconds;
     for (long j = 0; j < n; ++j) {
@@ -475,7 +525,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     }
   }
-  add_perplexity(&summary, generator, o);
+  add_perplexity(&summary, generator, o, retrieval.get());
   match_all_conditions(&summary, truths, generations, o);
   summarize(&summary, o.bootstrap);
   write_eval_report(summary, o);

@@ -33,6 +33,11 @@ struct EvalOptions {
   // generation's nearest training mesh. "" : neither.
   std::string retrieval;
   int retrieval_points = 1024;  // per cloud / surface compared
+  // model.reference: which training mesh each shape edits. "nearest": the
+  // retrieval baseline's pick (a training shape's own uid passed over);
+  // "random": a seeded random other training mesh (does the model read its
+  // reference?).
+  std::string reference = "nearest";
   long limit = 0;            // samples to generate (0: all)
   int samples = 10000;       // metric samples per mesh
   double faces_scale = 1.0;  // face-count condition: scale x ground-truth faces
@@ -104,6 +109,11 @@ struct SampleResult {
   double retrieval_score = kNaN;
   bool hybrid_retrieved = false;
   double hybrid_cd = kNaN;
+  // model.reference: the training mesh the generation edited, the
+  // generation's distance to it (nearest_mesh's sampling) and what a copy of
+  // it scores there: a generation near reference_floor copied.
+  std::string reference_uid;
+  double reference_cd = kNaN, reference_floor = kNaN;
 };
 
 
@@ -131,6 +141,11 @@ struct EvalSummary {
   PairedDifference paired_hybrid;
   int candidates = 1;
   double oracle_cd = kNaN;  // candidates > 1: mean of the oracle's CD (upper bound)
+  // model.reference: how references were picked, the means of reference_cd
+  // and reference_floor, and of their per-shape ratio (1: a copy).
+  bool has_reference = false;
+  std::string reference_pick;
+  double reference_cd = kNaN, reference_floor = kNaN, reference_ratio = kNaN;
   // Medians over decoded generations (and over all ground truths).
   double median_v_per_f = kNaN, gt_median_v_per_f = kNaN;
   // Share of samples whose generation is nearer its own target than any other

@@ -51,7 +51,7 @@ std::string samples_csv(const EvalSummary& s) {
          "nearest_train_uid,nearest_train_cd,nearest_train_floor,cd_precision,cd_completeness,boundary_edges,near_misses,"
          "gt_boundary_edges,gt_near_misses,retrieval_cd_precision,retrieval_cd_completeness,retrieval_boundary_edges,"
          "retrieval_near_misses,chosen_candidate,candidate_scores,oracle_candidate,oracle_cd,retrieval_score,hybrid_retrieved,"
-         "hybrid_cd\n";
+         "hybrid_cd,reference_uid,reference_cd,reference_floor\n";
   for (const auto& r : s.rows) {
     out << csv_field(r.uid) << "," << r.gt_vertices << "," << r.gt_faces << "," << r.gt_tokens << "," << format_fixed(r.s_ratio, 4) << ","
         << r.num_v << "," << r.num_f << ","
@@ -78,7 +78,8 @@ std::string samples_csv(const EvalSummary& s) {
         << r.chosen_candidate << "," << joined_scores(r.candidate_scores) << ","
         << (r.oracle_candidate >= 0 ? std::to_string(r.oracle_candidate) : "") << "," << finite_or_empty(r.oracle_cd) << ","
         << finite_or_empty(r.retrieval_score) << "," << (r.has_retrieval ? (r.hybrid_retrieved ? "1" : "0") : "") << ","
-        << finite_or_empty(r.hybrid_cd) << "\n";
+        << finite_or_empty(r.hybrid_cd) << "," << csv_field(r.reference_uid) << "," << finite_or_empty(r.reference_cd) << ","
+        << finite_or_empty(r.reference_floor) << "\n";
   }
   return out.str();
 }
@@ -163,6 +164,15 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
                       {"train_data", s.retrieval_data},
                       {"method", "the training mesh whose stored cloud is nearest the evaluated cloud (Chamfer on " +
                                      std::to_string(o.retrieval_points) + " points), quantized and cleaned as a generation"}};
+  if (s.has_reference)
+    j["reference"] = {{"pick", s.reference_pick},
+                      {"cd", json_number(s.reference_cd)},
+                      {"floor", json_number(s.reference_floor)},
+                      {"ratio", json_number(s.reference_ratio)},
+                      {"method", "model.reference: each shape's reference is a training mesh of another uid (nearest: the one "
+                                 "whose stored cloud is nearest; random: seeded); cd: generation to reference, floor: a copy of "
+                                 "the reference to itself, both Chamfer on the retrieval's surface samples; ratio: per-shape "
+                                 "cd / floor (1: a copy)"}};
   j["units"] = "cd and ecd are plain distances in the [-0.5, 0.5] frame; tables show them x 10^-2";
   {
     nlohmann::json per_sample = nlohmann::json::array();

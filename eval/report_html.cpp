@@ -1,5 +1,6 @@
 #include "eval/report_html.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -101,7 +102,12 @@ std::string report_html(const EvalSummary& s, const EvalOptions& o) {
         << summary_cell(s, "nearest_train_floor", s.nearest_train_floor, 100, 3)
         << " at the same sampling (fewer points than the metrics, so above their floor): near that, the model copied a "
            "training mesh.</p>";
-  out << "<h2>Ground truth | generation" << (s.has_retrieval ? " | retrieval" : "")
+  if (s.has_reference)
+    out << "<p>References (" << html_escape(s.reference_pick) << "): generations lie "
+        << summary_cell(s, "reference_cd", s.reference_cd, 100, 3) << " x10<sup>-2</sup> from the mesh they edited; a copy of it "
+        << summary_cell(s, "reference_floor", s.reference_floor, 100, 3) << "; per shape "
+        << summary_cell(s, "reference_ratio", s.reference_ratio, 1, 2) << " times the copy floor (1: a copy).</p>";
+  out << "<h2>Ground truth | " << (s.has_reference ? "reference | " : "") << "generation" << (s.has_retrieval ? " | retrieval" : "")
       << "</h2><p>All of a row from the same view; drag any to turn them all.</p>";
   meshes << "const MESHES = {";
   const fs::path dir = fs::path(o.out) / "meshes";
@@ -110,7 +116,8 @@ std::string report_html(const EvalSummary& s, const EvalOptions& o) {
     const std::string stem = sample_file_stem(r.uid, i);
     meshes << "'gt" << i << "':" << mesh_json((dir / (stem + ".gt.obj")).string()) << ",'gen" << i
            << "':" << mesh_json((dir / (stem + ".gen.obj")).string()) << ",'ret" << i
-           << "':" << mesh_json((dir / (stem + ".ret.obj")).string()) << ",";
+           << "':" << mesh_json((dir / (stem + ".ret.obj")).string()) << ",'ref" << i
+           << "':" << mesh_json((dir / (stem + ".ref.obj")).string()) << ",";
     out << "<div class='pair'><div>" << html_escape(r.uid) << " (" << r.gt_faces << " faces; generated "
         << (r.decoded ? std::to_string(r.num_f) + " faces, CD " + format_fixed(r.metrics.cd * 100) + "e-2, floor " +
                              format_fixed(r.floor.cd * 100) + "e-2"
@@ -125,8 +132,15 @@ std::string report_html(const EvalSummary& s, const EvalOptions& o) {
                               format_fixed(r.nearest_train_floor * 100) + "e-2)"
                         : "")
           << "</div>";
-    out << "<canvas width=260 height=260 data-mesh='gt" << i << "'></canvas><canvas width=260 height=260 data-mesh='gen" << i
-        << "'></canvas>";
+    if (!r.reference_uid.empty())
+      out << "<div>reference " << html_escape(r.reference_uid)
+          << (std::isfinite(r.reference_cd) ? ": the generation lies " + format_fixed(r.reference_cd * 100) + "e-2 from it (a copy: " +
+                                                  format_fixed(r.reference_floor * 100) + "e-2)"
+                                            : "")
+          << "</div>";
+    out << "<canvas width=260 height=260 data-mesh='gt" << i << "'></canvas>";
+    if (!r.reference_uid.empty()) out << "<canvas width=260 height=260 data-mesh='ref" << i << "'></canvas>";
+    out << "<canvas width=260 height=260 data-mesh='gen" << i << "'></canvas>";
     if (r.has_retrieval) out << "<canvas width=260 height=260 data-mesh='ret" << i << "'></canvas>";
     out << "</div>";
   }

@@ -74,16 +74,14 @@ std::vector<double> RetrievalIndex::distances(const Points3& query, bool clouds)
   return distance;
 }
 
-std::vector<RetrievalMatch> RetrievalIndex::nearest_other_clouds(long index, int k) const {
-  MESHLM_CHECK(index >= 0 && index < size(), "retrieval: record " << index << " of " << size());
-  const Entry& self = entries_[static_cast<std::size_t>(index)];
-  const std::vector<double> distance = distances(self.cloud_points, true);
+std::vector<RetrievalMatch> RetrievalIndex::k_nearest_clouds(const Points3& query, int k, const std::string& except_uid,
+                                                             const std::string& who) const {
+  const std::vector<double> distance = distances(query, true);
   std::vector<RetrievalMatch> others;
   for (std::size_t i = 0; i < entries_.size(); ++i)
-    if (static_cast<long>(i) != index && entries_[i].uid != self.uid)
-      others.push_back({static_cast<long>(i), entries_[i].uid, distance[i]});
+    if (except_uid.empty() || entries_[i].uid != except_uid) others.push_back({static_cast<long>(i), entries_[i].uid, distance[i]});
   MESHLM_CHECK(k >= 1 && static_cast<std::size_t>(k) <= others.size(),
-               "retrieval: " << k << " neighbours asked of record '" << self.uid << "', which has " << others.size()
+               "retrieval: " << k << " neighbours asked of " << who << ", which has " << others.size()
                              << " other records to choose from");
   // Ties by index, so that the order does not depend on the sort.
   std::partial_sort(others.begin(), others.begin() + k, others.end(), [](const RetrievalMatch& a, const RetrievalMatch& b) {
@@ -93,32 +91,47 @@ std::vector<RetrievalMatch> RetrievalIndex::nearest_other_clouds(long index, int
   return others;
 }
 
-RetrievalMatch RetrievalIndex::nearest(const Points3& query, bool clouds) const {
+std::vector<RetrievalMatch> RetrievalIndex::nearest_other_clouds(long index, int k) const {
+  MESHLM_CHECK(index >= 0 && index < size(), "retrieval: record " << index << " of " << size());
+  const Entry& self = entries_[static_cast<std::size_t>(index)];
+  // Leaving out its uid leaves out the record itself and any copy of it.
+  return k_nearest_clouds(self.cloud_points, k, self.uid, "record '" + self.uid + "'");
+}
+
+std::vector<RetrievalMatch> RetrievalIndex::nearest_clouds(const PointCloud& cloud, int k, const std::string& except_uid) const {
+  return k_nearest_clouds(first_points(cloud, options_.points), k, except_uid, except_uid.empty() ? "a cloud" : "'" + except_uid + "'");
+}
+
+RetrievalMatch RetrievalIndex::nearest(const Points3& query, bool clouds, const std::string& except_uid) const {
   const std::vector<double> distance = distances(query, clouds);
   RetrievalMatch best;
   best.distance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < distance.size(); ++i)
-    if (distance[i] < best.distance) {
+    if (distance[i] < best.distance && (except_uid.empty() || entries_[i].uid != except_uid)) {
       best.distance = distance[i];
       best.index = static_cast<long>(i);
     }
+  MESHLM_CHECK(best.index >= 0, "retrieval: no training record other than '" << except_uid << "' to choose from");
   best.uid = entries_[static_cast<std::size_t>(best.index)].uid;
   return best;
 }
 
-RetrievalMatch RetrievalIndex::nearest_cloud(const PointCloud& cloud) const {
-  return nearest(first_points(cloud, options_.points), true);
+RetrievalMatch RetrievalIndex::nearest_cloud(const PointCloud& cloud, const std::string& except_uid) const {
+  return nearest(first_points(cloud, options_.points), true, except_uid);
 }
 
-double RetrievalIndex::copy_floor(long index) const {
-  const Points3 query = query_surface(mesh(index));
+double RetrievalIndex::mesh_distance(const Mesh& mesh, long index) const {
+  MESHLM_CHECK(index >= 0 && index < size(), "retrieval: record " << index << " of " << size());
+  const Points3 query = query_surface(mesh);
   return distance(query, PointIndex(query), static_cast<std::size_t>(index), false);
 }
+
+double RetrievalIndex::copy_floor(long index) const { return mesh_distance(mesh(index), index); }
 
 RetrievalMatch RetrievalIndex::nearest_mesh(const Mesh& mesh) const { return nearest(query_surface(mesh), false); }
 
 ReferenceNeighbours find_reference_neighbours(const std::string& train_h5, const std::vector<std::string>& held_out, int k,
-                                              const RetrievalOptions& options) {
+                                              const RetrievalOptions& options, const std::string& queries_h5) {
   std::map<std::string, std::string> held;  // uid -> its held-out file
   for (const std::string& h : held_out) {
     const DatasetReader reader(h);
@@ -131,14 +144,23 @@ ReferenceNeighbours find_reference_neighbours(const std::string& train_h5, const
                                             << it->second << ": a held-out mesh would become a reference");
   }
   ReferenceNeighbours table;
-  for (long i = 0; i < index.size(); ++i) {
+  auto add = [&](const std::string& uid, const std::vector<RetrievalMatch>& matches) {
     ReferenceNeighbours::Row row;
-    row.uid = index.uid(i);
-    for (const RetrievalMatch& m : index.nearest_other_clouds(i, k)) {
+    row.uid = uid;
+    for (const RetrievalMatch& m : matches) {
       row.neighbours.push_back(m.uid);
       row.distances.push_back(m.distance);
     }
     table.rows.push_back(std::move(row));
+  };
+  if (queries_h5.empty()) {
+    for (long i = 0; i < index.size(); ++i) add(index.uid(i), index.nearest_other_clouds(i, k));
+    return table;
+  }
+  const DatasetReader queries(queries_h5);
+  for (long i = 0; i < queries.size(); ++i) {
+    const DatasetRecord r = queries.read(i);
+    add(r.uid, index.nearest_clouds(r.points, k, r.uid));
   }
   return table;
 }

@@ -36,24 +36,34 @@ class RetrievalIndex {
   ~RetrievalIndex();
   long size() const;
   // The training record whose stored cloud is nearest to `cloud` (a stored
-  // cloud of the same dataset kind, the [-0.5, 0.5] frame).
-  RetrievalMatch nearest_cloud(const PointCloud& cloud) const;
+  // cloud of the same dataset kind, the [-0.5, 0.5] frame). `except_uid`:
+  // records of that uid are passed over (a training shape's reference is
+  // another mesh, as in training).
+  RetrievalMatch nearest_cloud(const PointCloud& cloud, const std::string& except_uid = "") const;
   // The k training records whose stored clouds are nearest to record
   // `index`'s, nearest first, leaving out the record itself and any other
   // record of its uid (leave-one-out: a training mesh's references for
   // model.reference, issue 41). Throws when fewer than k others exist.
   std::vector<RetrievalMatch> nearest_other_clouds(long index, int k) const;
+  // The k records whose stored clouds are nearest to `cloud`, nearest first,
+  // records of `except_uid` passed over.
+  std::vector<RetrievalMatch> nearest_clouds(const PointCloud& cloud, int k, const std::string& except_uid = "") const;
   // The training mesh whose surface is nearest to `mesh`'s.
   RetrievalMatch nearest_mesh(const Mesh& mesh) const;
   // What an exact copy of training mesh `index` scores in nearest_mesh (the
   // distance nearest_mesh gives that mesh itself). nearest_mesh samples fewer
   // points than the metrics, so this floor is higher than theirs.
   double copy_floor(long index) const;
+  // nearest_mesh's distance between `mesh` and training mesh `index` (what a
+  // generation is from the reference it edited; copy_floor is a copy's).
+  double mesh_distance(const Mesh& mesh, long index) const;
   const Mesh& mesh(long index) const;
   const std::string& uid(long index) const;
 
  private:
-  RetrievalMatch nearest(const Points3& query, bool clouds) const;
+  RetrievalMatch nearest(const Points3& query, bool clouds, const std::string& except_uid = "") const;
+  std::vector<RetrievalMatch> k_nearest_clouds(const Points3& query, int k, const std::string& except_uid,
+                                               const std::string& who) const;
   std::vector<double> distances(const Points3& query, bool clouds) const;
   double distance(const Points3& query, const PointIndex& query_index, std::size_t entry, bool clouds) const;
   Points3 query_surface(const Mesh& mesh) const;  // nearest_mesh's sampling of a mesh
@@ -65,7 +75,9 @@ class RetrievalIndex {
 // Every training record's k nearest other records by stored cloud (the
 // references of model.reference), in file order. A record whose uid is in a
 // `held_out` split is refused (a held-out mesh would become a reference).
+// With `queries_h5`, the rows are that split's records instead (validation's
+// references), each with its k nearest training records.
 ReferenceNeighbours find_reference_neighbours(const std::string& train_h5, const std::vector<std::string>& held_out, int k,
-                                              const RetrievalOptions& options = {});
+                                              const RetrievalOptions& options = {}, const std::string& queries_h5 = "");
 
 }  // namespace meshlm

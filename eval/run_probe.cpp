@@ -23,6 +23,7 @@ void run_probe(const ProbeRequest& r) {
   e.threads = r.threads;
   e.progress = false;
   e.sampling.greedy = r.greedy;
+  e.retrieval = r.retrieval;
   const EvalSummary s = run_evaluation(e);
 
   ProbeLine line;

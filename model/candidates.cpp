@@ -32,13 +32,15 @@ int pick_candidate(const std::vector<double>& scores) {
 
 std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const std::vector<PointCloud>& inputs,
                                               const std::vector<int>& faces, const SamplingOptions& options, int count,
-                                              int rows_per_batch) {
+                                              int rows_per_batch, const std::vector<QuantizedMesh>& references) {
   MESHLM_CHECK(count >= 1 && count <= kMaxCandidates,
                "--candidates must lie in 1.." << kMaxCandidates << " (got " << count << ")");
   MESHLM_CHECK(rows_per_batch >= 1, "--batch must be positive (got " << rows_per_batch << ")");
   MESHLM_CHECK(!(options.greedy && count > 1),
                "--candidates " << count << " with --greedy: greedy decoding draws the same mesh every time");
   MESHLM_CHECK(inputs.size() == faces.size(), "generate_candidates: " << inputs.size() << " inputs, " << faces.size() << " face counts");
+  MESHLM_CHECK(references.empty() || references.size() == inputs.size(),
+               "generate_candidates: " << references.size() << " references for " << inputs.size() << " inputs");
   std::vector<CandidateSet> sets(inputs.size());
   // Row r of the whole job is candidate r % count of input r / count.
   const std::size_t rows = inputs.size() * static_cast<std::size_t>(count);
@@ -46,15 +48,17 @@ std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const st
     const std::size_t n = std::min(rows - first, static_cast<std::size_t>(rows_per_batch));
     std::vector<PointCloud> batch;
     std::vector<int> batch_faces;
+    std::vector<QuantizedMesh> batch_references;
     SamplingOptions sampling = options;
     sampling.row_seeds.clear();
     for (std::size_t r = first; r < first + n; ++r) {
       const std::size_t input = r / static_cast<std::size_t>(count);
       batch.push_back(inputs[input]);
       batch_faces.push_back(faces[input]);
+      if (!references.empty()) batch_references.push_back(references[input]);
       sampling.row_seeds.push_back(candidate_seed(options.seed + input, static_cast<int>(r % static_cast<std::size_t>(count))));
     }
-    std::vector<MeshGenerationResult> results = generator.generate_batch(batch, batch_faces, sampling);
+    std::vector<MeshGenerationResult> results = generator.generate_batch(batch, batch_faces, sampling, batch_references);
     for (std::size_t j = 0; j < n; ++j) sets[(first + j) / static_cast<std::size_t>(count)].candidates.push_back(std::move(results[j]));
   }
   for (std::size_t i = 0; i < sets.size(); ++i) {

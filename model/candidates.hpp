@@ -53,9 +53,10 @@ struct CandidateSet {
 // with candidate_seed(options.seed + i, c), so with count 1 the result is
 // generate_batch's, and neither the batch size nor the other inputs change
 // what a candidate draws. Greedy decoding with count > 1 is refused: its
-// candidates would all be the same.
+// candidates would all be the same. `references`: one per input, for a
+// model.reference model (every candidate of an input edits the same one).
 std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const std::vector<PointCloud>& encoder_inputs,
                                               const std::vector<int>& faces, const SamplingOptions& options, int count,
-                                              int rows_per_batch);
+                                              int rows_per_batch, const std::vector<QuantizedMesh>& references = {});
 
 }  // namespace meshlm

@@ -1,5 +1,7 @@
 #include "model/mesh_generation.hpp"
 
+#include <map>
+
 #include "core/error.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 #include "model/generator.hpp"
@@ -35,8 +37,13 @@ MeshGenerationResult MeshGenerator::generate_from_encoder_input(const PointCloud
 }
 
 std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vector<PointCloud>& inputs,
-                                                                const std::vector<int>& faces, const SamplingOptions& options) {
+                                                                const std::vector<int>& faces, const SamplingOptions& options,
+                                                                const std::vector<QuantizedMesh>& references) {
   MESHLM_CHECK(inputs.size() == faces.size(), "generate_batch: " << inputs.size() << " inputs, " << faces.size() << " face counts");
+  MESHLM_CHECK(config().has_reference() ? references.size() == inputs.size() : references.empty(),
+               (config().has_reference() ? "this model (model.reference: nearest) needs a reference mesh per input (--retrieval TRAIN.h5), got "
+                                         : "reference meshes for a model without model.reference: ")
+                   << references.size() << " for " << inputs.size() << " inputs");
   if (inputs.empty()) return {};
   torch::NoGradGuard no_grad;
   // Each prefix encoded on its own: the same numbers as one at a time, and
@@ -50,10 +57,34 @@ std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vecto
     if (config().face_count_condition)
       face_ids = faces[i] > 0 ? state_->model->face_count_ids({faces[i]}, false)
                               : torch::full({1}, config().max_faces, torch::kLong);
-    prefixes.push_back(state_->model->encode_prefix(input, face_ids));
+    torch::Tensor prefix = state_->model->encode_prefix(input, face_ids);
+    if (!references.empty()) {
+      Encoded reference;
+      try {
+        reference = state_->tokenizer->encode(references[i]);
+      } catch (const Error& e) {
+        MESHLM_FAIL("the reference mesh of input " << i << " cannot be tokenized: " << e.what());
+      }
+      prefix = state_->model->reference_prefix(prefix, reference);
+    }
+    prefixes.push_back(prefix);
   }
-  const std::vector<Generated> generated =
-      meshlm::generate(state_->model, *state_->tokenizer, torch::cat(prefixes, 0), options);
+  // Rows whose prefixes (references) are equally long decode as one batch;
+  // each row keeps the seed it would have had in a single batch.
+  std::map<int64_t, std::vector<std::size_t>> by_length;
+  for (std::size_t i = 0; i < inputs.size(); ++i) by_length[prefixes[i].size(1)].push_back(i);
+  std::vector<Generated> generated(inputs.size());
+  for (const auto& [length, rows] : by_length) {
+    SamplingOptions group = options;
+    group.row_seeds.clear();
+    std::vector<torch::Tensor> batch;
+    for (std::size_t i : rows) {
+      batch.push_back(prefixes[i]);
+      group.row_seeds.push_back(options.row_seeds.empty() ? options.seed + i : options.row_seeds[i]);
+    }
+    const std::vector<Generated> out = meshlm::generate(state_->model, *state_->tokenizer, torch::cat(batch, 0), group);
+    for (std::size_t j = 0; j < rows.size(); ++j) generated[rows[j]] = out[j];
+  }
   std::vector<MeshGenerationResult> results(inputs.size());
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     results[i].generated = generated[i];

@@ -47,8 +47,12 @@ class MeshGenerator {
   // Several at once, decoded as one batch (finished rows leave it). Input i
   // samples with seed options.seed + i, so results do not depend on how the
   // inputs are split into batches (up to rounding in the logits).
+  // `references`: with model.reference, input i's reference mesh (quantized
+  // as the model's meshes; tokenized here), required then and refused
+  // otherwise.
   std::vector<MeshGenerationResult> generate_batch(const std::vector<PointCloud>& encoder_inputs, const std::vector<int>& faces,
-                                                   const SamplingOptions& options);
+                                                   const SamplingOptions& options,
+                                                   const std::vector<QuantizedMesh>& references = {});
 
  private:
   struct State;

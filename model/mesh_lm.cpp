@@ -76,6 +76,7 @@ MeshLMImpl::MeshLMImpl(const ModelConfig& config) : config_(config) {
   cond_proj = register_module("cond_proj", nn::Linear(2 * width, hidden));
   if (config.face_count_condition)
     face_count_embed = register_module("face_count_embed", nn::Embedding(config.max_faces + 1, hidden));
+  if (config.has_reference()) reference_embed = register_module("reference_embed", nn::Embedding(1, hidden));
   if (!config.encoder.trainable)
     for (auto& p : point_encoder->parameters()) p.set_requires_grad(false);
 }
@@ -110,6 +111,7 @@ torch::Tensor MeshLMImpl::decoder_logits(torch::Tensor x, const torch::Tensor& s
 }
 
 LossOutput MeshLMImpl::forward(const torch::Tensor& points, const TokenBatch& batch, const torch::Tensor& face_ids) {
+  MESHLM_CHECK(!config_.has_reference(), "model.reference: nearest trains and scores packed samples (train.pack: true)");
   const torch::Tensor prefix = encode_prefix(points, face_ids);
   const int64_t b = prefix.size(0), p = prefix.size(1), l = batch.tokens.size(1);
   MESHLM_CHECK(p + l <= config_.max_positions(), "sequence of " << l << " tokens after a prefix of " << p
@@ -136,22 +138,42 @@ LossOutput MeshLMImpl::token_loss(torch::Tensor logits, const torch::Tensor& tar
   return out;
 }
 
-LossOutput MeshLMImpl::forward_packed(const torch::Tensor& points, const PackedTokens& packed, const torch::Tensor& face_ids) {
+torch::Tensor MeshLMImpl::reference_prefix(const torch::Tensor& prefix, const Encoded& reference) {
+  MESHLM_CHECK(config_.has_reference(), "a reference for a model without model.reference");
+  const int64_t length = static_cast<int64_t>(reference.tokens.size()) + 2;
+  MESHLM_CHECK(length <= config_.reference_positions(),
+               "a reference of " << reference.tokens.size() << " tokens does not fit the model's " << config_.reference_positions() - 2
+                                 << " reference positions (model.max_faces, model.max_seq_ratio): choose a smaller reference");
+  const PackedTokens packed = make_packed_tokens({reference});
+  const torch::Tensor embedded = transformer->model->decoder->embed(packed.tokens.unsqueeze(0), packed.roles.unsqueeze(0)) +
+                                 reference_embed->weight;
+  return torch::cat({prefix, embedded.to(prefix.scalar_type())}, 1);
+}
+
+LossOutput MeshLMImpl::forward_packed(const torch::Tensor& points, const PackedTokens& packed, const torch::Tensor& face_ids,
+                                      const std::vector<Encoded>& references) {
   const torch::Tensor prefix = encode_prefix(points, face_ids);
-  const int64_t n = prefix.size(0), p = prefix.size(1);
+  const int64_t n = prefix.size(0);
   MESHLM_CHECK(n == static_cast<int64_t>(packed.lengths.size()),
                n << " point clouds for " << packed.lengths.size() << " packed sequences");
+  MESHLM_CHECK(config_.has_reference() ? static_cast<int64_t>(references.size()) == n : references.empty(),
+               (config_.has_reference() ? "model.reference: nearest needs a reference per sample, got "
+                                        : "references for a model without model.reference: ")
+                   << references.size() << " for " << n << " samples");
   OptDecoder& decoder = transformer->model->decoder;
   const torch::Tensor embedded = decoder->embed(packed.tokens.unsqueeze(0), packed.roles.unsqueeze(0));
-  // Row layout, per sample: its prefix, then its bos, tokens, eos.
+  // Row layout, per sample: its prefix (and reference), then its bos, tokens, eos.
   std::vector<torch::Tensor> pieces;
   std::vector<int64_t> segment, positions, sample_ids, predicting;
   int64_t token_at = 0, row_at = 0;
   for (int64_t s = 0; s < n; ++s) {
     const int64_t l = packed.lengths[s];
+    torch::Tensor head = prefix.narrow(0, s, 1);
+    if (!references.empty()) head = reference_prefix(head, references[static_cast<std::size_t>(s)]);
+    const int64_t p = head.size(1);
     MESHLM_CHECK(p + l <= config_.max_positions(), "sequence of " << l << " tokens after a prefix of " << p
                                                                   << " exceeds max positions " << config_.max_positions());
-    pieces.push_back(prefix.narrow(0, s, 1));
+    pieces.push_back(head);
     pieces.push_back(embedded.narrow(1, token_at, l));
     for (int64_t j = 0; j < p + l; ++j) {
       segment.push_back(j < p ? 0 : 1);

@@ -56,13 +56,23 @@ class MeshLMImpl : public torch::nn::Module {
   torch::Tensor encode_prefix(const torch::Tensor& points, const torch::Tensor& face_ids = {});
 
   // Teacher-forced logits for a batch: bos is predicted from the last prefix
-  // position, each later token from the one before it.
+  // position, each later token from the one before it. Not for a model with
+  // model.reference (its prefixes differ in length): forward_packed.
   LossOutput forward(const torch::Tensor& points, const TokenBatch& batch, const torch::Tensor& face_ids = {});
   // The same loss with the samples packed into one row (prefix, bos, tokens,
   // eos per sample; attention and positions restart at each): no product is
   // spent on padding. Equal to forward() on the padded batch up to rounding.
   // logits: (1, N, vocab), the predictions of packed.tokens in order.
-  LossOutput forward_packed(const torch::Tensor& points, const PackedTokens& packed, const torch::Tensor& face_ids = {});
+  // With model.reference, `references` holds one per sample, placed after
+  // its prefix (reference_prefix); the loss covers packed.tokens only.
+  LossOutput forward_packed(const torch::Tensor& points, const PackedTokens& packed, const torch::Tensor& face_ids = {},
+                            const std::vector<Encoded>& references = {});
+
+  // model.reference: one sample's prefix (1, P, hidden) followed by its
+  // reference's bos, tokens + 3 and eos, embedded with their roles and the
+  // reference segment. Throws when the reference holds more tokens than the
+  // model's reference positions (it is refused whole, never cut mid-face).
+  torch::Tensor reference_prefix(const torch::Tensor& prefix, const Encoded& reference);
 
   // Runs the prefix through the decoder, filling `cache`; returns the logits
   // of the last prefix position (B, vocab).
@@ -77,6 +87,9 @@ class MeshLMImpl : public torch::nn::Module {
   PointEncoder point_encoder{nullptr};
   torch::nn::Linear cond_head_proj{nullptr}, cond_proj{nullptr};
   torch::nn::Embedding face_count_embed{nullptr};
+  // model.reference: added to the reference's positions on top of the
+  // prefix segment, which makes their segment one of their own.
+  torch::nn::Embedding reference_embed{nullptr};
 
  private:
   torch::Tensor decoder_logits(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,

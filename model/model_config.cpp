@@ -74,7 +74,9 @@ void ModelConfig::validate() const {
   MESHLM_CHECK(max_seq_ratio > 0 && max_seq_ratio <= 1.5, "model.max_seq_ratio must be in (0, 1.5]");
   positive(max_faces, "max_faces");
   // max_positions() is int arithmetic: refuse what would wrap it.
-  MESHLM_CHECK(static_cast<double>(max_faces) * 9 * max_seq_ratio + cond_length() + 4 < (1 << 30),
+  MESHLM_CHECK(reference == "none" || reference == "nearest",
+               "model.reference must be none or nearest, got '" << reference << "'");
+  MESHLM_CHECK(static_cast<double>(max_faces) * 18 * max_seq_ratio + cond_length() + 8 < (1 << 30),
                "model.max_faces (" << max_faces << ") and model.encoder.num_latents (" << encoder.num_latents
                                    << ") make more positions than a model can hold");
   MESHLM_CHECK(face_count_noise >= 0, "model.face_count_noise must not be negative, got " << face_count_noise);
@@ -107,6 +109,7 @@ LoaderConfig ModelConfig::loader_settings() const {
   c.tokenizer_options = tokenizer_options();
   c.prefix_tokens = prefix_length();
   c.max_tokens = max_mesh_tokens() - 2;  // bos and eos take two positions
+  c.reference = has_reference();
   return c;
 }
 

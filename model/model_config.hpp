@@ -69,6 +69,12 @@ struct ModelConfig {
   bool face_count_condition = false;
   double face_count_drop_prob = 0.1;
   double face_count_noise = 0.1;  // relative std-dev of the count's noise in training
+  // Retrieve and edit (issue 41): "nearest" puts a reference mesh's tokens
+  // (bos, tokens, eos, with their own segment embedding) between the point
+  // prefix and the target, which alone is in the loss; in training a nearby
+  // other training mesh (meshlm neighbours), in eval and generate the
+  // retrieval baseline's pick. "none": today's model.
+  std::string reference = "none";
 
   // Every setting of the `model:` mapping, once (core/settings_table.hpp).
   template <typename Config, typename F>
@@ -84,6 +90,7 @@ struct ModelConfig {
     f("", "face_count_condition", c.face_count_condition, "one embedded face-count token after the point prefix");
     f("", "face_count_drop_prob", c.face_count_drop_prob, "training share with the condition replaced by 'none'");
     f("", "face_count_noise", c.face_count_noise, "relative noise of the face count in training");
+    f("", "reference", c.reference, "none, or nearest: a training mesh's tokens as a second prefix to edit");
     f("decoder", "layers", c.decoder.layers, "OPT decoder blocks");
     f("decoder", "hidden", c.decoder.hidden, "width of the residual stream");
     f("decoder", "heads", c.decoder.heads, "attention heads (divide hidden)");
@@ -118,7 +125,10 @@ struct ModelConfig {
   int prefix_length() const { return cond_length() + (face_count_condition ? 1 : 0); }
   // Longest mesh-token sequence (bos ... eos) the positions allow.
   int max_mesh_tokens() const { return static_cast<int>(max_faces * 9 * max_seq_ratio) + 3; }
-  int max_positions() const { return max_mesh_tokens() + prefix_length(); }
+  bool has_reference() const { return reference == "nearest"; }
+  // Positions a reference takes at most (bos ... eos): as many as a target.
+  int reference_positions() const { return has_reference() ? max_mesh_tokens() : 0; }
+  int max_positions() const { return max_mesh_tokens() + prefix_length() + reference_positions(); }
 
   // Reads the `model:` mapping of a config; unknown keys are left for the
   // caller's finish() so that one file can hold several sections.

@@ -17,9 +17,15 @@ struct SampleBatch {
   TokenBatch tokens;     // padded rows, unless packed
   PackedTokens packed;   // end to end, when packed
   std::vector<int> faces;
+  std::vector<Encoded> references;  // with model.reference, one per sample
 };
 
-SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points, bool packed = false);
+// `references`: carry each sample's reference (model.reference).
+SampleBatch to_sample_batch(const std::vector<Sample>& samples, int points, bool packed = false, bool references = false);
+
+// The batch's loss as the model takes it: packed rows (with references for
+// model.reference) or padded ones.
+LossOutput sample_batch_loss(MeshLM& model, const SampleBatch& batch, bool packed, const torch::Tensor& face_ids);
 
 struct TeacherForcedLoss {
   double mean_loss = 0;  // per predicted token (NaN when there were none)

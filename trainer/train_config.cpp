@@ -98,6 +98,8 @@ RunConfig RunConfig::read(ConfigReader& r) {
                  path << ": train.objective occupancy needs model.encoder.occupancy_decoder: true");
     MESHLM_CHECK(c.model.encoder.trainable, path << ": train.objective occupancy needs model.encoder.trainable: true");
   }
+  MESHLM_CHECK(!c.model.has_reference() || c.train.packed(),
+               path << ": model.reference: nearest needs train.pack: true (references make prefixes of different lengths)");
   c.loader.occupancy = c.train.occupancy();
   c.loader.occupancy_queries = c.train.occupancy_queries;
   const LoaderConfig fed = c.model.loader_settings();
@@ -105,6 +107,7 @@ RunConfig RunConfig::read(ConfigReader& r) {
   c.loader.tokenizer_options = fed.tokenizer_options;
   c.loader.prefix_tokens = fed.prefix_tokens;
   c.loader.max_tokens = fed.max_tokens;
+  c.loader.reference = fed.reference;
   c.loader.batch_size = c.train.batch_size;
   c.loader.tokens_per_batch = c.train.tokens_per_batch;
   MESHLM_CHECK(c.train.tokens_per_batch == 0 || c.train.tokens_per_batch >= c.model.max_positions(),

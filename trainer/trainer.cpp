@@ -56,11 +56,11 @@ LossOutput batch_loss(MeshLM& model, const std::vector<Sample>& samples, const R
     out.tokens = l.queries;
     return out;
   }
-  const SampleBatch b = to_sample_batch(samples, c.train.points, c.train.packed());
+  const SampleBatch b = to_sample_batch(samples, c.train.points, c.train.packed(), c.model.has_reference());
   torch::Tensor face_ids;
   if (c.model.face_count_condition) face_ids = model->face_count_ids(b.faces, true);
   AutocastScope autocast(c.train.bfloat16());
-  return c.train.packed() ? model->forward_packed(b.points, b.packed, face_ids) : model->forward(b.points, b.tokens, face_ids);
+  return sample_batch_loss(model, b, c.train.packed(), face_ids);
 }
 
 // Forward and backward of one micro-batch. Across ranks the loss is the
@@ -114,6 +114,21 @@ void check_against_data(const RunConfig& c) {
                  c.where.at("train.occupancy.queries") << " " << c.train.occupancy_queries << " is more than the "
                                                         << data.layout().occupancy_per_mesh() << " occupancy queries per mesh that "
                                                         << c.train.train_data << " stores");
+}
+
+// The loader settings for `data` under model.reference: its neighbours file
+// (meshlm neighbours), references read from the training split. Unchanged
+// without the option.
+LoaderConfig with_references(LoaderConfig l, const RunConfig& c, const std::string& data) {
+  if (!c.model.has_reference()) return l;
+  const std::string table = neighbours_path_for(data);
+  const bool training = data == c.train.train_data;
+  MESHLM_CHECK(fs::exists(table), "model.reference: nearest: " << data << " has no neighbours file " << table
+                                      << "; make it with: meshlm neighbours --data " << data
+                                      << (training ? " --held-out EVAL.h5" : " --references " + c.train.train_data));
+  l.reference_data = c.train.train_data;
+  l.reference_table = ReferenceNeighbours::read(table);
+  return l;
 }
 
 // The checkpoint to continue from, or "" to start (over). A folder that a
@@ -248,7 +263,7 @@ struct StepLog {
 };
 
 void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM& model, WeightAverage* average,
-                 const RunConfig& c, bool quiet, MetricsLog& metrics, StepLog& log) {
+                 const RunConfig& c, const LoaderConfig& validation, bool quiet, MetricsLog& metrics, StepLog& log) {
   log.tokens += r.tokens;
   ++log.steps;
   const bool log_now = state.step % c.train.log_every == 0 || last_step;
@@ -274,7 +289,7 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
       line.val_iou = scores.iou;
       line.has_iou = true;
     } else {
-      line.val_loss = teacher_forced_loss(model, c.train.eval_data, c.loader, c.train.eval_batches, c.train.points,
+      line.val_loss = teacher_forced_loss(model, c.train.eval_data, validation, c.train.eval_batches, c.train.points,
                                           c.train.bfloat16()).mean_loss;
       line.val_perplexity = std::exp(line.val_loss);
     }
@@ -316,6 +331,8 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
     MESHLM_CHECK(probe, "train.probe.data is set, but this trainer was started without a probe (meshlm train has one)");
   }
   if (!c.train.probe_seen_data.empty()) check_dataset("train.probe.seen_data", c.train.probe_seen_data);
+  LoaderConfig shard = with_references(c.loader, c, c.train.train_data);  // this rank's share of the training split
+  const LoaderConfig validation = c.train.eval_data.empty() ? c.loader : with_references(c.loader, c, c.train.eval_data);
   const DistributedEnv env = DistributedEnv::from_environment();
   // train.local_ranks: `meshlm train` started these ranks itself (apps/
   // train_command.cpp); anything else is a launch whose size would not match.
@@ -369,7 +386,6 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   if (main_rank) write_run_config(o.run_dir, c.resolved_yaml);
   dist.broadcast_parameters(params);
 
-  LoaderConfig shard = c.loader;  // this rank's share of the training split
   shard.rank = env.rank;
   shard.world_size = env.world_size;
   shard.batch_size = c.train.batch_size / c.train.local_ranks;  // local ranks share batch_size
@@ -400,7 +416,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
     const bool local_stop = g_stop || (o.stop_after > 0 && state.step - start_step >= o.stop_after);
     stop = dist.all_reduce_sum({local_stop ? 1.0 : 0.0})[0] > 0;
     if (!main_rank) continue;
-    record_step(r, state, last_step, model, avg, c, o.quiet, *metrics, log);
+    record_step(r, state, last_step, model, avg, c, validation, o.quiet, *metrics, log);
     state.train_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
     const bool probe_now = !c.train.probe_data.empty() &&
                            (last_step || state.step % (c.train.probe_every > 0 ? c.train.probe_every : c.train.checkpoint_every) == 0);
@@ -418,6 +434,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
       p.shapes = c.train.probe_shapes;
       p.samples = c.train.probe_samples;
       p.greedy = c.train.probe_greedy;
+      if (c.model.has_reference()) p.retrieval = c.train.train_data;  // the probe's references
       p.threads = threads;
       probe(p);
       if (!c.train.probe_seen_data.empty()) {

@@ -1,0 +1,309 @@
+// Retrieve and edit (issue 41): model.reference puts a training mesh's
+// tokens between the point prefix and the target. The loss covers the
+// target only, training references are other training meshes (never the
+// mesh itself, never a held-out uid) or a corrupted copy, generation
+// reproduces for a seed whatever the batch, and a model without the option
+// is today's.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/checkpoint_folder.hpp"
+#include "data/dataset.hpp"
+#include "data/loader.hpp"
+#include "data/mesh/clean.hpp"
+#include "data/mesh/quantize.hpp"
+#include "eval/evaluator.hpp"
+#include "eval/report.hpp"
+#include "eval/retrieval.hpp"
+#include "model/mesh_generation.hpp"
+#include "model/mesh_lm.hpp"
+#include "model/model_file.hpp"
+#include "model/teacher_forcing.hpp"
+#include "tests/temp_dir.hpp"
+#include "tests/test_assets.hpp"
+#include "tests/tiny_model_config.hpp"
+#include "tests/tiny_run.hpp"
+#include "trainer/trainer.hpp"
+
+using namespace meshlm;
+using test::TempDir;
+using test::slurp;
+
+namespace {
+
+ModelConfig reference_config() {
+  ModelConfig c = test::tiny_model_config("amt", 32, 100);
+  c.reference = "nearest";
+  return c;
+}
+
+Encoded tokens_of(const Mesh& mesh, const Tokenizer& tokenizer, int bins) {
+  return tokenizer.encode(clean(quantize(normalize_to_unit_box(mesh), bins)));
+}
+
+Mesh stretched(Mesh m, int axis, double by) {
+  m.vertices.col(axis) *= by;
+  return m;
+}
+
+// Cross entropy of `logits` rows against `targets`, summed (float64).
+torch::Tensor summed_ce(const torch::Tensor& logits, const torch::Tensor& targets) {
+  return torch::nn::functional::cross_entropy(logits, targets, torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kSum));
+}
+
+}  // namespace
+
+TEST_CASE("model.reference: the loss covers the target's tokens only (float64, gradients too)", "[reference][model]") {
+  const ModelConfig mc = reference_config();
+  torch::manual_seed(3);
+  MeshLM model(mc);
+  model->to(torch::kFloat64);
+  const auto tokenizer = make_tokenizer(mc.tokenizer, mc.tokenizer_options());
+  const std::vector<Encoded> targets = {tokens_of(test::cube(), *tokenizer, mc.bins),
+                                        tokens_of(stretched(test::icosphere(), 1, 0.5), *tokenizer, mc.bins)};
+  const std::vector<Encoded> references = {tokens_of(stretched(test::cube(), 0, 0.7), *tokenizer, mc.bins),
+                                           tokens_of(test::icosphere(), *tokenizer, mc.bins)};
+  REQUIRE(references[0].tokens.size() != references[1].tokens.size());  // prefixes of two lengths
+  const torch::Tensor points = torch::rand({2, 32, 6}, torch::kFloat64);
+  const PackedTokens packed = make_packed_tokens(targets);
+
+  // The same rows built here by hand, one sample at a time: the loss over
+  // the target's positions, and over the reference's as well.
+  auto by_hand = [&](bool with_reference_positions) {
+    const torch::Tensor prefix = model->encode_prefix(points);
+    OptDecoder& decoder = model->transformer->model->decoder;
+    torch::Tensor total = torch::zeros({}, torch::kFloat64);
+    long count = 0;
+    for (int s = 0; s < 2; ++s) {
+      const torch::Tensor head = model->reference_prefix(prefix.narrow(0, s, 1), references[s]);
+      const PackedTokens t = make_packed_tokens({targets[s]});
+      const torch::Tensor x = torch::cat({head, decoder->embed(t.tokens.unsqueeze(0), t.roles.unsqueeze(0))}, 1);
+      const int64_t p = head.size(1), l = t.tokens.size(0), n = p + l;
+      const torch::Tensor segment = torch::cat({torch::zeros({1, p}, torch::kLong), torch::ones({1, l}, torch::kLong)}, 1);
+      const torch::Tensor logits = model->transformer->lm_head(
+          decoder->forward(x, segment, torch::arange(n, torch::kLong).unsqueeze(0), {}, nullptr))[0];
+      total = total + summed_ce(logits.narrow(0, p - 1, l), t.tokens);
+      count += l;
+      if (with_reference_positions) {
+        const PackedTokens r = make_packed_tokens({references[s]});
+        const int64_t first = p - r.tokens.size(0);  // the reference's bos
+        total = total + summed_ce(logits.narrow(0, first, r.tokens.size(0) - 1), r.tokens.narrow(0, 1, r.tokens.size(0) - 1));
+        count += r.tokens.size(0) - 1;
+      }
+    }
+    return total / static_cast<double>(count);
+  };
+  auto grads_of = [&](const torch::Tensor& loss) {
+    model->zero_grad();
+    loss.backward();
+    std::vector<torch::Tensor> g;
+    for (const auto& p : model->parameters()) g.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
+    return g;
+  };
+  auto largest_difference = [](const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+    double worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).abs().max().item<double>());
+    return worst;
+  };
+  const LossOutput out = model->forward_packed(points, packed, {}, references);
+  CHECK(out.tokens == static_cast<long>(targets[0].tokens.size() + targets[1].tokens.size() + 4));
+  const double loss = out.loss.item<double>();
+  const std::vector<torch::Tensor> g_model = grads_of(out.loss);
+  const torch::Tensor target_only = by_hand(false), with_reference = by_hand(true);
+  CHECK(target_only.item<double>() == Approx(loss).epsilon(1e-12));
+  CHECK(std::abs(with_reference.item<double>() - loss) > 1e-3);
+  const std::vector<torch::Tensor> g_target = grads_of(target_only), g_all = grads_of(with_reference);
+  CHECK(largest_difference(g_model, g_target) < 1e-10);
+  CHECK(largest_difference(g_model, g_all) > 1e-4);
+  // The target reads its reference: the reference segment gets a gradient.
+  CHECK(model->reference_embed->weight.grad().abs().sum().item<double>() > 0);
+  // A reference changes the target's loss.
+  CHECK(std::abs(model->forward_packed(points, packed, {}, {references[1], references[0]}).loss.item<double>() - loss) > 1e-6);
+}
+
+TEST_CASE("model.reference: a reference too long is refused whole, a plain model is today's", "[reference][model][bad-input]") {
+  const ModelConfig mc = reference_config();
+  MeshLM model(mc);
+  Encoded too_long;
+  too_long.tokens.assign(static_cast<std::size_t>(mc.reference_positions() - 1), 3);
+  too_long.roles.assign(too_long.tokens.size(), 3);
+  const torch::Tensor prefix = model->encode_prefix(torch::rand({1, 16, 6}));
+  CHECK_THROWS_WITH(model->reference_prefix(prefix, too_long), Catch::Contains("does not fit") && Catch::Contains("reference positions"));
+  too_long.tokens.pop_back();
+  too_long.roles.pop_back();
+  CHECK(model->reference_prefix(prefix, too_long).size(1) == prefix.size(1) + mc.reference_positions());  // the longest that fits
+  const PackedTokens one = make_packed_tokens({too_long});
+  CHECK_THROWS_WITH(model->forward(torch::rand({1, 16, 6}), make_token_batch({too_long})), Catch::Contains("train.pack"));
+  CHECK_THROWS_WITH(model->forward_packed(torch::rand({1, 16, 6}), one), Catch::Contains("a reference per sample"));
+
+  ModelConfig plain_config = mc;
+  plain_config.reference = "none";
+  MeshLM plain(plain_config);
+  CHECK(plain_config.max_positions() == plain_config.max_mesh_tokens() + plain_config.prefix_length());
+  CHECK(mc.max_positions() == plain_config.max_positions() + mc.max_mesh_tokens());
+  for (const auto& p : plain->named_parameters()) CHECK(p.key().find("reference") == std::string::npos);
+  CHECK(model->named_parameters().contains("reference_embed.weight"));
+  CHECK_THROWS_WITH(plain->forward_packed(torch::rand({1, 16, 6}), one, {}, {too_long}), Catch::Contains("without model.reference"));
+  ModelConfig wrong = mc;
+  wrong.reference = "nearests";
+  CHECK_THROWS_WITH(wrong.validate(), Catch::Contains("model.reference must be none or nearest"));
+  // The option travels with the model file's config.
+  CHECK(ModelConfig::from_yaml_text(mc.to_yaml(), "test").reference == "nearest");
+  CHECK(ModelConfig::from_yaml_text(plain_config.to_yaml(), "test").reference == "none");
+}
+
+TEST_CASE("model.reference: generation reproduces for a seed, whatever the batch and its references' lengths",
+          "[reference][generation]") {
+  TempDir dir;
+  ModelConfig mc = reference_config();
+  torch::manual_seed(1);
+  {
+    MeshLM model(mc);
+    save_model(*model, dir.path("ref.safetensors"));
+  }
+  MeshGenerator generator(dir.path("ref.safetensors"));
+  REQUIRE(generator.config().has_reference());
+  const std::vector<Mesh> shapes = {test::cube(), test::icosphere(), stretched(test::icosphere(), 2, 0.4)};
+  std::vector<PointCloud> inputs;
+  std::vector<QuantizedMesh> references;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    inputs.push_back(encoder_points(sample_surface(normalize_to_unit_box(shapes[i]), 256, i), 64));
+    references.push_back(clean(quantize(normalize_to_unit_box(shapes[(i + 1) % shapes.size()]), mc.bins)));
+  }
+  const std::vector<int> faces(inputs.size(), -1);
+  SamplingOptions o;
+  o.seed = 9;
+  o.max_tokens = 30;
+  const std::vector<MeshGenerationResult> all = generator.generate_batch(inputs, faces, o, references);
+  const std::vector<MeshGenerationResult> again = generator.generate_batch(inputs, faces, o, references);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    INFO("input " << i);
+    CHECK(all[i].generated.tokens == again[i].generated.tokens);
+    SamplingOptions alone = o;
+    alone.seed = o.seed + i;  // input i of a batch samples with seed + i
+    const MeshGenerationResult one = generator.generate_batch({inputs[i]}, {-1}, alone, {references[i]}).front();
+    CHECK(one.generated.tokens == all[i].generated.tokens);
+  }
+  // Another reference, another draw: the reference is read.
+  const MeshGenerationResult other = generator.generate_batch({inputs[0]}, {-1}, o, {references[2]}).front();
+  CHECK(other.generated.tokens != all[0].generated.tokens);
+  CHECK_THROWS_WITH(generator.generate_batch(inputs, faces, o), Catch::Contains("--retrieval"));
+}
+
+TEST_CASE("model.reference: the loader's references are other training meshes or a corrupted copy, never held out",
+          "[reference][loader]") {
+  TempDir dir;
+  test::prepare_data(dir, 8);
+  const std::string train = dir.path("data/train.h5"), held = dir.path("data/eval.h5");
+  const RetrievalOptions ro{128, 0, 1};
+  LoaderConfig lc = reference_config().loader_settings();
+  REQUIRE(lc.reference);
+  lc.max_seq_ratio = 10;
+  lc.augment = false;
+  lc.reference_data = train;
+  lc.reference_table = find_reference_neighbours(train, {held}, 2, ro);
+  const DatasetReader data(train);
+  const auto tokenizer = make_tokenizer(lc.tokenizer, lc.tokenizer_options);
+  std::map<std::string, Mesh> meshes;
+  for (long i = 0; i < data.size(); ++i) meshes[data.read(i).uid] = data.read(i).mesh;
+
+  lc.reference_corrupt_share = 0;
+  {
+    Loader loader(train, lc);
+    for (long i = 0; i < data.size(); ++i) {
+      Sample s;
+      REQUIRE(loader.make_sample(i, 0, &s));
+      INFO(s.uid << " -> " << s.reference_uid);
+      const auto& row = lc.reference_table.rows[static_cast<std::size_t>(i)];
+      REQUIRE(row.uid == s.uid);
+      CHECK(std::find(row.neighbours.begin(), row.neighbours.end(), s.reference_uid) != row.neighbours.end());
+      CHECK(s.reference_uid != s.uid);
+      CHECK_FALSE(s.reference_is_copy);
+      CHECK(s.reference.tokens == tokens_of(meshes.at(s.reference_uid), *tokenizer, lc.tokenizer_options.bins).tokens);
+    }
+  }
+  lc.reference_corrupt_share = 1;
+  {
+    Loader loader(train, lc);
+    Sample s;
+    REQUIRE(loader.make_sample(0, 0, &s));
+    CHECK(s.reference_is_copy);
+    CHECK(s.reference_uid == s.uid);
+    CHECK_FALSE(s.reference.tokens.empty());
+    CHECK(s.reference.tokens != s.encoded.tokens);  // faces dropped, vertices moved: something to edit
+    Sample again;
+    REQUIRE(loader.make_sample(0, 0, &again));
+    CHECK(again.reference.tokens == s.reference.tokens);  // seeded by (seed, epoch, index)
+  }
+  // Validation's references: each held-out mesh's nearest training meshes.
+  const ReferenceNeighbours for_eval = find_reference_neighbours(train, {held}, 1, ro, held);
+  REQUIRE(static_cast<long>(for_eval.rows.size()) == DatasetReader(held).size());
+  REQUIRE_FALSE(for_eval.rows.empty());
+  for (const auto& row : for_eval.rows) CHECK(meshes.count(row.neighbours[0]) == 1);
+  // A file that names a held-out mesh as a training mesh's reference is
+  // refused: references come from the training split only.
+  ReferenceNeighbours leaky = lc.reference_table;
+  leaky.rows[0].neighbours[0] = for_eval.rows[0].uid;
+  LoaderConfig bad = lc;
+  bad.reference_table = leaky;
+  CHECK_THROWS_WITH(Loader(train, bad), Catch::Contains(for_eval.rows[0].uid) && Catch::Contains("training split only"));
+  bad.reference_table.rows.pop_back();
+  bad.reference_table.rows[0] = lc.reference_table.rows[0];
+  CHECK_THROWS_WITH(Loader(train, bad), Catch::Contains("no row in the neighbours file"));
+}
+
+TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, random references, refusals",
+          "[reference][trainer][eval]") {
+  TempDir dir;
+  test::prepare_data(dir, 8);
+  const std::string train = dir.path("data/train.h5"), held = dir.path("data/eval.h5");
+  const std::string config = test::write_config(dir);
+  const std::vector<std::string> on = {"model.reference=nearest", "train.pack=true", "train.steps=4"};
+  // No neighbours file yet: refused before the run folder exists, naming the command.
+  CHECK_THROWS_WITH(run_training({config, dir.path("run"), false, on, true, 0}),
+                    Catch::Contains("meshlm neighbours --data " + train));
+  CHECK_FALSE(std::filesystem::exists(dir.path("run")));
+  CHECK_THROWS_WITH(run_training({config, dir.path("run"), false, {"model.reference=nearest", "train.steps=4"}, true, 0}),
+                    Catch::Contains("train.pack: true"));
+  const RetrievalOptions ro{128, 0, 1};
+  find_reference_neighbours(train, {held}, 2, ro).write(neighbours_path_for(train));
+  CHECK_THROWS_WITH(run_training({config, dir.path("run"), false, on, true, 0}), Catch::Contains("--references " + train));
+  find_reference_neighbours(train, {held}, 1, ro, held).write(neighbours_path_for(held));
+  const TrainSummary t = run_training({config, dir.path("run"), false, on, true, 0});
+  CHECK(t.steps == 4);
+  CHECK(std::isfinite(t.best_val_loss));
+
+  EvalOptions o;
+  o.checkpoint = dir.path("run");
+  o.data = held;
+  o.out = dir.path("eval");
+  o.samples = 500;
+  o.progress = false;
+  o.sampling.max_tokens = 60;
+  o.retrieval_points = 128;
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--retrieval"));
+  o.retrieval = train;
+  const EvalSummary nearest = run_evaluation(o);
+  REQUIRE(nearest.has_reference);
+  CHECK(std::isfinite(nearest.perplexity));
+  for (const auto& r : nearest.rows) {
+    INFO(r.uid);
+    CHECK(r.reference_uid == r.retrieved_uid);  // the held-out shape edits what retrieval picked
+    CHECK(std::filesystem::exists(dir.path("eval/meshes/" + sample_file_stem(r.uid, &r - &nearest.rows[0]) + ".ref.obj")));
+    if (r.decoded) CHECK(r.reference_floor > 0);
+  }
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir.path("eval/summary.json")));
+  CHECK(j["reference"]["pick"] == "nearest");
+  CHECK_THAT(slurp(dir.path("eval/report.html")), Catch::Contains("data-mesh='ref0'"));
+  CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains("reference_uid,reference_cd,reference_floor"));
+  o.reference = "random";
+  o.out = dir.path("eval-random");
+  const EvalSummary random = run_evaluation(o);
+  CHECK(random.reference_pick == "random");
+  for (const auto& r : random.rows) CHECK(r.reference_uid != r.uid);
+  o.reference = "nearer";
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--reference must be nearest or random"));
+}
