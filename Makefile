@@ -76,7 +76,8 @@ pretrain: pretrain-data
 # Issue 21's generalization study (configs/sweeps/generalization-cpu.yaml):
 # make corpus's shapes with occupancy labels at 32^3 (20% held out), the
 # tiny encoder pretrained on them, and the meshes of 40..100 faces of each
-# split, so that a held-out mesh is unseen by the encoder as well.
+# split, so that a held-out mesh is unseen by the encoder as well; and the
+# meshes' neighbours files model.reference trains and validates with.
 GEN_DIR ?= generalization-data
 generalization-data: build
 	@if [ ! -f corpus/manifest.tsv ]; then MESHLM=$(BUILD_DIR)/meshlm scripts/corpus.sh corpus; fi
@@ -84,6 +85,9 @@ generalization-data: build
 	  data.occupancy.resolution=32
 	$(BUILD_DIR)/meshlm select-records --data $(GEN_DIR)/shapes/train.h5 --out $(GEN_DIR)/meshes/train.h5 --min-faces 40 --max-faces 100
 	$(BUILD_DIR)/meshlm select-records --data $(GEN_DIR)/shapes/eval.h5 --out $(GEN_DIR)/meshes/eval.h5 --min-faces 40 --max-faces 100
+	$(BUILD_DIR)/meshlm neighbours --data $(GEN_DIR)/meshes/train.h5 --held-out $(GEN_DIR)/shapes/eval.h5
+	$(BUILD_DIR)/meshlm neighbours --data $(GEN_DIR)/meshes/eval.h5 --references $(GEN_DIR)/meshes/train.h5 \
+	  --held-out $(GEN_DIR)/shapes/eval.h5 --k 1
 	$(BUILD_DIR)/meshlm train --config configs/train/pretrain-occupancy.yaml --run-dir $(GEN_DIR)/encoder \
 	  train.train_data=$(GEN_DIR)/shapes/train.h5 train.eval_data=$(GEN_DIR)/shapes/eval.h5 \
 	  $$([ -d $(GEN_DIR)/encoder/checkpoints ] && echo --resume)

@@ -39,6 +39,8 @@ SweepEval read_eval(ConfigReader r, const SweepEval& defaults) {
   read_settings(r, [&](auto&& f) { SweepEval::for_each_setting(e, f); });
   MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0 && e.points >= 0 && e.candidates >= 1,
                r.where("eval") << ": limit, samples, faces_scale, points, candidates out of range");
+  MESHLM_CHECK(e.reference == "nearest" || e.reference == "random", r.where("eval") << ": reference must be nearest or random, got '"
+                                                                                   << e.reference << "'");
   return e;
 }
 
@@ -282,6 +284,7 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
     if (v.eval.greedy) j.args.push_back("--greedy");
     if (v.eval.candidates != 1) j.args.insert(j.args.end(), {"--candidates", std::to_string(v.eval.candidates)});
     if (!v.eval.retrieval.empty()) j.args.insert(j.args.end(), {"--retrieval", v.eval.retrieval});
+    if (v.eval.reference != "nearest") j.args.insert(j.args.end(), {"--reference", v.eval.reference});
     j.log = (out / "variants" / (v.name + ".eval.log")).string();
     jobs.push_back(j);
   }
