@@ -11,12 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "core/checkpoint_folder.hpp"
+#include "core/child_process.hpp"
+#include "data/io/mesh_io.hpp"
 #include "data/dataset.hpp"
 #include "data/loader.hpp"
 #include "data/mesh/clean.hpp"
 #include "data/mesh/quantize.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/report.hpp"
+#include "eval/run_probe.hpp"
 #include "eval/retrieval.hpp"
 #include "model/mesh_generation.hpp"
 #include "model/mesh_lm.hpp"
@@ -272,9 +275,15 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   find_reference_neighbours(train, {held}, 2, ro).write(neighbours_path_for(train));
   CHECK_THROWS_WITH(run_training({config, dir.path("run"), false, on, true, 0}), Catch::Contains("--references " + train));
   find_reference_neighbours(train, {held}, 1, ro, held).write(neighbours_path_for(held));
-  const TrainSummary t = run_training({config, dir.path("run"), false, on, true, 0});
+  std::vector<std::string> probed = on;
+  probed.insert(probed.end(), {"train.probe.data=" + held, "train.probe.shapes=1", "train.probe.samples=256", "train.probe.every=2"});
+  const TrainSummary t = run_training({config, dir.path("run"), false, probed, true, 0}, run_probe);
   CHECK(t.steps == 4);
   CHECK(std::isfinite(t.best_val_loss));
+  // The probe edits the retrieval's pick from the run's training split.
+  const nlohmann::json probe = nlohmann::json::parse(slurp(dir.path("run/probe/step_4/summary.json")));
+  CHECK(probe["reference"]["pick"] == "nearest");
+  CHECK(std::filesystem::exists(dir.path("run/probe.jsonl")));
 
   EvalOptions o;
   o.checkpoint = dir.path("run");
@@ -306,4 +315,23 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   for (const auto& r : random.rows) CHECK(r.reference_uid != r.uid);
   o.reference = "nearer";
   CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--reference must be nearest or random"));
+
+  // generate: the reference is the retrieved training mesh, named; without --retrieval, refused.
+  const std::string mesh = dir.path("ref-input.obj");
+  write_obj(mesh, DatasetReader(held).read(0).mesh);
+  for (bool with_retrieval : {true, false}) {
+    std::vector<std::string> args = {MESHLM_BINARY, "generate", "--checkpoint", dir.path("run"), "--mesh", mesh,
+                                     "--max-tokens", "40", "--out", dir.path("g.obj")};
+    if (with_retrieval) args.insert(args.end(), {"--retrieval", train});
+    std::vector<ChildProcess> child{spawn_child(args, dir.path("generate.log"))};
+    const int code = wait_any(&child).exit_code;
+    const std::string log = slurp(dir.path("generate.log"));
+    INFO(log);
+    if (with_retrieval) {
+      CHECK_THAT(log, Catch::Contains("reference: training mesh '"));
+    } else {
+      CHECK(code != 0);
+      CHECK_THAT(log, Catch::Contains("--retrieval TRAIN.h5"));
+    }
+  }
 }
