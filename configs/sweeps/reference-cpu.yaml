@@ -6,9 +6,9 @@
 # each (--parallel 2), at equal CPU-hours by the measured s/step ratio: on an
 # AMD EPYC (2 cores, one thread each) `bench/bench_step_ratio.sh` gave 0.1758
 # s/step plain against 0.2705 with the reference (1.539,
-# bench/results-step-ratio.txt), so 15390 plain steps for 10000 reference
-# steps (about 0.75 core-hours each: what one session leaves after making the
-# data; part 2 of issue 38 trained 1.25). Evaluations on the 64 unseen and
+# bench/results-step-ratio.txt): plain keeps part 2's 19230 steps (issue 38,
+# configs/sweeps/connected-cpu.yaml), the reference model 19230 / 1.539 =
+# 12495. Evaluations on the 64 unseen and
 # 32 seen shapes, sampled, with the retrieval row (whose pick is the
 # reference model's reference) and its paired interval; the reference model
 # also with random references (does it read its reference?).
@@ -21,8 +21,8 @@ sweep:
           train.probe.greedy=false, train.probe.every=2500]
   eval: {limit: 64, samples: 10000, seed: 0, greedy: false, retrieval: train}
   variants:
-    - {name: plain-unseen, train: &plain [train.steps=15390]}
-    - {name: reference-unseen, train: &reference [model.reference=nearest, train.steps=10000]}
+    - {name: plain-unseen, train: &plain [train.steps=19230]}
+    - {name: reference-unseen, train: &reference [model.reference=nearest, train.steps=12495]}
     - {name: reference-unseen-random, train: *reference, eval: {reference: random}}
     - {name: plain-seen, train: *plain, eval: {data: generalization-data/meshes/train.h5, limit: 32}}
     - {name: reference-seen, train: *reference, eval: {data: generalization-data/meshes/train.h5, limit: 32}}
