@@ -98,6 +98,24 @@ std::string split_table(const std::vector<NamedEval>& evals, const std::vector<n
   return any ? md.str() : "";
 }
 
+// model.reference rows: how far each generation lies from the mesh it edited,
+// against a copy of that mesh (ratio 1: it copied).
+std::string reference_table(const std::vector<NamedEval>& evals, const std::vector<nlohmann::json>& summaries) {
+  std::ostringstream md;
+  md << "\n| | references | generation to reference (x10^-2) | a copy of it (x10^-2) | per-shape ratio |\n|---|---|---|---|---|\n";
+  bool any = false;
+  for (std::size_t i = 0; i < evals.size(); ++i) {
+    const nlohmann::json& s = summaries[i];
+    if (!s.contains("reference") || !s["reference"].is_object()) continue;
+    const nlohmann::json& r = s["reference"];
+    md << "| " << evals[i].name << " | " << r.value("pick", std::string()) << " | " << cell_of(s, number(r, "cd"), "reference_cd", 100)
+       << " | " << cell_of(s, number(r, "floor"), "reference_floor", 100) << " | " << cell_of(s, number(r, "ratio"), "reference_ratio")
+       << " |\n";
+    any = true;
+  }
+  return any ? md.str() : "";
+}
+
 // Per shape, each row against its retrieval row and against the first row
 // (when they evaluated the same shapes), paired.
 std::string paired_table(const std::vector<NamedEval>& evals, const std::vector<nlohmann::json>& summaries) {
@@ -158,7 +176,7 @@ std::string compare_evaluations(const std::vector<NamedEval>& evals) {
          << " | " << cell_of(s, number(r, "f_ratio"), "retrieval_f_ratio") << " | | |\n";
     }
   }
-  md << split_table(evals, summaries) << paired_table(evals, summaries);
+  md << split_table(evals, summaries) << reference_table(evals, summaries) << paired_table(evals, summaries);
   md << "\nBrackets: 95% bootstrap intervals over samples. CD / floor: 1 is a perfect copy (the ground truth against a "
         "resampling of itself). A retrieval row: the training mesh whose cloud is nearest each evaluated cloud, the "
         "lookup table a model must beat. Paired rows: per shape, CD of the row minus CD of what it is against (negative: the "

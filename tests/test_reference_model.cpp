@@ -20,6 +20,7 @@
 #include "eval/evaluator.hpp"
 #include "eval/report.hpp"
 #include "eval/run_probe.hpp"
+#include "eval/summary_compare.hpp"
 #include "eval/retrieval.hpp"
 #include "model/mesh_generation.hpp"
 #include "model/mesh_lm.hpp"
@@ -313,6 +314,9 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   const EvalSummary random = run_evaluation(o);
   CHECK(random.reference_pick == "random");
   for (const auto& r : random.rows) CHECK(r.reference_uid != r.uid);
+  const std::string table = compare_evaluations({{"nearest", dir.path("eval")}, {"random", dir.path("eval-random")}});
+  CHECK_THAT(table, Catch::Contains("| nearest | nearest | ") && Catch::Contains("| random | random | ") &&
+                        Catch::Contains("generation to reference"));
   o.reference = "nearer";
   CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--reference must be nearest or random"));
 
