@@ -86,12 +86,16 @@ int run_generate(const GenerateOptions& o) {
     ro.seed = o.sampling.seed;
     retrieval = std::make_unique<RetrievalIndex>(o.retrieval, ro);
   }
-  // model.reference: each input edits its retrieved training mesh.
+  // Each input's nearest training mesh, looked up once: the hybrid's extra
+  // candidate, and for model.reference the mesh the input edits.
+  std::vector<RetrievalMatch> retrieved_match;
+  if (retrieval)
+    for (const PointCloud& cloud : clouds) retrieved_match.push_back(retrieval->nearest_cloud(cloud_in_mesh_frame(cloud)));
   std::vector<QuantizedMesh> references;
   if (generator.config().has_reference()) {
     MESHLM_CHECK(retrieval, o.checkpoint << " edits a reference (model.reference: nearest): give the training split with --retrieval TRAIN.h5");
     for (std::size_t i = 0; i < clouds.size(); ++i) {
-      const RetrievalMatch m = retrieval->nearest_cloud(cloud_in_mesh_frame(clouds[i]));
+      const RetrievalMatch& m = retrieved_match[i];
       references.push_back(quantize_and_clean(retrieval->mesh(m.index), generator.config().bins, m.uid));
       std::printf("%s: reference: training mesh '%s'\n", inputs[i].c_str(), m.uid.c_str());
     }
@@ -114,7 +118,7 @@ int run_generate(const GenerateOptions& o) {
     }
     if (retrieval) {
       // The nearest training mesh, as the model would emit it, scored as one more candidate.
-      const RetrievalMatch m = retrieval->nearest_cloud(cloud_in_mesh_frame(clouds[i]));
+      const RetrievalMatch& m = retrieved_match[i];
       Mesh retrieved = retrieval->mesh(m.index);
       try {
         retrieved = dequantize(quantize_and_clean(retrieved, generator.config().bins, m.uid));
