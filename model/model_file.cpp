@@ -1,6 +1,8 @@
 #include "model/model_file.hpp"
 
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
@@ -41,6 +43,10 @@ MeshLM load_model(const std::string& path, const std::string& config_path) {
 }
 
 namespace {
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
 
 // The model file behind a setting's path, errors prefixed with the setting.
 std::string model_file_of(const std::string& path, const char* key) {
@@ -93,12 +99,37 @@ void load_all_weights(MeshLMImpl& model, const std::string& path) {
   MESHLM_CHECK(stored->tokenizer == run.tokenizer && stored->bins == run.bins,
                "train.init: " << file_path << " was trained with tokenizer " << stored->tokenizer << " at " << stored->bins
                               << " bins; this run has " << run.tokenizer << " at " << run.bins);
+  // A plain model may start a reference model (issue 41: the plain model
+  // already generates; the fine-tuning teaches it to read a reference).
+  const bool grows = run.has_reference() && !stored->has_reference();
+  MESHLM_CHECK(grows || stored->has_reference() == run.has_reference(),
+               "train.init: " << file_path << " was trained with model.reference " << stored->reference
+                              << "; this run has " << run.reference << " (a reference model cannot start a plain one)");
   // Loaded into a copy first, so that a mismatch leaves the model as it was.
-  MeshLM staging(run);
+  MeshLM staging(grows ? *stored : run);
   load_weights(*staging, file, file_path);
-  torch::NoGradGuard no_grad;
   const auto source = module_tensors(*staging);
-  for (auto& [name, target] : module_tensors(model)) target.copy_(source.at(name));
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> copies;  // (target rows, source)
+  for (auto& [name, target] : module_tensors(model)) {
+    auto it = source.find(name);
+    if (it == source.end()) {
+      // Only the reference's own segment embedding is new; it keeps its initialisation.
+      MESHLM_CHECK(grows && name.rfind("reference_embed.", 0) == 0,
+                   "train.init: " << file_path << " has no tensor '" << name << "'");
+      continue;
+    }
+    const torch::Tensor& from = it->second;
+    // The reference's positions come after the plain model's: its rows are
+    // copied and the new ones keep their initialisation.
+    const bool more_positions = grows && ends_with(name, ".embed_positions.weight") && from.dim() == 2 &&
+                                target.dim() == 2 && from.size(0) < target.size(0) && from.size(1) == target.size(1);
+    MESHLM_CHECK(more_positions || from.sizes() == target.sizes(), "train.init: " << file_path << ": tensor '" << name << "' has shape "
+                                                                                  << from.sizes() << ", this run's is "
+                                                                                  << target.sizes());
+    copies.emplace_back(more_positions ? target.narrow(0, 0, from.size(0)) : target, from);
+  }
+  torch::NoGradGuard no_grad;
+  for (auto& [target, from] : copies) target.copy_(from);
 }
 
 }  // namespace meshlm

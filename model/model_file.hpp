@@ -25,8 +25,10 @@ void load_encoder_weights(MeshLMImpl& model, const std::string& path);
 // train.init: every weight from a meshlm model file (a run folder, a
 // checkpoint folder or a model file) written for the same model: the same
 // tokenizer and alphabet, and every tensor's shape. A fresh optimizer and
-// schedule start from it (a fine-tuning), unlike --resume. Throws naming
-// the file and what differs, before any weight is changed.
+// schedule start from it (a fine-tuning), unlike --resume. A plain model
+// may start a model.reference one: its position rows and the reference's
+// segment embedding, which the plain model lacks, keep their initialisation.
+// Throws naming the file and what differs, before any weight is changed.
 void load_all_weights(MeshLMImpl& model, const std::string& path);
 
 }  // namespace meshlm

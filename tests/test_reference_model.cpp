@@ -25,6 +25,7 @@
 #include "model/mesh_generation.hpp"
 #include "model/mesh_lm.hpp"
 #include "model/model_file.hpp"
+#include "model/weights.hpp"
 #include "model/teacher_forcing.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_assets.hpp"
@@ -157,6 +158,46 @@ TEST_CASE("model.reference: a reference too long is refused whole, a plain model
   // The option travels with the model file's config.
   CHECK(ModelConfig::from_yaml_text(mc.to_yaml(), "test").reference == "nearest");
   CHECK(ModelConfig::from_yaml_text(plain_config.to_yaml(), "test").reference == "none");
+}
+
+TEST_CASE("model.reference: train.init from a plain model copies its weights, new rows keep theirs, the reverse is refused",
+          "[reference][model][bad-input]") {
+  TempDir dir;
+  const ModelConfig mc = reference_config();
+  ModelConfig plain_config = mc;
+  plain_config.reference = "none";
+  torch::manual_seed(5);
+  MeshLM plain(plain_config);
+  save_model(*plain, dir.path("plain.safetensors"));
+  torch::manual_seed(6);
+  MeshLM model(mc);
+  std::map<std::string, torch::Tensor> kept;
+  for (const auto& [name, t] : module_tensors(*model)) kept[name] = t.clone();
+  load_all_weights(*model, dir.path("plain.safetensors"));
+
+  const auto source = module_tensors(*plain);
+  const std::string positions = "transformer.model.decoder.embed_positions.weight";
+  REQUIRE(source.count(positions) == 1);
+  for (const auto& [name, t] : module_tensors(*model)) {
+    INFO(name);
+    if (name == "reference_embed.weight") {
+      CHECK(torch::equal(t, kept.at(name)));  // new: its initialisation
+    } else if (name == positions) {
+      const int64_t rows = source.at(name).size(0);
+      CHECK(t.size(0) == rows + mc.reference_positions());
+      CHECK(torch::equal(t.narrow(0, 0, rows), source.at(name)));
+      CHECK(torch::equal(t.narrow(0, rows, t.size(0) - rows), kept.at(name).narrow(0, rows, t.size(0) - rows)));
+    } else {
+      CHECK(torch::equal(t, source.at(name)));
+    }
+  }
+
+  // A reference model cannot start a plain one, and nothing is changed when refused.
+  save_model(*model, dir.path("reference.safetensors"));
+  const torch::Tensor plain_positions = module_tensors(*plain).at(positions).clone();
+  CHECK_THROWS_WITH(load_all_weights(*plain, dir.path("reference.safetensors")),
+                    Catch::Contains("train.init:") && Catch::Contains("model.reference nearest"));
+  CHECK(torch::equal(module_tensors(*plain).at(positions), plain_positions));
 }
 
 TEST_CASE("model.reference: generation reproduces for a seed, whatever the batch and its references' lengths",
