@@ -5,7 +5,10 @@
 // each row's keys and values) at the memory bandwidth measured in the same
 // run, and its FLOPs at the GEMM rate measured in the same run; the CPU's
 // FMA peak (bench/machine_peak.hpp) heads the output, and each step's
-// model arithmetic is printed as a share of it.
+// model arithmetic is printed as a share of it. Each batch runs with ATen's
+// float32 products (BLAS packs the weights at every call) and with weights
+// packed once (model/packed_linear.hpp), alternating round by round, and
+// prints the ratio.
 //
 //   build/bench/bench_generation [--model tiny|opt-125m] [--tokens N] [--batches 1,4,16] [--rounds R]
 #include <torch/torch.h>
@@ -22,6 +25,7 @@
 #include "bench/machine_peak.hpp"
 #include "core/statistics.hpp"
 #include "model/generator.hpp"
+#include "model/packed_linear.hpp"
 
 using namespace meshlm;
 using Clock = std::chrono::steady_clock;
@@ -58,7 +62,8 @@ double gemm_gflops(int m, int k, int n) {
 
 // The model alone: start + `tokens` cached steps at batch b, no mask, no
 // sampling. Returns ms per step.
-double raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens) {
+double raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool packed) {
+  PackedWeightsScope scope(*model->transformer, packed);
   const int64_t b = prefix.size(0);
   const torch::Tensor tok = torch::full({b}, 10, torch::kLong), role = torch::full({b}, 7, torch::kLong);
   KVCache cache;
@@ -116,27 +121,37 @@ int main(int argc, char** argv) {
   const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
   std::printf("%s", bench::describe(peak).c_str());
   std::printf("read bandwidth %.1f GB/s (sum of 256 MB)\n", bandwidth);
-  std::printf("%6s %12s %9s %12s %12s %12s %12s %10s %8s\n", "batch", "tokens/s", "x batch1", "ms/step", "model ms", "roofline ms",
-              "GEMM GF/s", "bytes/step", "of peak");
-  double base = 0;
+  std::printf("packed kernel at batch 16: %s\n", [&] {
+    const PackedLinear probe(model->transformer->lm_head->weight, torch::Tensor());
+    const std::string k = probe.kernel(16);
+    return k.empty() ? std::string("none (torch::linear)") : k;
+  }().c_str());
+  for (const char* when : {"first", "again"}) {
+    const auto t0 = Clock::now();
+    PackedWeightsScope scope(*model->transformer, true);
+    std::printf("packing every decoder weight (%s): %.1f ms\n", when, seconds_since(t0) * 1e3);
+  }
+  std::printf("%6s %8s %12s %9s %12s %12s %12s %12s %10s %8s\n", "batch", "weights", "tokens/s", "x batch1", "ms/step", "model ms",
+              "roofline ms", "GEMM GF/s", "bytes/step", "of peak");
+  double base[2] = {0, 0};
   for (int b : batches) {
     const torch::Tensor prefix_t = model->encode_prefix(torch::rand({b, 256, 6}) - 0.5);
     SamplingOptions opt;
     opt.max_tokens = tokens;
-    std::vector<double> rates;
+    std::vector<double> rates[2], raw[2];  // [0] ATen, [1] packed, alternating
     for (int r = 0; r < rounds; ++r) {
-      opt.seed = static_cast<uint64_t>(r);
-      const auto t0 = Clock::now();
-      const std::vector<Generated> out = generate(model, *tokenizer, prefix_t, opt);
-      const double s = seconds_since(t0);
-      long n = 0;
-      for (const Generated& g : out) n += g.steps;
-      rates.push_back(n / s);
+      for (int packed = 0; packed < 2; ++packed) {
+        opt.seed = static_cast<uint64_t>(r);
+        opt.packed_weights = packed == 1;
+        const auto t0 = Clock::now();
+        const std::vector<Generated> out = generate(model, *tokenizer, prefix_t, opt);
+        const double s = seconds_since(t0);
+        long n = 0;
+        for (const Generated& g : out) n += g.steps;
+        rates[packed].push_back(n / s);
+        raw[packed].push_back(raw_step_ms(model, prefix_t, tokens, packed == 1));
+      }
     }
-    const double rate = median(rates);
-    std::vector<double> raw;
-    for (int r = 0; r < rounds; ++r) raw.push_back(raw_step_ms(model, prefix_t, tokens));
-    if (base == 0) base = rate;
     // Per step: every weight but the embeddings' unused rows once, each row's
     // keys and values of every layer (float32).
     const double kv_bytes = b * mean_length * d * 4 * 2 * layers;
@@ -144,13 +159,22 @@ int main(int argc, char** argv) {
     const double gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn);
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
     const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
-    // The decoder step's arithmetic per second against the float32 FMA peak.
-    const double step_gflops = flops / (median(raw) * 1e-3) / 1e9;
-    std::printf("%6d %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM %7.1f%%\n", b, rate, rate / base, b / rate * 1e3, median(raw),
-                roofline_ms, gemm, bytes / 1e6, peak.float32_all_cores > 0 ? 100 * step_gflops / peak.float32_all_cores : 0.0);
+    for (int packed = 0; packed < 2; ++packed) {
+      const double rate = median(rates[packed]);
+      if (base[packed] == 0) base[packed] = rate;
+      // The decoder step's arithmetic per second against the float32 FMA peak.
+      const double step_gflops = flops / (median(raw[packed]) * 1e-3) / 1e9;
+      std::printf("%6d %8s %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM %7.1f%%\n", b, packed ? "packed" : "aten", rate,
+                  rate / base[packed], b / rate * 1e3, median(raw[packed]), roofline_ms, gemm, bytes / 1e6,
+                  peak.float32_all_cores > 0 ? 100 * step_gflops / peak.float32_all_cores : 0.0);
+    }
+    std::vector<double> ratios;
+    for (int r = 0; r < rounds; ++r) ratios.push_back(rates[1][r] / rates[0][r]);
+    std::printf("%6d %8s %12.2fx (median of the rounds' packed / aten tokens/s; model step %.2fx)\n", b, "ratio", median(ratios),
+                median(raw[0]) / median(raw[1]));
   }
   std::printf("(medians of %d runs per batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
-              "alone; roofline = max(bytes / bandwidth, FLOPs / GEMM "
+              "alone; roofline = max(bytes / bandwidth, FLOPs / ATen's GEMM "
               "rate at that batch); of peak: the model step's FLOPs per second against the float32 FMA peak on all cores)\n", rounds);
   return 0;
 }

@@ -17,8 +17,14 @@ add_library(meshlm_model
   teacher_forcing.cpp
   occupancy.cpp
   candidates.cpp
+  packed_linear.cpp
 )
-target_link_libraries(meshlm_model PUBLIC meshlm_data meshlm_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+# oneDNN (libdnnl-dev): the library LibTorch already runs on, for matmuls
+# whose weights are packed once (packed_linear.cpp alone includes it).
+find_path(DNNL_INCLUDE_DIR oneapi/dnnl/dnnl.hpp REQUIRED)
+find_library(DNNL_LIBRARY dnnl REQUIRED)
+target_link_libraries(meshlm_model PUBLIC meshlm_data meshlm_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json ${DNNL_LIBRARY})
+target_include_directories(meshlm_model PRIVATE ${DNNL_INCLUDE_DIR})
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})
 target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)
 # The attention's row kernels: `omp simd` reductions (no OpenMP runtime), no

@@ -49,7 +49,7 @@ torch::Tensor recompute_last(MeshLM& model, const torch::Tensor& prefix, const t
   const torch::Tensor segment = torch::cat({torch::zeros({b, p}, torch::kLong), torch::ones({b, l}, torch::kLong)}, 1);
   const torch::Tensor positions = torch::arange(p + l, torch::kLong).unsqueeze(0).expand({b, p + l});
   const torch::Tensor h = decoder->forward(x, segment, positions, {}, nullptr);
-  return model->transformer->lm_head(h.index({torch::indexing::Slice(), -1}));
+  return model->transformer->logits(h.index({torch::indexing::Slice(), -1}));
 }
 
 // The decoder's state for the rows still generating: with the cache, its
@@ -105,6 +105,8 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
                                 const SamplingOptions& options) {
   torch::NoGradGuard no_grad;
   AutocastScope autocast(options.bfloat16);
+  // Packing pays once per generation; bfloat16 products stay ATen's.
+  PackedWeightsScope packed(*model->transformer, options.packed_weights && !options.bfloat16);
   const int64_t batch = prefix.size(0);
   const int vocab = model->vocab_size();
   MESHLM_CHECK(tokenizer.alphabet_size() + kTokenShift == vocab,

@@ -12,6 +12,9 @@ namespace meshlm {
 struct MeshGenerator::State {
   MeshLM model{nullptr};
   std::unique_ptr<Tokenizer> tokenizer;
+  // The loaded weights never change: packed at the first float32
+  // generation, for every later one (declared after the model: dropped first).
+  std::unique_ptr<PackedWeightsScope> packed;
 };
 
 MeshGenerator::MeshGenerator(const std::string& weights, const std::string& config_path)
@@ -46,6 +49,11 @@ std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vecto
                    << references.size() << " for " << inputs.size() << " inputs");
   if (inputs.empty()) return {};
   torch::NoGradGuard no_grad;
+  if (!options.packed_weights || options.bfloat16) {
+    state_->packed.reset();  // ATen's products asked for
+  } else if (!state_->packed) {
+    state_->packed = std::make_unique<PackedWeightsScope>(*state_->model->transformer, true);
+  }
   // Each prefix encoded on its own: the same numbers as one at a time, and
   // clouds of different sizes need no padding.
   std::vector<torch::Tensor> prefixes;

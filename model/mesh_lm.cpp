@@ -107,7 +107,7 @@ torch::Tensor MeshLMImpl::encode_prefix(const torch::Tensor& points, const torch
 
 torch::Tensor MeshLMImpl::decoder_logits(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
                                          const torch::Tensor& key_mask, KVCache* cache) {
-  return transformer->lm_head(transformer->model->decoder->forward(x, segment, positions, key_mask, cache));
+  return transformer->logits(transformer->model->decoder->forward(x, segment, positions, key_mask, cache));
 }
 
 LossOutput MeshLMImpl::forward(const torch::Tensor& points, const TokenBatch& batch, const torch::Tensor& face_ids) {
@@ -188,7 +188,7 @@ LossOutput MeshLMImpl::forward_packed(const torch::Tensor& points, const PackedT
   auto row = [](const std::vector<int64_t>& v) { return torch::tensor(v, torch::kLong).unsqueeze(0); };
   const torch::Tensor hidden = decoder->forward(torch::cat(pieces, 1), row(segment), row(positions), {}, nullptr, row(sample_ids));
   // The LM head only where a token is predicted.
-  const torch::Tensor logits = transformer->lm_head(hidden.index_select(1, torch::tensor(predicting, torch::kLong)));
+  const torch::Tensor logits = transformer->logits(hidden.index_select(1, torch::tensor(predicting, torch::kLong)));
   return token_loss(logits, packed.tokens, packed.tokens.numel());
 }
 

@@ -48,9 +48,9 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
   const int64_t b = x.size(0), t = x.size(1), hidden = x.size(2), d = hidden / heads_;
   auto split = [&](const torch::Tensor& y) { return y.view({b, t, heads_, d}).transpose(1, 2); };
   // OPT scales the query projection by head_dim^-0.5 before the product.
-  torch::Tensor q = split(q_proj(x) * (1.0 / std::sqrt(static_cast<double>(d))));
-  torch::Tensor k = split(k_proj(x));
-  torch::Tensor v = split(v_proj(x));
+  torch::Tensor q = split(run_linear(q_proj, packed_q_, x) * (1.0 / std::sqrt(static_cast<double>(d))));
+  torch::Tensor k = split(run_linear(k_proj, packed_k_, x));
+  torch::Tensor v = split(run_linear(v_proj, packed_v_, x));
   if (cache) std::tie(k, v) = cache->append(k, v);
   AttentionOptions opt;
   opt.causal = true;
@@ -60,7 +60,14 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
   opt.training = is_training();
   opt.fused = fused_;
   torch::Tensor out = attention(q, k, v, opt).transpose(1, 2).reshape({b, t, hidden});
-  return out_proj(out);
+  return run_linear(out_proj, packed_out_, out);
+}
+
+void OptAttentionImpl::set_packed(bool on) {
+  packed_q_ = on ? pack_linear(q_proj) : nullptr;
+  packed_k_ = on ? pack_linear(k_proj) : nullptr;
+  packed_v_ = on ? pack_linear(v_proj) : nullptr;
+  packed_out_ = on ? pack_linear(out_proj) : nullptr;
 }
 
 OptLayerImpl::OptLayerImpl(const DecoderConfig& c) : pre_ln_(c.pre_layer_norm), dropout_(c.dropout) {
@@ -78,10 +85,20 @@ torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_ma
   x = x + h;
   if (!pre_ln_) x = self_attn_layer_norm(x);
   h = pre_ln_ ? final_layer_norm(x) : x;
-  h = torch::dropout(fc2(torch::relu(fc1(h))), dropout_, is_training());
+  h = torch::dropout(run_linear(fc2, packed_fc2_, torch::relu(run_linear(fc1, packed_fc1_, h))), dropout_, is_training());
   x = x + h;
   if (!pre_ln_) x = final_layer_norm(x);
   return x;
+}
+
+void OptLayerImpl::set_packed(bool on) {
+  self_attn->set_packed(on);
+  packed_fc1_ = on ? pack_linear(fc1) : nullptr;
+  packed_fc2_ = on ? pack_linear(fc2) : nullptr;
+}
+
+void OptDecoderImpl::set_packed(bool on) {
+  for (std::size_t i = 0; i < layers->size(); ++i) layers[i]->as<OptLayer>()->set_packed(on);
 }
 
 OptDecoderImpl::OptDecoderImpl(const DecoderConfig& c, int vocab_size, int num_roles, int max_positions)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/model_config.hpp"
+#include "model/packed_linear.hpp"
 
 namespace meshlm {
 
@@ -44,12 +45,15 @@ class OptAttentionImpl : public torch::nn::Module {
   // x: (B, T, hidden). With a cache, appends this step's keys and values.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_mask, LayerCache* cache,
                         const torch::Tensor& sample_ids = {});
+  // Packed snapshots of the projections, used without gradients (set_packed(false) drops them).
+  void set_packed(bool on);
 
  private:
   int heads_;
   double dropout_;
   bool fused_;
   torch::nn::Linear q_proj{nullptr}, k_proj{nullptr}, v_proj{nullptr}, out_proj{nullptr};
+  std::shared_ptr<const PackedLinear> packed_q_, packed_k_, packed_v_, packed_out_;
 };
 TORCH_MODULE(OptAttention);
 
@@ -58,6 +62,7 @@ class OptLayerImpl : public torch::nn::Module {
   OptLayerImpl(const DecoderConfig& c);
   torch::Tensor forward(torch::Tensor x, const torch::Tensor& key_mask, LayerCache* cache,
                         const torch::Tensor& sample_ids = {});
+  void set_packed(bool on);
 
  private:
   bool pre_ln_;
@@ -65,6 +70,7 @@ class OptLayerImpl : public torch::nn::Module {
   OptAttention self_attn{nullptr};
   torch::nn::LayerNorm self_attn_layer_norm{nullptr}, final_layer_norm{nullptr};
   torch::nn::Linear fc1{nullptr}, fc2{nullptr};
+  std::shared_ptr<const PackedLinear> packed_fc1_, packed_fc2_;
 };
 TORCH_MODULE(OptLayer);
 
@@ -85,6 +91,7 @@ class OptDecoderImpl : public torch::nn::Module {
                         const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids = {});
 
   int hidden() const { return hidden_; }
+  void set_packed(bool on);
 
  private:
   int hidden_;
@@ -112,7 +119,39 @@ struct OptCausalLMImpl : torch::nn::Module {
         lm_head(register_module("lm_head", torch::nn::Linear(torch::nn::LinearOptions(c.hidden, vocab_size).bias(false)))) {}
   OptModel model;
   torch::nn::Linear lm_head;
+  // Logits of hidden states h (..., hidden), through the packed head when set.
+  torch::Tensor logits(const torch::Tensor& h) { return run_linear(lm_head, packed_lm_head_, h); }
+  // Every linear of the decoder and the head packed (on) or not (off).
+  void set_packed(bool on) {
+    model->decoder->set_packed(on);
+    packed_lm_head_ = on ? pack_linear(lm_head) : nullptr;
+    packed_ = on;
+  }
+  bool packed() const { return packed_; }
+
+ private:
+  std::shared_ptr<const PackedLinear> packed_lm_head_;
+  bool packed_ = false;
 };
 TORCH_MODULE(OptCausalLM);
+
+// While it lives, the decoder's linears run on packed copies of the
+// weights, taken here and dropped on the way out, so the weights may change
+// after it but not during it. Inside a scope already open (a loaded model's,
+// model/mesh_generation.cpp) another one changes nothing: packed once per load.
+class PackedWeightsScope {
+ public:
+  PackedWeightsScope(OptCausalLMImpl& model, bool enabled) : model_(enabled && !model.packed() ? &model : nullptr) {
+    if (model_) model_->set_packed(true);
+  }
+  ~PackedWeightsScope() {
+    if (model_) model_->set_packed(false);
+  }
+  PackedWeightsScope(const PackedWeightsScope&) = delete;
+  PackedWeightsScope& operator=(const PackedWeightsScope&) = delete;
+
+ private:
+  OptCausalLMImpl* model_;
+};
 
 }  // namespace meshlm

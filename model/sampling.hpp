@@ -17,6 +17,9 @@ struct SamplingOptions {
   int max_tokens = 0;   // mesh tokens after bos; 0: what the positions allow
   std::uint64_t seed = 0;
   bool bfloat16 = false;  // autocast: bfloat16 products and KV cache
+  // float32: the decoder's weights packed once for the kernel (oneDNN
+  // matmul, model/packed_linear.hpp) instead of by BLAS at every product.
+  bool packed_weights = true;
   // Samples drawn per input; the one whose surface lies nearest the input
   // cloud is kept (model/candidates.hpp). 1: today's single sample.
   int candidates = 1;

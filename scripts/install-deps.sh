@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   cmake g++ make ccache pkg-config
-  libtorch-dev libopenblas0-openmp libgloo-dev
+  libtorch-dev libopenblas0-openmp libgloo-dev libdnnl-dev
   libeigen3-dev libhdf5-dev libyaml-cpp-dev libopenmesh-dev
   nlohmann-json3-dev libcli11-dev
   libopenvdb-dev libboost-dev libtinygltf-dev libnanoflann-dev libassimp-dev

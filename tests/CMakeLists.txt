@@ -68,6 +68,7 @@ add_executable(meshlm_model_tests
   test_self_sample.cpp
   test_occupancy_metrics.cpp
   test_reference_model.cpp
+  test_packed_linear.cpp
 )
 target_link_libraries(meshlm_model_tests PRIVATE meshlm_model meshlm_trainer meshlm_eval meshlm_sweep meshlm_prepare Catch2::Catch2
                       nlohmann_json::nlohmann_json)

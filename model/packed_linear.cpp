@@ -1,0 +1,143 @@
+#include "model/packed_linear.hpp"
+
+#include <map>
+#include <mutex>
+
+#include <ATen/autocast_mode.h>
+#include <oneapi/dnnl/dnnl.hpp>
+
+#include "core/error.hpp"
+
+namespace meshlm {
+
+namespace {
+
+using dnnl::memory;
+using tag = memory::format_tag;
+using dt = memory::data_type;
+
+dnnl::engine& cpu_engine() {
+  static dnnl::engine engine(dnnl::engine::kind::cpu, 0);
+  return engine;
+}
+
+// The layout is chosen at this row count: a decode step's batch.
+constexpr int64_t kLayoutRows = 16;
+
+bool reference_kernel(const std::string& impl) { return impl.find("ref") != std::string::npos; }
+
+}  // namespace
+
+struct PackedLinear::Impl {
+  int64_t in = 0, out = 0;
+  torch::Tensor weight, bias;  // the layer's, for the fallback and the bias
+  memory::desc packed_desc;
+  memory packed;  // W^T (in, out) in the kernel's layout
+  memory bias_memory;
+  struct Kernel {
+    bool packed = false;
+    dnnl::matmul matmul;
+    std::string impl;
+  };
+  mutable std::mutex mutex;
+  mutable std::map<int64_t, Kernel> kernels;  // by row count
+
+  dnnl::matmul::primitive_desc describe(int64_t rows, const memory::desc& weights) const {
+    const memory::desc src({rows, in}, dt::f32, tag::ab), dst({rows, out}, dt::f32, tag::ab);
+    const dnnl::matmul::desc d = bias.defined() ? dnnl::matmul::desc(src, weights, memory::desc({1, out}, dt::f32, tag::ab), dst)
+                                                : dnnl::matmul::desc(src, weights, dst);
+    return dnnl::matmul::primitive_desc(d, cpu_engine());
+  }
+
+  const Kernel& kernel_for(int64_t rows) const {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = kernels.find(rows);
+    if (it != kernels.end()) return it->second;
+    Kernel k;
+    if (packed_desc) {
+      try {
+        const dnnl::matmul::primitive_desc pd = describe(rows, packed_desc);
+        k.impl = pd.impl_info_str();
+        k.packed = !reference_kernel(k.impl);
+        if (k.packed) k.matmul = dnnl::matmul(pd);
+      } catch (const dnnl::error&) {
+        k.packed = false;  // no kernel reads this layout at this row count
+      }
+    }
+    if (!k.packed) k.impl.clear();
+    return kernels.emplace(rows, std::move(k)).first->second;
+  }
+};
+
+PackedLinear::PackedLinear(const torch::Tensor& weight, const torch::Tensor& bias) : impl_(std::make_unique<Impl>()) {
+  MESHLM_CHECK(weight.dim() == 2 && weight.scalar_type() == torch::kFloat32, "PackedLinear: float32 (out, in) weights, got "
+                                                                                << weight.sizes() << " " << weight.scalar_type());
+  Impl& m = *impl_;
+  m.out = weight.size(0);
+  m.in = weight.size(1);
+  // The fallback and the bias read the layer's own tensors (no copy of the
+  // weights): nothing may change them while they are packed.
+  m.weight = weight.detach().contiguous();
+  if (bias.defined()) m.bias = bias.detach().contiguous();
+  try {
+    const dnnl::matmul::primitive_desc pd = m.describe(kLayoutRows, memory::desc({m.in, m.out}, dt::f32, tag::any));
+    if (reference_kernel(pd.impl_info_str())) return;  // torch::linear is faster
+    m.packed_desc = pd.weights_desc();
+    m.packed = memory(m.packed_desc, cpu_engine());
+    // W^T (in, out) row-major first: oneDNN's reorder from W's own layout
+    // (W^T column-major) measured 2.4 s for opt-125m's decoder.
+    const torch::Tensor transposed = m.weight.t().contiguous();
+    memory plain({{m.in, m.out}, dt::f32, tag::ab}, cpu_engine(), transposed.data_ptr<float>());
+    dnnl::stream stream(cpu_engine());
+    dnnl::reorder(plain, m.packed).execute(stream, plain, m.packed);
+    stream.wait();
+    if (m.bias.defined()) m.bias_memory = memory({{1, m.out}, dt::f32, tag::ab}, cpu_engine(), m.bias.data_ptr<float>());
+  } catch (const dnnl::error&) {
+    m.packed_desc = memory::desc();  // oneDNN has no matmul here: torch::linear throughout
+  }
+}
+
+PackedLinear::~PackedLinear() = default;
+
+torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
+  const Impl& m = *impl_;
+  MESHLM_CHECK(x.size(-1) == m.in, "PackedLinear: input of " << x.size(-1) << " features, the layer takes " << m.in);
+  const int64_t rows = x.numel() / m.in;
+  const Impl::Kernel& k = m.kernel_for(rows);
+  if (!k.packed || x.scalar_type() != torch::kFloat32) return torch::linear(x, m.weight, m.bias);
+  const torch::Tensor src = x.contiguous();
+  std::vector<int64_t> shape = x.sizes().vec();
+  shape.back() = m.out;
+  torch::Tensor dst = torch::empty(shape, x.options());
+  memory src_memory({{rows, m.in}, dt::f32, tag::ab}, cpu_engine(), src.data_ptr<float>());
+  memory dst_memory({{rows, m.out}, dt::f32, tag::ab}, cpu_engine(), dst.data_ptr<float>());
+  std::unordered_map<int, memory> args = {{DNNL_ARG_SRC, src_memory}, {DNNL_ARG_WEIGHTS, m.packed}, {DNNL_ARG_DST, dst_memory}};
+  if (m.bias.defined()) args.emplace(DNNL_ARG_BIAS, m.bias_memory);
+  dnnl::stream stream(cpu_engine());
+  k.matmul.execute(stream, args);
+  stream.wait();
+  return dst;
+}
+
+std::string PackedLinear::kernel(int64_t rows) const { return impl_->kernel_for(rows).impl; }
+
+std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer) {
+  if (!packed_linear_available() || layer->weight.scalar_type() != torch::kFloat32) return nullptr;
+  return std::make_shared<const PackedLinear>(layer->weight, layer->bias);
+}
+
+torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
+                         const torch::Tensor& x) {
+  if (packed && !torch::GradMode::is_enabled() && !at::autocast::is_cpu_enabled()) return packed->forward(x);
+  return layer.ptr()->forward(x);
+}
+
+bool packed_linear_available() {
+  static const bool available = [] {
+    const PackedLinear probe(torch::zeros({64, 64}), torch::Tensor());
+    return !probe.kernel(kLayoutRows).empty();
+  }();
+  return available;
+}
+
+}  // namespace meshlm

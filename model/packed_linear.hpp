@@ -1,0 +1,49 @@
+// y = x W^T + b with W reordered once into the layout oneDNN's matmul
+// kernel reads (issue 39, part 3). ATen's float32 linear calls BLAS, which
+// packs W again at every call: at batch 16 that packing is most of an
+// opt-125m decode step (docs/evaluation.md). A PackedLinear holds a packed
+// copy of W: it does not follow later changes of the layer's weights, so it
+// lives while they stay fixed (one generation, or a loaded model's life;
+// PackedWeightsScope in model/opt_decoder.hpp), not across optimizer steps.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <torch/torch.h>
+
+namespace meshlm {
+
+class PackedLinear {
+ public:
+  // Float32 weights (out, in), packed here, and bias (out) or undefined.
+  PackedLinear(const torch::Tensor& weight, const torch::Tensor& bias);
+  ~PackedLinear();
+  PackedLinear(const PackedLinear&) = delete;
+  PackedLinear& operator=(const PackedLinear&) = delete;
+
+  // x (..., in), float32, no autograd. Rows of a count whose kernel would
+  // not read the packed layout (or is oneDNN's reference code) go through
+  // torch::linear, so the result is always right.
+  torch::Tensor forward(const torch::Tensor& x) const;
+  // The oneDNN implementation chosen for `rows` rows ("" when torch::linear is used).
+  std::string kernel(int64_t rows) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A snapshot of `layer` packed (nullptr when packing would not help here).
+std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer);
+
+// `layer`'s product, through `packed` when it is set, nothing records
+// gradients and no autocast changes the product's type; else `layer` itself.
+torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
+                         const torch::Tensor& x);
+
+// Whether this build and CPU give packed matmuls a kernel that is not
+// oneDNN's reference code at a typical decode shape.
+bool packed_linear_available();
+
+}  // namespace meshlm

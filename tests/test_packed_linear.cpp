@@ -1,0 +1,122 @@
+// Weights packed once (issue 39, part 3): a packed product equals ATen's
+// float32 linear, generation with packed weights equals generation without,
+// and the packed snapshots live for one generation only.
+#include <catch2/catch.hpp>
+
+#include "model/generator.hpp"
+#include "model/mesh_generation.hpp"
+#include "model/model_file.hpp"
+#include "model/packed_linear.hpp"
+#include "tests/temp_dir.hpp"
+#include "tests/tiny_model_config.hpp"
+
+using namespace meshlm;
+
+TEST_CASE("packed linear: equals torch::linear at decode and prefill row counts, with and without bias", "[packed][model]") {
+  torch::manual_seed(1);
+  torch::NoGradGuard no_grad;
+  for (const bool with_bias : {true, false}) {
+    for (const auto& [in, out] : std::vector<std::pair<int64_t, int64_t>>{{64, 64}, {256, 1024}, {768, 3072}, {96, 37}}) {
+      const torch::Tensor w = torch::randn({out, in}) / std::sqrt(static_cast<double>(in));
+      const torch::Tensor b = with_bias ? torch::randn({out}) : torch::Tensor();
+      const PackedLinear packed(w, b);
+      for (const int64_t rows : {1, 3, 16, 33, 512}) {
+        INFO("in " << in << " out " << out << " rows " << rows << " bias " << with_bias << " kernel '" << packed.kernel(rows) << "'");
+        const torch::Tensor x = torch::randn({rows, 1, in});
+        const torch::Tensor expected = torch::linear(x.to(torch::kFloat64), w.to(torch::kFloat64),
+                                                     with_bias ? b.to(torch::kFloat64) : torch::Tensor());
+        const torch::Tensor got = packed.forward(x);
+        REQUIRE(got.sizes() == expected.sizes());
+        CHECK((got.to(torch::kFloat64) - expected).abs().max().item<double>() < 1e-4);
+      }
+    }
+  }
+  // A strided input is read as its values, not its storage.
+  const torch::Tensor w = torch::randn({32, 48});
+  const PackedLinear packed(w, torch::Tensor());
+  const torch::Tensor x = torch::randn({48, 5}).t();
+  CHECK(torch::allclose(packed.forward(x), torch::linear(x, w), 1e-5, 1e-5));
+  CHECK_THROWS_WITH(packed.forward(torch::randn({2, 47})), Catch::Contains("47 features") && Catch::Contains("takes 48"));
+}
+
+TEST_CASE("packed weights: generation equals the unpacked path, gradients bypass them, they last one generation",
+          "[packed][generation]") {
+  torch::manual_seed(7);
+  ModelConfig c = test::tiny_model_config("amt", 16, 60);
+  MeshLM model(c);
+  model->eval();
+  const auto tokenizer = make_tokenizer("amt", c.tokenizer_options());
+  torch::Tensor prefix;
+  {
+    torch::NoGradGuard no_grad;
+    prefix = model->encode_prefix(torch::rand({4, 16, 6}));
+  }
+  SamplingOptions opt;
+  opt.max_tokens = 60;
+  opt.seed = 3;
+  for (const bool greedy : {true, false}) {
+    opt.greedy = greedy;
+    opt.packed_weights = true;
+    const auto packed = generate(model, *tokenizer, prefix, opt);
+    opt.packed_weights = false;
+    const auto plain = generate(model, *tokenizer, prefix, opt);
+    for (std::size_t b = 0; b < plain.size(); ++b) {
+      INFO("greedy " << greedy << " row " << b);
+      CHECK(packed[b].tokens == plain[b].tokens);
+    }
+  }
+
+  // Logits of one step, within float32 rounding, packed against ATen.
+  {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor h = torch::randn({3, c.decoder.hidden});
+    const torch::Tensor expected = model->transformer->logits(h);
+    PackedWeightsScope scope(*model->transformer, true);
+    CHECK((model->transformer->logits(h) - expected).abs().max().item<float>() < 1e-4);
+    // With gradients recorded the layer itself runs, so training sees its weights.
+    torch::AutoGradMode grad(true);
+    const torch::Tensor with_grad = model->transformer->logits(h.clone().requires_grad_(true));
+    CHECK(with_grad.requires_grad());
+  }
+
+  // After a generation the snapshots are gone: changed weights change the output.
+  const auto before = generate(model, *tokenizer, prefix, opt);
+  {
+    torch::NoGradGuard no_grad;
+    model->transformer->lm_head->weight.mul_(-1.0);
+  }
+  const auto after = generate(model, *tokenizer, prefix, opt);
+  bool any_differs = false;
+  for (std::size_t b = 0; b < before.size(); ++b) any_differs = any_differs || before[b].tokens != after[b].tokens;
+  CHECK(any_differs);
+  opt.packed_weights = false;
+  const auto after_plain = generate(model, *tokenizer, prefix, opt);
+  for (std::size_t b = 0; b < after.size(); ++b) CHECK(after[b].tokens == after_plain[b].tokens);
+}
+
+TEST_CASE("packed weights: a loaded model packs once, keeps them across generations, and packed_weights false drops them",
+          "[packed][generation]") {
+  test::TempDir dir;
+  {
+    torch::manual_seed(9);
+    MeshLM model(test::tiny_model_config("amt", 16, 60));
+    save_model(*model, dir.path("m.safetensors"));
+  }
+  MeshGenerator generator(dir.path("m.safetensors"));
+  const std::vector<PointCloud> inputs = {PointCloud::Random(64, 6), PointCloud::Random(64, 6)};
+  SamplingOptions opt;
+  opt.max_tokens = 80;
+  opt.seed = 4;
+  CHECK_FALSE(generator.model()->transformer->packed());  // nothing packed before a generation
+  const auto first = generator.generate_batch(inputs, {-1, -1}, opt);
+  CHECK(generator.model()->transformer->packed() == packed_linear_available());
+  const auto again = generator.generate_batch(inputs, {-1, -1}, opt);
+  CHECK(generator.model()->transformer->packed() == packed_linear_available());
+  opt.packed_weights = false;
+  const auto plain = generator.generate_batch(inputs, {-1, -1}, opt);
+  CHECK_FALSE(generator.model()->transformer->packed());
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    CHECK(first[i].generated.tokens == again[i].generated.tokens);
+    CHECK(first[i].generated.tokens == plain[i].generated.tokens);
+  }
+}
