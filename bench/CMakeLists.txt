@@ -49,3 +49,7 @@ target_compile_definitions(bench_generation PRIVATE MESHLM_SOURCE_DIR="${PROJECT
 
 add_executable(scale_inputs scale_inputs.cpp)
 target_link_libraries(scale_inputs PRIVATE meshlm_prepare)
+
+add_executable(bench_packed_linear bench_packed_linear.cpp)
+target_link_libraries(bench_packed_linear PRIVATE meshlm_model meshlm_machine_peak)
+target_precompile_headers(bench_packed_linear REUSE_FROM meshlm_model)

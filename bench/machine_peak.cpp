@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <algorithm>
 #include <thread>
 #include <vector>
 
@@ -62,7 +63,7 @@ __attribute__((target("avx512f,avx512bf16"))) float dot_bf16(long rounds) {
 }
 
 // GFLOP/s of `kernel` run by `threads` threads at once, each kRounds rounds.
-double rate(float (*kernel)(long), double flops_per_round, int threads) {
+double one_rate(float (*kernel)(long), double flops_per_round, int threads) {
   kernel(kRounds / 16);  // clocks up, code in cache
   std::vector<std::thread> pool;
   std::vector<float> sink(threads);
@@ -73,6 +74,14 @@ double rate(float (*kernel)(long), double flops_per_round, int threads) {
   volatile float keep = 0;
   for (float v : sink) keep = keep + v;
   return flops_per_round * kRounds * threads / s / 1e9;
+}
+
+// The best of three: on these VMs one run in several came out at 2/3 of the
+// others, below what oneDNN's matmul then reached (bench_packed_linear).
+double rate(float (*kernel)(long), double flops_per_round, int threads) {
+  double best = 0;
+  for (int i = 0; i < 3; ++i) best = std::max(best, one_rate(kernel, flops_per_round, threads));
+  return best;
 }
 
 }  // namespace

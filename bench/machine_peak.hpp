@@ -20,7 +20,7 @@ struct MachinePeak {
   int cores = 1;
 };
 
-// Takes about (1 + threads) x 0.3 s per precision.
+// Takes about 3 x (1 + threads) x 0.3 s per precision (the best of three runs).
 MachinePeak measure_machine_peak(int threads);
 
 // The lines a benchmark prints at its head.
