@@ -24,7 +24,12 @@ dnnl::engine& cpu_engine() {
 // The layout is chosen at this row count: a decode step's batch.
 constexpr int64_t kLayoutRows = 16;
 
-bool reference_kernel(const std::string& impl) { return impl.find("ref") != std::string::npos; }
+// Only oneDNN's brgemm matmul reads weights in the layout chosen for it;
+// its `gemm` matmul calls an sgemm that packs at every call as BLAS does,
+// and its `ref` one is slow. Stock oneDNN dispatches the float32 brgemm on
+// AVX-512 and AMX only (its AVX2 one is opt-in: uxlfoundation/oneDNN#1486),
+// so on AVX2-only CPUs every layer keeps torch::linear.
+bool packing_kernel(const std::string& impl) { return impl.rfind("brg", 0) == 0; }
 
 }  // namespace
 
@@ -58,7 +63,7 @@ struct PackedLinear::Impl {
       try {
         const dnnl::matmul::primitive_desc pd = describe(rows, packed_desc);
         k.impl = pd.impl_info_str();
-        k.packed = !reference_kernel(k.impl);
+        k.packed = packing_kernel(k.impl);
         if (k.packed) k.matmul = dnnl::matmul(pd);
       } catch (const dnnl::error&) {
         k.packed = false;  // no kernel reads this layout at this row count
@@ -81,7 +86,7 @@ PackedLinear::PackedLinear(const torch::Tensor& weight, const torch::Tensor& bia
   if (bias.defined()) m.bias = bias.detach().contiguous();
   try {
     const dnnl::matmul::primitive_desc pd = m.describe(kLayoutRows, memory::desc({m.in, m.out}, dt::f32, tag::any));
-    if (reference_kernel(pd.impl_info_str())) return;  // torch::linear is faster
+    if (!packing_kernel(pd.impl_info_str())) return;  // torch::linear throughout
     m.packed_desc = pd.weights_desc();
     m.packed = memory(m.packed_desc, cpu_engine());
     // W^T (in, out) row-major first: oneDNN's reorder from W's own layout

@@ -23,8 +23,8 @@ class PackedLinear {
   PackedLinear& operator=(const PackedLinear&) = delete;
 
   // x (..., in), float32, no autograd. Rows of a count whose kernel would
-  // not read the packed layout (or is oneDNN's reference code) go through
-  // torch::linear, so the result is always right.
+  // not read the packed layout (oneDNN's gemm or reference code) go through
+  // torch::linear, as does every call on a CPU without such a kernel.
   torch::Tensor forward(const torch::Tensor& x) const;
   // The oneDNN implementation chosen for `rows` rows ("" when torch::linear is used).
   std::string kernel(int64_t rows) const;
@@ -42,8 +42,8 @@ std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer);
 torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
                          const torch::Tensor& x);
 
-// Whether this build and CPU give packed matmuls a kernel that is not
-// oneDNN's reference code at a typical decode shape.
+// Whether this build and CPU have a kernel that reads packed weights
+// (oneDNN's brgemm matmul: AVX-512 or AMX) at a decode step's shape.
 bool packed_linear_available();
 
 }  // namespace meshlm
