@@ -63,11 +63,15 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
   return run_linear(out_proj, packed_out_, out);
 }
 
+namespace {
+std::shared_ptr<const PackedLinear> packed_if(bool on, const nn::Linear& layer) { return on ? pack_linear(layer) : nullptr; }
+}  // namespace
+
 void OptAttentionImpl::set_packed(bool on) {
-  packed_q_ = on ? pack_linear(q_proj) : nullptr;
-  packed_k_ = on ? pack_linear(k_proj) : nullptr;
-  packed_v_ = on ? pack_linear(v_proj) : nullptr;
-  packed_out_ = on ? pack_linear(out_proj) : nullptr;
+  packed_q_ = packed_if(on, q_proj);
+  packed_k_ = packed_if(on, k_proj);
+  packed_v_ = packed_if(on, v_proj);
+  packed_out_ = packed_if(on, out_proj);
 }
 
 OptLayerImpl::OptLayerImpl(const DecoderConfig& c) : pre_ln_(c.pre_layer_norm), dropout_(c.dropout) {
@@ -93,8 +97,8 @@ torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_ma
 
 void OptLayerImpl::set_packed(bool on) {
   self_attn->set_packed(on);
-  packed_fc1_ = on ? pack_linear(fc1) : nullptr;
-  packed_fc2_ = on ? pack_linear(fc2) : nullptr;
+  packed_fc1_ = packed_if(on, fc1);
+  packed_fc2_ = packed_if(on, fc2);
 }
 
 void OptDecoderImpl::set_packed(bool on) {

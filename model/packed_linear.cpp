@@ -107,9 +107,10 @@ PackedLinear::~PackedLinear() = default;
 torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
   const Impl& m = *impl_;
   MESHLM_CHECK(x.size(-1) == m.in, "PackedLinear: input of " << x.size(-1) << " features, the layer takes " << m.in);
+  if (x.scalar_type() != torch::kFloat32) return torch::linear(x, m.weight, m.bias);
   const int64_t rows = x.numel() / m.in;
   const Impl::Kernel& k = m.kernel_for(rows);
-  if (!k.packed || x.scalar_type() != torch::kFloat32) return torch::linear(x, m.weight, m.bias);
+  if (!k.packed) return torch::linear(x, m.weight, m.bias);
   const torch::Tensor src = x.contiguous();
   std::vector<int64_t> shape = x.sizes().vec();
   shape.back() = m.out;
