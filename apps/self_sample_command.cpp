@@ -25,6 +25,7 @@ std::function<int()> add_self_sample_command(CLI::App& app) {
   sub->add_option("--limit", o->limit, "prompts used (0: all)")->capture_default_str();
   sub->add_option("--batch", o->batch, "decoder rows generated together (prompts x candidates)")->capture_default_str();
   sub->add_option(flag_names("self-sample", "--num-points"), o->points, "encoder points per prompt (0: the run's train.points)")->capture_default_str();
+  sub->add_option("--threads", o->threads, "threads (0: all cores)")->capture_default_str();
   add_sampling_flags(sub, &o->sampling, "sampling seed (prompt i uses seed + i, its candidate c seed + i + c * 2^24)");
   sub->add_flag("--quiet", [o](std::int64_t) { o->progress = false; }, "no line per prompt");
   return [o] {

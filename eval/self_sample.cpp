@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <set>
 
+#include <ATen/Parallel.h>
+
 #include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
 #include "core/statistics.hpp"
@@ -68,6 +70,8 @@ SelfSampleSummary run_self_sample(const SelfSampleOptions& o) {
                  o.prompts << ": record " << i << " ('" << records.back().uid << "') is in a held-out file: "
                            << "held-out clouds are never sampled for training");
   }
+  // One thread leaves the other cores to a training beside it (issue 38 part 5 ran both).
+  if (o.threads > 0) at::set_num_threads(o.threads);
   MeshGenerator generator(resolve_model_file(o.checkpoint));
   const int bins = generator.config().bins;
   std::vector<Mesh> real_meshes;

@@ -37,6 +37,7 @@ struct SelfSampleOptions {
   long limit = 0;                 // prompts used (0: all), in file order
   int batch = 16;                 // decoder rows
   int points = 0;                 // encoder points (0: the run's train.points)
+  int threads = 0;                // torch threads (0: torch's default, every core)
   SamplingOptions sampling;       // sampling.candidates: N per prompt
   bool progress = true;
 };
