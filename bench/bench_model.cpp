@@ -4,12 +4,15 @@
 //   - the GEMM rate (float32 matrix products);
 //   - decoding 2k tokens with the KV cache against recomputing everything;
 //   - a training step (decoder forward + backward + AdamW) at T = 1024 and
-//     4096, float32 and bfloat16, next to the same step in PyTorch eager
-//     (bench/eager_step.py, run by this benchmark with Debian's python3-torch).
+//     4096, float32 (ATen's BLAS, and with weights packed once per step where
+//     oneDNN's brgemm runs: model/step_packed_linear.hpp) and bfloat16, next
+//     to the same step in PyTorch eager (bench/eager_step.py, run by this
+//     benchmark with Debian's python3-torch).
 //
-//   build/bench/bench_model [--quick] [--rounds N] [--peak]
+//   build/bench/bench_model [--quick] [--rounds N] [--peak] [--steps MODEL:T,...]
 //   (--quick: tiny only, shorter decode; N alternating rounds, default 5;
-//   --peak: the machine's peak alone)
+//   --peak: the machine's peak alone; --steps: only these training steps,
+//   no decode rows)
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -26,6 +29,8 @@
 #include "core/statistics.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
+#include "model/packed_linear.hpp"
+#include "model/step_packed_linear.hpp"
 
 using namespace meshlm;
 using Clock = std::chrono::steady_clock;
@@ -111,7 +116,7 @@ StepResult step_result(const ModelConfig& c, int length, int vocab, double secon
 // caller can time one step at a time, alternating with eager.
 class TrainStep {
  public:
-  TrainStep(ModelConfig c, int length, bool bf16) : length_(length), bf16_(bf16) {
+  TrainStep(ModelConfig c, int length, bool bf16, bool packed) : length_(length), bf16_(bf16), packed_(packed) {
     c.max_faces = std::max(c.max_faces, static_cast<int>(length / (9 * c.max_seq_ratio)) + 1);
     config_ = c;
     torch::manual_seed(0);
@@ -137,6 +142,7 @@ class TrainStep {
     const torch::Tensor segment = torch::ones({1, length_}, torch::kLong);
     const torch::Tensor positions = torch::arange(length_, torch::kLong).unsqueeze(0);
     optimizer_->zero_grad();
+    const StepPackedWeights step_packed(packed_);
     torch::Tensor loss;
     {
       AutocastScope autocast(bf16_);
@@ -148,7 +154,7 @@ class TrainStep {
     optimizer_->step();
   }
   int length_;
-  bool bf16_;
+  bool bf16_, packed_;
   ModelConfig config_;
   MeshLM model_{nullptr};
   std::unique_ptr<torch::optim::AdamW> optimizer_;
@@ -179,7 +185,9 @@ double eager_step_seconds(const ModelConfig& c, int length, int vocab, bool bf16
 int main(int argc, char** argv) {
   bool quick = false, peak_only = false;
   int rounds = 5;
+  std::string only_steps;
   for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--steps") == 0 && i + 1 < argc) only_steps = argv[++i];
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     if (std::strcmp(argv[i], "--peak") == 0) peak_only = true;
     if (std::strcmp(argv[i], "--rounds") == 0 && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
@@ -207,7 +215,8 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> models = quick ? std::vector<std::string>{"tiny"} : std::vector<std::string>{"tiny", "opt-125m"};
   const int decode_tokens = quick ? 512 : 2048;
-  std::printf("%-10s %14s %16s %8s\n", "model", "cached tok/s", "recompute tok/s", "speedup");
+  if (!only_steps.empty()) models.clear();
+  if (!models.empty()) std::printf("%-10s %14s %16s %8s\n", "model", "cached tok/s", "recompute tok/s", "speedup");
   for (const auto& name : models) {
     const DecodeResult d = bench_decode(named_config(name), decode_tokens);
     std::printf("%-10s %14.1f %16.2f %7.1fx   (decode %d tokens after the prefix, batch 1)\n", name.c_str(),
@@ -219,15 +228,33 @@ int main(int argc, char** argv) {
   };
   std::vector<StepCase> steps = quick ? std::vector<StepCase>{{"tiny", 1024}, {"tiny", 4096}}
                                       : std::vector<StepCase>{{"tiny", 1024}, {"tiny", 4096}, {"opt-125m", 1024}, {"opt-125m", 4096}};
-  std::printf("\nTraining step (decoder forward + backward + AdamW, batch 1; GFLOP/s of the causal model's matmuls):\n");
+  if (!only_steps.empty()) {
+    steps.clear();
+    std::size_t from = 0;
+    while (from < only_steps.size()) {
+      const std::size_t comma = std::min(only_steps.find(',', from), only_steps.size());
+      const std::string item = only_steps.substr(from, comma - from);
+      const std::size_t colon = item.find(':');
+      if (colon == std::string::npos) {
+        std::fprintf(stderr, "bench_model: --steps wants MODEL:T[,MODEL:T...], got '%s'\n", item.c_str());
+        return 2;
+      }
+      steps.push_back({item.substr(0, colon), std::atoi(item.c_str() + colon + 1)});
+      from = comma + 1;
+    }
+  }
+  std::printf("\nTraining step (decoder forward + backward + AdamW, batch 1; GFLOP/s of the causal model's matmuls; "
+              "fp32p: float32 with weights packed once per step, %s):\n",
+              packed_linear_available() ? "oneDNN's brgemm on this CPU" : "no brgemm on this CPU, so ATen's path again");
   std::printf("%-9s %5s %5s | %9s %9s %8s %7s %7s | %9s %9s %8s | %8s\n", "model", "T", "prec", "meshlm s", "tok/s",
               "GFLOP/s", "of GEMM", "of peak", "eager s", "tok/s", "GFLOP/s", "speedup");
   std::fflush(stdout);
   for (const auto& sc : steps) {
-    for (bool bf16 : {false, true}) {
+    for (const int mode : {0, 1, 2}) {  // fp32, fp32 packed, bf16
+      const bool bf16 = mode == 2, packed = mode == 1;
       // Alternating rounds (meshlm, eager, meshlm, ...): a noisy spell falls
       // on both; medians, so one lucky or unlucky round does not decide.
-      TrainStep mine_step(named_config(sc.model), sc.length, bf16);
+      TrainStep mine_step(named_config(sc.model), sc.length, bf16, packed);
       const ModelConfig& c = mine_step.config();
       std::vector<double> mine_s, eager_s;
       for (int r = 0; r < rounds; ++r) {
@@ -236,7 +263,7 @@ int main(int argc, char** argv) {
         if (e > 0) eager_s.push_back(e);
       }
       const StepResult mine = step_result(c, sc.length, mine_step.vocab(), median(mine_s));
-      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, bf16 ? "bf16" : "fp32",
+      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, bf16 ? "bf16" : packed ? "fp32p" : "fp32",
                   mine.seconds, mine.tokens_per_s, mine.gflops, 100 * mine.gflops / (bf16 ? gemm_bf16 : gemm_ffn),
                   share(mine.gflops, bf16));
       if (!eager_s.empty()) {

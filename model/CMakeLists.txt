@@ -18,6 +18,7 @@ add_library(meshlm_model
   occupancy.cpp
   candidates.cpp
   packed_linear.cpp
+  step_packed_linear.cpp
 )
 # oneDNN (libdnnl-dev): the library LibTorch already runs on, for matmuls
 # whose weights are packed once (packed_linear.cpp alone includes it).

@@ -7,6 +7,7 @@
 #include <oneapi/dnnl/dnnl.hpp>
 
 #include "core/error.hpp"
+#include "model/step_packed_linear.hpp"
 
 namespace meshlm {
 
@@ -134,7 +135,10 @@ std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer) 
 
 torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
                          const torch::Tensor& x) {
-  if (packed && !torch::GradMode::is_enabled() && !at::autocast::is_cpu_enabled()) return packed->forward(x);
+  if (at::autocast::is_cpu_enabled() || x.scalar_type() != torch::kFloat32) return layer.ptr()->forward(x);
+  if (!torch::GradMode::is_enabled()) return packed ? packed->forward(x) : layer.ptr()->forward(x);
+  if (StepPackedWeights::active() && layer->weight.scalar_type() == torch::kFloat32)
+    return step_packed_linear(x, layer->weight, layer->bias);
   return layer.ptr()->forward(x);
 }
 

@@ -37,8 +37,10 @@ class PackedLinear {
 // A snapshot of `layer` packed (nullptr when packing would not help here).
 std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer);
 
-// `layer`'s product, through `packed` when it is set, nothing records
-// gradients and no autocast changes the product's type; else `layer` itself.
+// `layer`'s product in float32 without autocast: through `packed` when it
+// is set and nothing records gradients, through the step's packed weights
+// under autograd while a StepPackedWeights is open
+// (model/step_packed_linear.hpp); else, and in any other case, `layer` itself.
 torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
                          const torch::Tensor& x);
 

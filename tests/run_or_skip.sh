@@ -2,7 +2,7 @@
 # Runs the hidden Catch2 tests that need something outside the repository,
 # or exits 77 (their ctest SKIP_RETURN_CODE) saying what is missing, so that
 # ctest reports them as skipped instead of passed.
-#   tests/run_or_skip.sh dir:PATH|netns|smallfs TEST_BINARY TEST_SPEC
+#   tests/run_or_skip.sh dir:PATH|cpu:FLAG|netns|smallfs TEST_BINARY TEST_SPEC
 # smallfs: the tests run in their own mount namespace with a 64 MB tmpfs at
 # $MESHLM_SMALL_FS, which they may fill.
 set -u
@@ -11,6 +11,9 @@ case "$need" in
   dir:*)
     d=${need#dir:}
     [ -d "$d" ] || { echo "skipped: $d not found"; exit 77; } ;;
+  cpu:*)
+    flag=${need#cpu:}
+    grep -qw "$flag" /proc/cpuinfo || { echo "skipped: this CPU has no $flag (lscpu)"; exit 77; } ;;
   netns)
     probe=meshlm-probe-$$
     if ip netns add "$probe" 2> /dev/null; then

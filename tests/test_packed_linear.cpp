@@ -7,6 +7,7 @@
 #include "model/mesh_generation.hpp"
 #include "model/model_file.hpp"
 #include "model/packed_linear.hpp"
+#include "model/step_packed_linear.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_model_config.hpp"
 
@@ -119,4 +120,75 @@ TEST_CASE("packed weights: a loaded model packs once, keeps them across generati
     CHECK(first[i].generated.tokens == again[i].generated.tokens);
     CHECK(first[i].generated.tokens == plain[i].generated.tokens);
   }
+}
+
+// Training with weights packed once per step (model/step_packed_linear.hpp).
+// Hidden ([.brgemm]): ctest runs these through tests/run_or_skip.sh, which
+// skips them on a CPU without AVX-512 (oneDNN's float32 brgemm), where
+// nothing is packed and there would be nothing to test.
+TEST_CASE("step-packed linear: output and all three gradients equal a float64 product, per layer shape", "[.brgemm][packed]") {
+  REQUIRE(packed_linear_available());
+  torch::manual_seed(2);
+  StepPackedWeights scope(true);
+  REQUIRE(StepPackedWeights::active());
+  for (const bool with_bias : {true, false}) {
+    for (const auto& [in, out] : std::vector<std::pair<int64_t, int64_t>>{{256, 256}, {256, 1024}, {1024, 256}, {768, 3072}, {96, 37}}) {
+      torch::nn::Linear layer(torch::nn::LinearOptions(in, out).bias(with_bias));
+      for (const int64_t rows : {3, 33, 512}) {
+        INFO("in " << in << " out " << out << " rows " << rows << " bias " << with_bias);
+        // A strided input (every other column), as attention's views are.
+        const torch::Tensor x = torch::randn({2, rows, 2 * in}).slice(2, 0, 2 * in, 2).requires_grad_(true);
+        const torch::Tensor dy = torch::randn({2, rows, out});
+        layer->zero_grad();
+        const torch::Tensor y = run_linear(layer, nullptr, x);
+        y.backward(dy);
+        const torch::Tensor dx = x.grad().clone();
+        // The float64 reference, by hand.
+        const torch::Tensor x64 = x.detach().to(torch::kFloat64).reshape({-1, in}), dy64 = dy.to(torch::kFloat64).reshape({-1, out});
+        const torch::Tensor w64 = layer->weight.detach().to(torch::kFloat64);
+        torch::Tensor y64 = torch::mm(x64, w64.t());
+        if (with_bias) y64 = y64 + layer->bias.detach().to(torch::kFloat64);
+        const auto gap = [](const torch::Tensor& a, const torch::Tensor& b) {
+          return (a.to(torch::kFloat64).reshape(b.sizes()) - b).abs().max().item<double>();
+        };
+        CHECK(y.grad_fn()->name().find("StepPacked") != std::string::npos);
+        CHECK(gap(y, y64) < 1e-4);
+        CHECK(gap(dx, torch::mm(dy64, w64)) < 1e-4);
+        CHECK(gap(layer->weight.grad(), torch::mm(dy64.t(), x64)) < 1e-3);
+        if (with_bias) CHECK(gap(layer->bias.grad(), dy64.sum(0)) < 1e-3);
+      }
+    }
+  }
+}
+
+TEST_CASE("step-packed linear: packed once per optimizer step, repacked after it, today's path without the scope",
+          "[.brgemm][packed]") {
+  REQUIRE(packed_linear_available());
+  torch::manual_seed(4);
+  torch::nn::Linear layer(64, 96);
+  torch::optim::AdamW optimizer(layer->parameters(), torch::optim::AdamWOptions(1e-2));
+  const torch::Tensor x = torch::randn({40, 64});
+  const auto step = [&](int micro_batches) {
+    optimizer.zero_grad();
+    for (int i = 0; i < micro_batches; ++i) run_linear(layer, nullptr, x).square().mean().backward();
+  };
+  {
+    StepPackedWeights scope(true);
+    const long before = StepPackedWeights::packings();
+    step(3);  // three micro-batches, one packing
+    CHECK(StepPackedWeights::packings() == before + 1);
+    optimizer.step();
+    // The changed weights are packed again, and the product follows them.
+    const torch::Tensor y = run_linear(layer, nullptr, x);
+    CHECK(StepPackedWeights::packings() == before + 2);
+    CHECK((y - torch::linear(x, layer->weight, layer->bias)).abs().max().item<float>() < 1e-4);
+    // Without gradients, or under a disabled scope, ATen's layer runs.
+    StepPackedWeights off(false);
+    torch::NoGradGuard no_grad;
+    run_linear(layer, nullptr, x);
+    CHECK(StepPackedWeights::packings() == before + 2);
+  }
+  CHECK_FALSE(StepPackedWeights::active());
+  const torch::Tensor y = run_linear(layer, nullptr, x.clone().requires_grad_(true));
+  CHECK(y.grad_fn()->name().find("StepPacked") == std::string::npos);
 }

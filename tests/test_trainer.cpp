@@ -14,6 +14,8 @@
 #include "data/io/mesh_io.hpp"
 #include "data/prepare/prepare.hpp"
 #include "model/model_file.hpp"
+#include "model/packed_linear.hpp"
+#include "model/step_packed_linear.hpp"
 #include "model/weights.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_run.hpp"
@@ -121,12 +123,19 @@ TEST_CASE("training memorizes a single mesh without augmentation", "[trainer][ov
 TEST_CASE("a short tiny run follows the golden loss curve (tests/golden/loss_curve_tiny.txt)", "[trainer][golden]") {
   TempDir dir;
   prepare_data(dir);
-  TrainRunOptions o{write_config(dir), dir.path("run"), false, {}, true, 0};
+  // Both float32 paths: weights packed once per step (where oneDNN's brgemm
+  // runs; elsewhere both runs are ATen's) and ATen's BLAS.
+  const std::string packed = GENERATE(as<std::string>(), "true", "false");
+  INFO("train.packed_weights=" << packed);
+  TrainRunOptions o{write_config(dir), dir.path("run"), false, {"train.packed_weights=" + packed}, true, 0};
+  const long packings = StepPackedWeights::packings();
   run_training(o);
+  // The packed path did run where it can (once per weight per step), and only when asked.
+  CHECK((StepPackedWeights::packings() > packings) == (packed == "true" && packed_linear_available()));
   const auto got = losses(dir.path("run"));
   REQUIRE(got.size() == 20);
   const std::string golden = std::string(MESHLM_SOURCE_DIR) + "/tests/golden/loss_curve_tiny.txt";
-  if (std::getenv("MESHLM_UPDATE_GOLDEN")) {
+  if (std::getenv("MESHLM_UPDATE_GOLDEN") && packed == "false") {
     std::ofstream out(golden);
     out.precision(9);
     out << "# step loss: tests/test_trainer.cpp's golden run (tiny_run.hpp: its data and config)\n";

@@ -54,6 +54,10 @@ struct TrainConfig {
   // "float32", or "bfloat16": autocast, bf16 matrix products with float32
   // weights, gradients and optimizer state.
   std::string precision = "auto";
+  // float32 linears under autograd multiply by weights packed once per
+  // optimizer step where oneDNN's brgemm runs (model/step_packed_linear.hpp);
+  // false: ATen's BLAS, which packs at every product.
+  bool packed_weights = false;
   // "mesh": next-token loss on mesh tokens; "occupancy": encoder pretraining
   // (model/occupancy.hpp), the decoder unused, the encoder alone optimized.
   std::string objective = "mesh";
@@ -117,6 +121,7 @@ struct TrainConfig {
     f("", "seed", c.seed, "seed of weights, data order and augmentation");
     f("", "threads", c.threads, "intra-op threads (0: all cores)");
     f("", "precision", c.precision, "auto (bfloat16 where the CPU has bfloat16 units), float32 or bfloat16");
+    f("", "packed_weights", c.packed_weights, "float32: weights packed once per step where oneDNN's brgemm runs (AVX-512, AMX)");
     f("", "objective", c.objective, "mesh (next-token loss) or occupancy (encoder pretraining)");
     f("", "init", c.init, "start from every weight of this run folder, checkpoint or model file");
     f("occupancy", "near_weight", c.occupancy_near_weight, "weight of the near-surface queries' loss");

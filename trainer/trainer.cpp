@@ -21,6 +21,7 @@
 #include "model/mesh_lm.hpp"
 #include "model/model_file.hpp"
 #include "model/occupancy.hpp"
+#include "model/step_packed_linear.hpp"
 #include "model/teacher_forcing.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/distributed.hpp"
@@ -365,6 +366,8 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
     const std::string warning = bfloat16_warning("train.precision");
     if (!warning.empty()) std::fprintf(stderr, "%s\n", warning.c_str());
   }
+  // Open for the whole run: each weight is packed again only when an optimizer step changed it.
+  const StepPackedWeights step_packed(c.train.packed_weights);
   torch::manual_seed(c.train.seed);
   MeshLM model(c.model);
   model->train();
