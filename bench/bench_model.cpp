@@ -250,30 +250,45 @@ int main(int argc, char** argv) {
               "GFLOP/s", "of GEMM", "of peak", "eager s", "tok/s", "GFLOP/s", "speedup");
   std::fflush(stdout);
   for (const auto& sc : steps) {
-    for (const int mode : {0, 1, 2}) {  // fp32, fp32 packed, bf16
-      const bool bf16 = mode == 2, packed = mode == 1;
-      // Alternating rounds (meshlm, eager, meshlm, ...): a noisy spell falls
-      // on both; medians, so one lucky or unlucky round does not decide.
-      TrainStep mine_step(named_config(sc.model), sc.length, bf16, packed);
-      const ModelConfig& c = mine_step.config();
-      std::vector<double> mine_s, eager_s;
-      for (int r = 0; r < rounds; ++r) {
-        mine_s.push_back(mine_step.seconds());
-        const double e = eager_step_seconds(c, sc.length, mine_step.vocab(), bf16, 1, torch::get_num_threads());
-        if (e > 0) eager_s.push_back(e);
+    // The three paths side by side, each round running all of them and
+    // their eager steps in turn (fp32 packed shares float32's eager step),
+    // so that a noisy spell falls on every path; medians over rounds.
+    const char* names[3] = {"fp32", "fp32p", "bf16"};
+    std::vector<std::unique_ptr<TrainStep>> paths;
+    for (const int mode : {0, 1, 2}) paths.push_back(std::make_unique<TrainStep>(named_config(sc.model), sc.length, mode == 2, mode == 1));
+    const ModelConfig& c = paths[0]->config();
+    const int vocab = paths[0]->vocab();
+    std::vector<double> mine_s[3], eager_s[2];
+    for (int r = 0; r < rounds; ++r) {
+      for (int mode = 0; mode < 3; ++mode) {
+        mine_s[mode].push_back(paths[mode]->seconds());
+        if (mode == 1) continue;
+        const double e = eager_step_seconds(c, sc.length, vocab, mode == 2, 1, torch::get_num_threads());
+        if (e > 0) eager_s[mode == 2].push_back(e);
       }
-      const StepResult mine = step_result(c, sc.length, mine_step.vocab(), median(mine_s));
-      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, bf16 ? "bf16" : packed ? "fp32p" : "fp32",
+    }
+    for (int mode = 0; mode < 3; ++mode) {
+      const bool bf16 = mode == 2;
+      const StepResult mine = step_result(c, sc.length, vocab, median(mine_s[mode]));
+      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, names[mode],
                   mine.seconds, mine.tokens_per_s, mine.gflops, 100 * mine.gflops / (bf16 ? gemm_bf16 : gemm_ffn),
                   share(mine.gflops, bf16));
-      if (!eager_s.empty()) {
-        const StepResult eager = step_result(c, sc.length, mine_step.vocab(), median(eager_s));
-        std::printf("%9.3f %9.1f %8.1f | %7.2fx\n", eager.seconds, eager.tokens_per_s, eager.gflops, eager.seconds / mine.seconds);
+      const std::vector<double>& e = eager_s[bf16];
+      if (!e.empty()) {
+        const StepResult eager = step_result(c, sc.length, vocab, median(e));
+        std::printf("%9.3f %9.1f %8.1f | %7.2fx", eager.seconds, eager.tokens_per_s, eager.gflops, eager.seconds / mine.seconds);
       } else {
-        std::printf("%9s %9s %8s | %8s\n", "n/a", "", "", "");
+        std::printf("%9s %9s %8s | %8s", "n/a", "", "", "");
       }
-      std::fflush(stdout);
+      if (mode == 1) {
+        std::vector<double> ratio;  // per round: ATen's step over the packed one
+        for (int r = 0; r < rounds; ++r) ratio.push_back(mine_s[0][r] / mine_s[1][r]);
+        std::printf("   packed %.2fx ATen's (rounds %.2f..%.2f)", median(ratio), *std::min_element(ratio.begin(), ratio.end()),
+                    *std::max_element(ratio.begin(), ratio.end()));
+      }
+      std::printf("\n");
     }
+    std::fflush(stdout);
   }
   std::printf("medians of %d alternating rounds (meshlm step, eager step in its own process); \"of GEMM\" against the "
               "GEMM rate of the step's precision, \"of peak\" against the FMA peak on all cores (bfloat16: its dot-product "

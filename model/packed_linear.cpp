@@ -47,6 +47,19 @@ struct PackedLinear::Impl {
   };
   mutable std::mutex mutex;
   mutable std::map<int64_t, Kernel> kernels;  // by row count
+  // Training's packed rows vary from step to step: past this many row
+  // counts the kernels are made again as needed (oneDNN caches their code).
+  static constexpr std::size_t kMaxKernels = 64;
+
+  void reorder() {
+    // W^T (in, out) row-major first: oneDNN's reorder from W's own layout
+    // (W^T column-major) measured 2.4 s for opt-125m's decoder.
+    const torch::Tensor transposed = weight.t().contiguous();
+    memory plain({{in, out}, dt::f32, tag::ab}, cpu_engine(), transposed.data_ptr<float>());
+    dnnl::stream stream(cpu_engine());
+    dnnl::reorder(plain, packed).execute(stream, plain, packed);
+    stream.wait();
+  }
 
   dnnl::matmul::primitive_desc describe(int64_t rows, const memory::desc& weights) const {
     const memory::desc src({rows, in}, dt::f32, tag::ab), dst({rows, out}, dt::f32, tag::ab);
@@ -59,6 +72,7 @@ struct PackedLinear::Impl {
     std::lock_guard<std::mutex> lock(mutex);
     auto it = kernels.find(rows);
     if (it != kernels.end()) return it->second;
+    if (kernels.size() >= kMaxKernels) kernels.clear();
     Kernel k;
     if (packed_desc) {
       try {
@@ -82,21 +96,16 @@ PackedLinear::PackedLinear(const torch::Tensor& weight, const torch::Tensor& bia
   m.out = weight.size(0);
   m.in = weight.size(1);
   // The fallback and the bias read the layer's own tensors (no copy of the
-  // weights): nothing may change them while they are packed.
-  m.weight = weight.detach().contiguous();
+  // weights, a transposed view too): nothing may change them while they
+  // are packed, unless repack() follows.
+  m.weight = weight.detach();
   if (bias.defined()) m.bias = bias.detach().contiguous();
   try {
     const dnnl::matmul::primitive_desc pd = m.describe(kLayoutRows, memory::desc({m.in, m.out}, dt::f32, tag::any));
     if (!packing_kernel(pd.impl_info_str())) return;  // torch::linear throughout
     m.packed_desc = pd.weights_desc();
     m.packed = memory(m.packed_desc, cpu_engine());
-    // W^T (in, out) row-major first: oneDNN's reorder from W's own layout
-    // (W^T column-major) measured 2.4 s for opt-125m's decoder.
-    const torch::Tensor transposed = m.weight.t().contiguous();
-    memory plain({{m.in, m.out}, dt::f32, tag::ab}, cpu_engine(), transposed.data_ptr<float>());
-    dnnl::stream stream(cpu_engine());
-    dnnl::reorder(plain, m.packed).execute(stream, plain, m.packed);
-    stream.wait();
+    m.reorder();
     if (m.bias.defined()) m.bias_memory = memory({{1, m.out}, dt::f32, tag::ab}, cpu_engine(), m.bias.data_ptr<float>());
   } catch (const dnnl::error&) {
     m.packed_desc = memory::desc();  // oneDNN has no matmul here: torch::linear throughout
@@ -128,6 +137,10 @@ torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
 
 std::string PackedLinear::kernel(int64_t rows) const { return impl_->kernel_for(rows).impl; }
 
+void PackedLinear::repack() {
+  if (impl_->packed_desc) impl_->reorder();
+}
+
 std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer) {
   if (!packed_linear_available() || layer->weight.scalar_type() != torch::kFloat32) return nullptr;
   return std::make_shared<const PackedLinear>(layer->weight, layer->bias);
@@ -140,6 +153,30 @@ torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<c
   if (StepPackedWeights::active() && layer->weight.scalar_type() == torch::kFloat32)
     return step_packed_linear(x, layer->weight, layer->bias);
   return layer.ptr()->forward(x);
+}
+
+torch::Tensor brgemm_mm(const torch::Tensor& a, const torch::Tensor& b) {
+  MESHLM_CHECK(a.dim() == 2 && b.dim() == 2 && a.size(1) == b.size(0),
+               "brgemm_mm: (M, K) times (K, N), got " << a.sizes() << " and " << b.sizes());
+  if (a.scalar_type() != torch::kFloat32 || b.scalar_type() != torch::kFloat32) return torch::mm(a, b);
+  const int64_t m = a.size(0), k = a.size(1), n = b.size(1);
+  torch::Tensor dst = torch::empty({m, n}, a.options());
+  try {
+    // oneDNN reads a view's strides; its primitive cache keeps a shape's kernel between calls.
+    const memory::desc src_d({m, k}, dt::f32, memory::dims{a.stride(0), a.stride(1)});
+    const memory::desc b_d({k, n}, dt::f32, memory::dims{b.stride(0), b.stride(1)});
+    const memory::desc dst_d({m, n}, dt::f32, tag::ab);
+    const dnnl::matmul::primitive_desc pd(dnnl::matmul::desc(src_d, b_d, dst_d), cpu_engine());
+    if (!packing_kernel(pd.impl_info_str())) return torch::mm(a, b);
+    memory src_m(src_d, cpu_engine(), a.data_ptr<float>()), b_m(b_d, cpu_engine(), b.data_ptr<float>()),
+        dst_m(dst_d, cpu_engine(), dst.data_ptr<float>());
+    dnnl::stream stream(cpu_engine());
+    dnnl::matmul(pd).execute(stream, {{DNNL_ARG_SRC, src_m}, {DNNL_ARG_WEIGHTS, b_m}, {DNNL_ARG_DST, dst_m}});
+    stream.wait();
+    return dst;
+  } catch (const dnnl::error&) {
+    return torch::mm(a, b);
+  }
 }
 
 bool packed_linear_available() {

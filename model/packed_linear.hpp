@@ -28,6 +28,9 @@ class PackedLinear {
   torch::Tensor forward(const torch::Tensor& x) const;
   // The oneDNN implementation chosen for `rows` rows ("" when torch::linear is used).
   std::string kernel(int64_t rows) const;
+  // The weights changed in place: reorder them into the packed copy again,
+  // keeping the layout and the kernels (training: once per optimizer step).
+  void repack();
 
  private:
   struct Impl;
@@ -43,6 +46,13 @@ std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer);
 // (model/step_packed_linear.hpp); else, and in any other case, `layer` itself.
 torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
                          const torch::Tensor& x);
+
+// a (M, K) times b (K, N), float32, either possibly transposed views, on
+// oneDNN's brgemm where it runs at this shape, else torch::mm. For products
+// of two activations (a weight's gradient, dy^T x), which ATen would hand to
+// OpenBLAS's kernels for the core type it was told (AVX2 under
+// OPENBLAS_CORETYPE=Haswell, on an AVX-512 CPU too).
+torch::Tensor brgemm_mm(const torch::Tensor& a, const torch::Tensor& b);
 
 // Whether this build and CPU have a kernel that reads packed weights
 // (oneDNN's brgemm matmul: AVX-512 or AMX) at a decode step's shape.

@@ -4,22 +4,23 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "core/error.hpp"
 #include "model/packed_linear.hpp"
 
 namespace meshlm {
 
 namespace {
 
-// What one forward hands its backward: the packed copies it used, so that a
-// repacking in between (another forward after a change) cannot swap them.
+// A weight's packed copies, kept for the run and reordered again in place
+// when the weight changes (the layout and kernels stay).
 struct StepPacks : torch::CustomClassHolder {
-  std::shared_ptr<const PackedLinear> product;     // W^T: x W^T + b
-  std::shared_ptr<const PackedLinear> input_grad;  // W: dy W
+  std::shared_ptr<PackedLinear> product;     // W^T: x W^T + b
+  std::shared_ptr<PackedLinear> input_grad;  // W: dy W
+  int64_t version = -1;                      // the weight's version they hold
 };
 
 struct Entry {
   c10::weak_intrusive_ptr<c10::TensorImpl> weight{c10::intrusive_ptr<c10::TensorImpl>()};
-  int64_t version = -1;
   c10::intrusive_ptr<StepPacks> packs;
 };
 
@@ -40,14 +41,23 @@ c10::intrusive_ptr<StepPacks> packs_for(const torch::Tensor& weight, const torch
   std::lock_guard<std::mutex> lock(c.mutex);
   Entry& e = c.entries[weight.unsafeGetTensorImpl()];
   // A weight freed and another allocated at its address is a new weight.
-  if (e.packs && !e.weight.expired() && e.version == weight._version()) return e.packs;
+  if (e.packs && !e.weight.expired()) {
+    if (e.packs->version != weight._version()) {
+      e.packs->product->repack();
+      e.packs->input_grad->repack();
+      e.packs->version = weight._version();
+      ++c.packings;
+    }
+    return e.packs;
+  }
   torch::NoGradGuard no_grad;
   auto packs = c10::make_intrusive<StepPacks>();
   const torch::Tensor w = weight.detach();
-  packs->product = std::make_shared<const PackedLinear>(w, bias.defined() ? bias.detach() : torch::Tensor());
-  packs->input_grad = std::make_shared<const PackedLinear>(w.t().contiguous(), torch::Tensor());
+  packs->product = std::make_shared<PackedLinear>(w, bias.defined() ? bias.detach() : torch::Tensor());
+  // dy W is dy (W^T)^T: W^T as a view, which PackedLinear reorders from W's own rows.
+  packs->input_grad = std::make_shared<PackedLinear>(w.t(), torch::Tensor());
+  packs->version = weight._version();
   e.weight = c10::weak_intrusive_ptr<c10::TensorImpl>(weight.getIntrusivePtr());
-  e.version = weight._version();
   e.packs = packs;
   ++c.packings;
   return packs;
@@ -60,7 +70,7 @@ class StepPackedLinearFunction : public torch::autograd::Function<StepPackedLine
     ctx->save_for_backward({x});
     ctx->saved_data["packs"] = c10::IValue::make_capsule(packs);
     ctx->saved_data["bias"] = bias.has_value();
-    (void)weight;  // an input only so that autograd gives it its gradient
+    ctx->saved_data["version"] = weight._version();
     return packs->product->forward(x);
   }
 
@@ -68,11 +78,15 @@ class StepPackedLinearFunction : public torch::autograd::Function<StepPackedLine
                                                  torch::autograd::variable_list grads) {
     const torch::Tensor x = ctx->get_saved_variables()[0];
     const auto packs = c10::static_intrusive_pointer_cast<StepPacks>(ctx->saved_data["packs"].toCapsule());
+    // As ATen refuses a backward through a weight changed after its forward.
+    MESHLM_CHECK(packs->version == ctx->saved_data["version"].toInt(),
+                 "a linear's weights changed between its forward and its backward (version "
+                     << ctx->saved_data["version"].toInt() << ", now " << packs->version << ")");
     const torch::Tensor dy = grads[0].contiguous();
     const torch::Tensor dy_rows = dy.reshape({-1, dy.size(-1)});
     torch::Tensor dx, dw, db;
     if (ctx->needs_input_grad(0)) dx = packs->input_grad->forward(dy);
-    if (ctx->needs_input_grad(1)) dw = torch::mm(dy_rows.t(), x.reshape({-1, x.size(-1)}));
+    if (ctx->needs_input_grad(1)) dw = brgemm_mm(dy_rows.t(), x.reshape({-1, x.size(-1)}));
     if (ctx->saved_data["bias"].toBool() && ctx->needs_input_grad(2)) db = dy_rows.sum(0);
     return {dx, dw, db, torch::Tensor()};
   }

@@ -5,8 +5,8 @@
 // on copies of W packed into oneDNN's brgemm layout, kept until the
 // weight's version counter moves (every in-place change: an optimizer
 // step, a load), so each weight is packed once per step however many
-// micro-batches use it. The weights' gradient (dy^T x) holds no weights and
-// stays ATen's. Only float32 under autograd without autocast, and only
+// micro-batches use it. The weights' gradient (dy^T x) holds no weights to
+// pack; it runs on oneDNN's brgemm too (brgemm_mm), not on OpenBLAS. Only float32 under autograd without autocast, and only
 // where packed_linear_available(); elsewhere nothing changes.
 #pragma once
 
