@@ -9,11 +9,12 @@
 #     --held-out generalization-data/meshes/eval.h5 generalization-data/shapes/eval.h5 \
 #     --candidates 8 --out generalization-data/self-sample/train.h5
 # writes (the 349 real meshes and each training cloud's best of 8 samples,
-# soups dropped; one thread). The control gets the sampling's core-seconds
-# as extra steps at the measured 0.2265 s/step of one thread (1.21 h for
-# 19230 steps in reference-init-cpu): 12000 + 6200 steps.
+# soups dropped; one thread: --threads 1). The control gets the sampling's
+# core-seconds as extra steps, estimated before they were measured:
+# 12000 + 6200 steps (measured: 855 s sampling + 2858 s post-training
+# against the control's 3996 s; docs/results/self-sample.md).
 #   build/meshlm sweep --config configs/sweeps/self-sample-cpu.yaml --threads 1 --variants control-unseen,control-seen
-#   (the self-sample command above, at the same time, OMP_NUM_THREADS=1)
+#   (the self-sample command above with --threads 1, at the same time)
 #   build/meshlm sweep --config configs/sweeps/self-sample-cpu.yaml --threads 1 --variants self-unseen,self-seen
 sweep:
   base: ../train/generalization-cpu.yaml
