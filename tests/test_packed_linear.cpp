@@ -182,11 +182,19 @@ TEST_CASE("step-packed linear: packed once per optimizer step, repacked after it
     const torch::Tensor y = run_linear(layer, nullptr, x);
     CHECK(StepPackedWeights::packings() == before + 2);
     CHECK((y - torch::linear(x, layer->weight, layer->bias)).abs().max().item<float>() < 1e-4);
+    // A backward whose packed copies were reordered since its forward (a
+    // forward after a step) is refused, not run with the new weights.
+    optimizer.zero_grad();
+    const torch::Tensor early = run_linear(layer, nullptr, x).square().mean();
+    optimizer.step();
+    run_linear(layer, nullptr, x);
+    CHECK_THROWS_WITH(early.backward(), Catch::Contains("changed between its forward and its backward"));
     // Without gradients, or under a disabled scope, ATen's layer runs.
     StepPackedWeights off(false);
     torch::NoGradGuard no_grad;
+    const long packed_so_far = StepPackedWeights::packings();
     run_linear(layer, nullptr, x);
-    CHECK(StepPackedWeights::packings() == before + 2);
+    CHECK(StepPackedWeights::packings() == packed_so_far);
   }
   CHECK_FALSE(StepPackedWeights::active());
   const torch::Tensor y = run_linear(layer, nullptr, x.clone().requires_grad_(true));
