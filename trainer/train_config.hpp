@@ -57,7 +57,7 @@ struct TrainConfig {
   // float32 linears under autograd multiply by weights packed once per
   // optimizer step where oneDNN's brgemm runs (model/step_packed_linear.hpp);
   // false: ATen's BLAS, which packs at every product.
-  bool packed_weights = false;
+  bool packed_weights = true;
   // "mesh": next-token loss on mesh tokens; "occupancy": encoder pretraining
   // (model/occupancy.hpp), the decoder unused, the encoder alone optimized.
   std::string objective = "mesh";
