@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <set>
+#include <sstream>
 
 #include <ATen/Parallel.h>
 
+#include "core/atomic_file.hpp"
 #include "core/checkpoint_folder.hpp"
 #include "core/error.hpp"
 #include "core/statistics.hpp"
@@ -89,6 +91,9 @@ SelfSampleSummary run_self_sample(const SelfSampleOptions& o) {
   require_trained_decoder(o.checkpoint);
   const int points = o.points > 0 ? o.points : training_points(o.checkpoint, kDefaultEncoderPoints);
 
+  std::ostringstream table;
+  table << "uid\tverdict\tchosen\tscores\n";
+  table.precision(6);
   DatasetWriter out(o.out, real.layout());
   for (long i = 0; i < real.size(); ++i) out.append(real.read(i));
   const int n = o.sampling.candidates;
@@ -125,9 +130,13 @@ SelfSampleSummary run_self_sample(const SelfSampleOptions& o) {
         }
       }
       if (o.progress) std::printf("[%ld/%ld] %s: %s\n", s.prompts, count, records[static_cast<std::size_t>(first + j)].uid.c_str(), verdict.c_str());
+      table << records[static_cast<std::size_t>(first + j)].uid << '\t' << verdict << '\t' << set.chosen << '\t';
+      for (std::size_t c = 0; c < set.scores.size(); ++c) table << (c ? "," : "") << set.scores[c];
+      table << '\n';
     }
   }
   out.close();
+  write_file_atomically(o.out + ".tsv", table.str());
   return s;
 }
 

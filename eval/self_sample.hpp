@@ -49,7 +49,11 @@ struct SelfSampleSummary {
 };
 
 // Writes `out` (atomically: nothing under that name until it is complete)
-// and returns what it kept and dropped.
+// and, beside it, `out` + ".tsv": a line per prompt with its uid, the
+// verdict, the chosen candidate and every candidate's score (its surface's
+// two-way Chamfer distance to the prompt's cloud), so that the kept
+// samples' distances can be read against the real meshes'. Returns what it
+// kept and dropped.
 SelfSampleSummary run_self_sample(const SelfSampleOptions& options);
 
 }  // namespace meshlm

@@ -3,7 +3,11 @@
 // prompts.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "data/dataset.hpp"
@@ -113,6 +117,29 @@ TEST_CASE("self-sample: held-out clouds are refused, the output holds the real m
     if (i < real.size()) CHECK(uid == real.read(i).uid);
     else CHECK(uid.size() > 5);
   }
+  // The table beside it: a line per prompt, in order, each kept uid kept,
+  // as many scores as candidates.
+  std::ifstream table(o.out + ".tsv");
+  std::string line;
+  REQUIRE(std::getline(table, line));
+  CHECK(line == "uid\tverdict\tchosen\tscores");
+  const DatasetReader prompts(o.prompts);
+  long rows = 0, kept_rows = 0;
+  while (std::getline(table, line)) {
+    std::vector<std::string> fields;
+    std::stringstream fs(line);
+    for (std::string f; std::getline(fs, f, '\t');) fields.push_back(f);
+    REQUIRE(fields.size() == 4);
+    CHECK(fields[0] == prompts.read(rows).uid);
+    CHECK(std::count(fields[3].begin(), fields[3].end(), ',') == o.sampling.candidates - 1);
+    if (fields[1] == "kept") {
+      ++kept_rows;
+      CHECK(std::stoi(fields[2]) >= 0);
+    }
+    ++rows;
+  }
+  CHECK(rows == s.prompts);
+  CHECK(kept_rows == s.kept);
   CHECK_THROWS_WITH([&] { SelfSampleOptions bad = o; bad.out = o.real; run_self_sample(bad); }(),
                     Catch::Contains("would overwrite an input"));
 }
