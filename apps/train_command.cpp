@@ -35,7 +35,10 @@ std::function<int()> add_train_command(CLI::App& app) {
     // again, with torchrun's variables) and waits for them, as launch does.
     if (std::getenv("WORLD_SIZE") == nullptr) {
       const int ranks = local_ranks_of(*o);
+      // auto resolved once, here: the ranks and the run's config.yaml carry the count.
+      o->overrides.push_back("train.local_ranks=" + std::to_string(ranks));
       if (ranks > 1) {
+        if (!o->quiet) std::printf("train: %d local ranks (processes of this machine sharing train.batch_size)\n", ranks);
         LaunchOptions l;
         l.nproc = ranks;
         l.master_port = free_local_port();

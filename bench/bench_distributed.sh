@@ -16,7 +16,8 @@ COMMON=(train.train_data="$DATA" train.eval_data="${DATA%train.h5}eval.h5" train
   train.eval_every=100000 train.checkpoint_every=100000)
 rate() { /usr/bin/python3 -c "import json,sys; r=[json.loads(l)['tokens_per_s'] for l in open(sys.argv[1]) if json.loads(l).get('tokens_per_s',0)>0][1:]; print(sum(r)/len(r))" "$1/metrics.jsonl"; }
 t0=$(date +%s.%N)
-"$BUILD/meshlm" train --quiet --config "$CONFIG" --run-dir "$OUT/one" "${COMMON[@]}" train.batch_size=4 train.threads="$CORES"
+"$BUILD/meshlm" train --quiet --config "$CONFIG" --run-dir "$OUT/one" "${COMMON[@]}" train.batch_size=4 train.threads="$CORES" \
+  train.local_ranks=1
 t1=$(date +%s.%N)
 "$BUILD/meshlm" launch --nproc 2 -- train --quiet --config "$CONFIG" --run-dir "$OUT/two" "${COMMON[@]}" train.batch_size=2 \
   train.threads=$((CORES / 2 > 0 ? CORES / 2 : 1))

@@ -28,7 +28,7 @@ print(f'{sum(v) / len(v):.0f}')"
 r=1
 while [ "$r" -le "$rounds" ]; do
   # shellcheck disable=SC2086  # the overrides are several words
-  "$bin" train $common --run-dir "$work/one-$r" train.threads="$cores" "$@" > /dev/null
+  "$bin" train $common --run-dir "$work/one-$r" train.threads="$cores" train.local_ranks=1 "$@" > /dev/null
   # shellcheck disable=SC2086
   "$bin" launch --nproc "$cores" --master-port "$port" -- train $common --run-dir "$work/ranks-$r" train.threads=1 "$@" > /dev/null
   # shellcheck disable=SC2086

@@ -23,6 +23,7 @@
 #include "tests/tiny_run.hpp"
 #include "trainer/distributed.hpp"
 #include "trainer/metrics_log.hpp"
+#include "trainer/train_config.hpp"
 
 using namespace meshlm;
 using test::TempDir;
@@ -165,6 +166,59 @@ TEST_CASE("train.local_ranks 2 splits batch_size between two processes it starts
   CHECK(written.find("local_ranks: 2") != std::string::npos);
   CHECK(written.find("batch_size: 2") != std::string::npos);  // the training's batch, not a rank's
   CHECK(std::filesystem::exists(dir.path("ranks/checkpoints/step_5/manifest.json")));
+}
+
+TEST_CASE("train.local_ranks auto: as many ranks as the run's threads that the batch and the data allow", "[distributed][config]") {
+  TrainConfig t;
+  t.train_data = "x.h5";
+  t.batch_size = 4;
+  CHECK(auto_local_ranks(t, 2, 100) == 2);  // threads 0: the machine's cores
+  CHECK(auto_local_ranks(t, 1, 100) == 1);
+  CHECK(auto_local_ranks(t, 8, 100) == 4);  // no more ranks than samples in a batch
+  t.threads = 1;
+  CHECK(auto_local_ranks(t, 8, 100) == 1);  // a one-thread run stays one process
+  t.threads = 3;
+  CHECK(auto_local_ranks(t, 8, 100) == 2);  // the largest count up to 3 that divides 4
+  t.threads = 2;
+  CHECK(auto_local_ranks(t, 2, 1) == 1);  // a rank without a sample would have no epoch
+  t.batch_size = 3;
+  CHECK(auto_local_ranks(t, 2, 100) == 1);
+  t.batch_size = 4;
+  t.tokens_per_batch = 512;
+  CHECK(auto_local_ranks(t, 2, 100) == 1);  // a token budget is one process's
+  t.tokens_per_batch = 0;
+  t.objective = "occupancy";
+  CHECK(auto_local_ranks(t, 2, 100) == 1);
+  for (const char* bad : {"0", "-1", "two", "2x", ""}) {
+    t.local_ranks = bad;
+    CHECK_THROWS_WITH(t.local_rank_count(), Catch::Contains("train.local_ranks must be auto or at least 1") &&
+                                                Catch::Contains(std::string("'") + bad + "'"));
+  }
+  t.local_ranks = "auto";
+  CHECK(t.local_rank_count() == 1);  // unresolved (in-process, or under launch): one process
+}
+
+TEST_CASE("train.local_ranks auto starts the ranks its threads allow, writes the count, and resumes with it", "[distributed]") {
+  TempDir dir;
+  prepare_divisible(dir, 2);
+  const std::string config = test::write_config(dir);  // local_ranks left to its default, auto
+  const std::string common = " train.steps=4 train.log_every=1 train.eval_every=100 train.checkpoint_every=1 model.decoder.dropout=0";
+  auto ranks_written = [&](const std::string& run) {
+    const std::string text = slurp(dir.path(run + "/config.yaml"));
+    const std::size_t at = text.find("local_ranks: ");
+    return at == std::string::npos ? std::string("(none)") : text.substr(at + 13, text.find('\n', at) - at - 13);
+  };
+  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("one") + common) == 0);  // threads 1
+  CHECK(ranks_written("one") == "1");
+  REQUIRE(run("train --quiet --config " + config + " --run-dir " + dir.path("auto") + common + " train.threads=2 --stop-after 2") == 0);
+  CHECK(ranks_written("auto") == "2");
+  // With the same --config (auto) the resume agrees with the start's count.
+  REQUIRE(run("train --quiet --resume --config " + config + " --run-dir " + dir.path("auto") + common +
+              " train.threads=2 --stop-after 1") == 0);
+  // With one thread auto would choose 1; the run keeps its 2 ranks.
+  REQUIRE(run("train --quiet --resume --run-dir " + dir.path("auto") + " train.threads=1") == 0);
+  CHECK(ranks_written("auto") == "2");
+  test::check_curves_match(losses(dir.path("auto")), losses(dir.path("one")), 4, 1e-5);
 }
 
 TEST_CASE("train.local_ranks is refused with a batch it does not divide, and under a launch of another size", "[distributed][bad-input]") {

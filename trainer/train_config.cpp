@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <set>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/settings_table.hpp"
@@ -27,10 +29,10 @@ void TrainConfig::validate() const {
                "train.eval_every, log_every, checkpoint_every, eval_batches, keep_last must be positive");
   MESHLM_CHECK(ema_decay >= 0 && ema_decay < 1, "train.ema_decay must be in [0, 1) (0: no weight average), got " << ema_decay);
   MESHLM_CHECK(threads >= 0, "train.threads must not be negative");
-  MESHLM_CHECK(local_ranks >= 1, "train.local_ranks must be at least 1 (1: one process), got " << local_ranks);
-  MESHLM_CHECK(batch_size % local_ranks == 0, "train.batch_size (" << batch_size << ") must be a multiple of train.local_ranks ("
-                                                                   << local_ranks << "): each process takes batch_size / local_ranks");
-  MESHLM_CHECK(local_ranks == 1 || tokens_per_batch == 0,
+  const int ranks = local_rank_count();  // refuses anything but auto or a positive count
+  MESHLM_CHECK(batch_size % ranks == 0, "train.batch_size (" << batch_size << ") must be a multiple of train.local_ranks ("
+                                                             << ranks << "): each process takes batch_size / local_ranks");
+  MESHLM_CHECK(ranks == 1 || tokens_per_batch == 0,
                "train.local_ranks " << local_ranks << " with train.tokens_per_batch: a token budget works with one process only so "
                                     "far (use train.batch_size with train.pack: true)");
   MESHLM_CHECK(max_tokens >= 0, "train.max_tokens must not be negative (0: no token budget)");
@@ -47,6 +49,28 @@ void TrainConfig::validate() const {
   MESHLM_CHECK(probe_seen_data.empty() || !probe_data.empty(),
                "train.probe.seen_data needs train.probe.data: the seen curve is drawn beside the held-out one");
   MESHLM_CHECK(!occupancy() || !packed(), "train.objective occupancy does not pack (train.pack, train.tokens_per_batch)");
+}
+
+int TrainConfig::local_rank_count() const {
+  if (local_ranks == "auto") return 1;
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(local_ranks, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  MESHLM_CHECK(used == local_ranks.size() && n >= 1,
+               "train.local_ranks must be auto or at least 1 (1: one process), got '" << local_ranks << "'");
+  return n;
+}
+
+int auto_local_ranks(const TrainConfig& t, int cores, long samples) {
+  if (t.tokens_per_batch > 0 || t.occupancy()) return 1;
+  const int threads = t.threads > 0 ? t.threads : cores;
+  for (int n = std::min(threads, t.batch_size); n > 1; --n)
+    if (t.batch_size % n == 0 && samples >= n) return n;
+  return 1;
 }
 
 namespace {

@@ -25,9 +25,14 @@ struct TrainConfig {
   int batch_size = 1;   // per micro-step: per process under meshlm launch, shared by the local_ranks processes
   // Data-parallel processes this training starts on its own machine, a
   // thread each, splitting batch_size between them (train launches itself):
-  // on 2 cores two one-thread processes ran 1.39x the tokens/s of one
-  // two-thread process (bench/results-launch-vs-one.txt). 1: one process.
-  int local_ranks = 1;
+  // on 2 cores two one-thread processes ran 1.19x-1.39x the tokens/s of one
+  // two-thread process (bench/results-launch-vs-one.txt). A number, or
+  // "auto": `meshlm train` picks one when the run starts (auto_local_ranks)
+  // and writes it into config.yaml, so that a resume keeps the same ranks.
+  std::string local_ranks = "auto";
+  // The processes as a number; "auto" is 1 where nothing resolved it (a
+  // training started in-process, or under meshlm launch).
+  int local_rank_count() const;
   // Packed training: a micro-batch's samples end to end in one row (prefix
   // and tokens per sample, attention inside each), no padding. With
   // tokens_per_batch > 0 a micro-batch is as many samples as fit that many
@@ -100,7 +105,7 @@ struct TrainConfig {
     f("", "steps", c.steps, "optimizer steps (the upper bound when max_tokens is set)");
     f("", "max_tokens", c.max_tokens, "stop once this many training tokens are seen (0: steps alone)");
     f("", "batch_size", c.batch_size, "samples per micro-step (under meshlm launch: per process)");
-    f("", "local_ranks", c.local_ranks, "processes on this machine, a thread each, sharing batch_size (1: one)");
+    f("", "local_ranks", c.local_ranks, "processes on this machine, a thread each, sharing batch_size (auto: as many as its threads)");
     f("", "pack", c.pack, "a micro-batch's samples end to end in one row, no padding");
     f("", "tokens_per_batch", c.tokens_per_batch, "packed: as many samples as fit this many positions (0: batch_size)");
     f("", "grad_accum", c.grad_accum, "micro-steps per optimizer step");
@@ -167,6 +172,13 @@ struct RunConfig {
   // keys read.
   static RunConfig read(ConfigReader& r);
 };
+
+// train.local_ranks "auto" on a machine of `cores` cores: the largest count
+// up to the run's threads (train.threads, 0: `cores`) that divides
+// batch_size and leaves each rank at least one of the training split's
+// `samples`; 1 for a token budget (tokens_per_batch) and for encoder
+// pretraining, which one process runs.
+int auto_local_ranks(const TrainConfig& train, int cores, long samples);
 
 // Every setting a run config can hold, with its default and doc line, in the
 // order RUN/config.yaml writes them (train --help lists them).

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "core/atomic_file.hpp"
 #include "core/cpu_features.hpp"
@@ -169,7 +170,8 @@ std::string without_first_line(const std::string& text) {
 // train.steps to extend it). A --config beside it must resolve to the same
 // settings: an edited or another file would otherwise change the run
 // halfway without a word (--override-config lets it, on purpose).
-RunConfig run_config_of(const TrainRunOptions& o) {
+// The config this invocation reads, train.local_ranks as written there.
+RunConfig read_run_config(const TrainRunOptions& o) {
   const fs::path own = fs::path(o.run_dir) / "config.yaml";
   if (!o.resume || !fs::exists(own)) {
     MESHLM_CHECK(!o.config.empty(), (o.resume ? o.run_dir + ": no config.yaml to resume from: pass --config"
@@ -185,6 +187,12 @@ RunConfig run_config_of(const TrainRunOptions& o) {
   if (o.config.empty()) return run;
   RunConfig given = RunConfig::from_file(o.config, o.overrides);
   if (o.override_config) return given;
+  // A --config that leaves local_ranks to auto agrees with the count the run's start chose.
+  if (given.train.local_ranks == "auto") {
+    std::vector<std::string> pinned = o.overrides;
+    pinned.push_back("train.local_ranks=" + run.train.local_ranks);
+    given = RunConfig::from_file(o.config, pinned);
+  }
   const std::vector<std::string> differ =
       differing_settings(without_first_line(run.resolved_yaml), without_first_line(given.resolved_yaml));
   std::string list;
@@ -315,9 +323,24 @@ void record_step(const StepResult& r, TrainState& state, bool last_step, MeshLM&
   }
 }
 
+// As read_run_config, with train.local_ranks auto pinned to 1: a training
+// that nothing launched is one process, and its config.yaml says so.
+RunConfig run_config_of(const TrainRunOptions& o) {
+  RunConfig c = read_run_config(o);
+  if (c.train.local_ranks != "auto") return c;
+  TrainRunOptions one = o;
+  one.overrides.push_back("train.local_ranks=1");
+  return read_run_config(one);
+}
+
 }  // namespace
 
-int local_ranks_of(const TrainRunOptions& o) { return run_config_of(o).train.local_ranks; }
+int local_ranks_of(const TrainRunOptions& o) {
+  const RunConfig c = read_run_config(o);
+  if (c.train.local_ranks != "auto") return c.train.local_rank_count();
+  const long samples = DatasetReader(c.train.train_data).size();
+  return auto_local_ranks(c.train, static_cast<int>(std::thread::hardware_concurrency()), samples);
+}
 
 TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   MESHLM_CHECK(!o.run_dir.empty(), "train: no run folder (--run-dir)");
@@ -337,8 +360,9 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   const DistributedEnv env = DistributedEnv::from_environment();
   // train.local_ranks: `meshlm train` started these ranks itself (apps/
   // train_command.cpp); anything else is a launch whose size would not match.
-  MESHLM_CHECK(c.train.local_ranks == 1 || (env.world_size == c.train.local_ranks && env.local_world_size == env.world_size),
-               "train.local_ranks " << c.train.local_ranks << " in a group of " << env.world_size
+  const int local_ranks = c.train.local_rank_count();
+  MESHLM_CHECK(local_ranks == 1 || (env.world_size == local_ranks && env.local_world_size == env.world_size),
+               "train.local_ranks " << local_ranks << " in a group of " << env.world_size
                                     << " processes: meshlm train starts its local ranks itself; under meshlm launch use "
                                        "train.local_ranks: 1 and a per-process train.batch_size");
   // Rank 0 alone owns the run folder: config, metrics, checkpoints.
@@ -357,7 +381,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
   std::optional<MachineShare> share;
   if (c.train.threads == 0) share.emplace(cores);
   // With local ranks, train.threads is the training's total.
-  int threads = c.train.threads > 0 ? std::max(1, c.train.threads / c.train.local_ranks) : share->threads();
+  int threads = c.train.threads > 0 ? std::max(1, c.train.threads / local_ranks) : share->threads();
   torch::set_num_threads(threads);
   if (main_rank && !o.quiet && c.train.precision != c.train.precision_used())
     std::printf("train.precision %s: %s on this CPU (%s)\n", c.train.precision.c_str(), c.train.precision_used().c_str(),
@@ -391,7 +415,7 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
 
   shard.rank = env.rank;
   shard.world_size = env.world_size;
-  shard.batch_size = c.train.batch_size / c.train.local_ranks;  // local ranks share batch_size
+  shard.batch_size = c.train.batch_size / local_ranks;  // local ranks share batch_size
   Loader loader(c.train.train_data, shard);
   MESHLM_CHECK(loader.samples_per_epoch() > 0, c.train.train_data << ": no samples");
   loader.start_epoch(state.epoch, state.position_in_epoch);
