@@ -11,6 +11,7 @@
 // prints the ratio.
 //
 //   build/bench/bench_generation [--model tiny|opt-125m] [--tokens N] [--batches 1,4,16] [--rounds R]
+//                                [--weights both|aten|packed]   (one path alone: for a profiler)
 #include <torch/torch.h>
 
 #include <chrono>
@@ -83,7 +84,7 @@ std::vector<int> parse_list(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string name = "tiny";
+  std::string name = "tiny", weights = "both";
   int tokens = 1024, rounds = 3, threads = static_cast<int>(std::thread::hardware_concurrency());
   std::vector<int> batches = {1, 4, 16};
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -92,6 +93,11 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--batches") == 0) batches = parse_list(argv[i + 1]);
     else if (std::strcmp(argv[i], "--rounds") == 0) rounds = std::atoi(argv[i + 1]);
     else if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--weights") == 0) weights = argv[i + 1];
+  }
+  if (weights != "both" && weights != "aten" && weights != "packed") {
+    std::fprintf(stderr, "bench_generation: --weights both, aten or packed, got '%s'\n", weights.c_str());
+    return 2;
   }
   torch::set_num_threads(threads);
   torch::NoGradGuard no_grad;
@@ -141,6 +147,11 @@ int main(int argc, char** argv) {
     std::vector<double> rates[2], raw[2];  // [0] ATen, [1] packed, alternating
     for (int r = 0; r < rounds; ++r) {
       for (int packed = 0; packed < 2; ++packed) {
+        if (weights != "both" && (packed == 1) != (weights == "packed")) {
+          rates[packed].push_back(0);
+          raw[packed].push_back(0);
+          continue;
+        }
         opt.seed = static_cast<uint64_t>(r);
         opt.packed_weights = packed == 1;
         const auto t0 = Clock::now();
@@ -160,6 +171,7 @@ int main(int argc, char** argv) {
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
     const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
     for (int packed = 0; packed < 2; ++packed) {
+      if (median(rates[packed]) == 0) continue;  // the path --weights left out
       const double rate = median(rates[packed]);
       if (base[packed] == 0) base[packed] = rate;
       // The decoder step's arithmetic per second against the float32 FMA peak.
@@ -168,6 +180,7 @@ int main(int argc, char** argv) {
                   rate / base[packed], b / rate * 1e3, median(raw[packed]), roofline_ms, gemm, bytes / 1e6,
                   peak.float32_all_cores > 0 ? 100 * step_gflops / peak.float32_all_cores : 0.0);
     }
+    if (weights != "both") continue;
     std::vector<double> ratios;
     for (int r = 0; r < rounds; ++r) ratios.push_back(rates[1][r] / rates[0][r]);
     std::printf("%6d %8s %12.2fx (median of the rounds' packed / aten tokens/s; model step %.2fx)\n", b, "ratio", median(ratios),

@@ -9,10 +9,10 @@
 //     to the same step in PyTorch eager (bench/eager_step.py, run by this
 //     benchmark with Debian's python3-torch).
 //
-//   build/bench/bench_model [--quick] [--rounds N] [--peak] [--steps MODEL:T,...]
+//   build/bench/bench_model [--quick] [--rounds N] [--peak] [--steps MODEL:T,...] [--path fp32|fp32p|bf16]
 //   (--quick: tiny only, shorter decode; N alternating rounds, default 5;
 //   --peak: the machine's peak alone; --steps: only these training steps,
-//   no decode rows)
+//   no decode rows; --path: that step path alone and no eager step, for a profiler)
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -185,12 +185,17 @@ double eager_step_seconds(const ModelConfig& c, int length, int vocab, bool bf16
 int main(int argc, char** argv) {
   bool quick = false, peak_only = false;
   int rounds = 5;
-  std::string only_steps;
+  std::string only_steps, only_path;
   for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--path") == 0 && i + 1 < argc) only_path = argv[++i];
     if (std::strcmp(argv[i], "--steps") == 0 && i + 1 < argc) only_steps = argv[++i];
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     if (std::strcmp(argv[i], "--peak") == 0) peak_only = true;
     if (std::strcmp(argv[i], "--rounds") == 0 && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
+  }
+  if (!only_path.empty() && only_path != "fp32" && only_path != "fp32p" && only_path != "bf16") {
+    std::fprintf(stderr, "bench_model: --path fp32, fp32p or bf16, got '%s'\n", only_path.c_str());
+    return 2;
   }
   // LibTorch's default can be 1 here; use every core unless MESHLM_THREADS says otherwise.
   const char* threads = std::getenv("MESHLM_THREADS");
@@ -261,13 +266,15 @@ int main(int argc, char** argv) {
     std::vector<double> mine_s[3], eager_s[2];
     for (int r = 0; r < rounds; ++r) {
       for (int mode = 0; mode < 3; ++mode) {
+        if (!only_path.empty() && only_path != names[mode]) continue;
         mine_s[mode].push_back(paths[mode]->seconds());
-        if (mode == 1) continue;
+        if (mode == 1 || !only_path.empty()) continue;
         const double e = eager_step_seconds(c, sc.length, vocab, mode == 2, 1, torch::get_num_threads());
         if (e > 0) eager_s[mode == 2].push_back(e);
       }
     }
     for (int mode = 0; mode < 3; ++mode) {
+      if (mine_s[mode].empty()) continue;  // left out by --path
       const bool bf16 = mode == 2;
       const StepResult mine = step_result(c, sc.length, vocab, median(mine_s[mode]));
       std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, names[mode],
@@ -280,7 +287,7 @@ int main(int argc, char** argv) {
       } else {
         std::printf("%9s %9s %8s | %8s", "n/a", "", "", "");
       }
-      if (mode == 1) {
+      if (mode == 1 && !mine_s[0].empty()) {
         std::vector<double> ratio;  // per round: ATen's step over the packed one
         for (int r = 0; r < rounds; ++r) ratio.push_back(mine_s[0][r] / mine_s[1][r]);
         std::printf("   packed %.2fx ATen's (rounds %.2f..%.2f)", median(ratio), *std::min_element(ratio.begin(), ratio.end()),

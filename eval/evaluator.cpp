@@ -488,8 +488,11 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   const int candidate_count = o.sampling.candidates;
   summary.candidates = candidate_count;
   const long samples_per_batch = std::max<long>(1, o.batch / candidate_count);
-  for (long first = 0; first < count; first += samples_per_batch) {
-    const long n = std::min<long>(samples_per_batch, count - first);
+  // As many batches at a time as threads: generate_candidates decodes them
+  // at once, a thread each (model/candidates.hpp), each batch as before.
+  const long samples_at_once = samples_per_batch * batches_at_once(o.sampling);
+  for (long first = 0; first < count; first += samples_at_once) {
+    const long n = std::min<long>(samples_at_once, count - first);
     std::vector<PendingSample> pending;
     std::vector<PointCloud> inputs;
     std::vector<int> faces;
@@ -508,7 +511,8 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(first);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<CandidateSet> generated =
-        generate_candidates(generator, inputs, faces, sampling, candidate_count, o.batch, references);
+        generate_candidates(generator, inputs, faces, sampling, candidate_count,
+                            static_cast<int>(samples_per_batch) * candidate_count, references);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary.generation_seconds += seconds;
     for (long j = 0; j < n; ++j) {

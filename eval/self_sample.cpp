@@ -98,13 +98,15 @@ SelfSampleSummary run_self_sample(const SelfSampleOptions& o) {
   for (long i = 0; i < real.size(); ++i) out.append(real.read(i));
   const int n = o.sampling.candidates;
   const long per_batch = std::max<long>(1, o.batch / n);
-  for (long first = 0; first < count; first += per_batch) {
-    const long m = std::min(per_batch, count - first);
+  const long at_once = per_batch * batches_at_once(o.sampling);  // decoded a batch per thread
+  for (long first = 0; first < count; first += at_once) {
+    const long m = std::min(at_once, count - first);
     std::vector<PointCloud> inputs;
     for (long i = first; i < first + m; ++i) inputs.push_back(encoder_points(records[static_cast<std::size_t>(i)].points, points));
     SamplingOptions sampling = o.sampling;
     sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(first);
-    const std::vector<CandidateSet> sets = generate_candidates(generator, inputs, std::vector<int>(inputs.size(), -1), sampling, n, o.batch);
+    const std::vector<CandidateSet> sets = generate_candidates(generator, inputs, std::vector<int>(inputs.size(), -1), sampling, n,
+                                                               static_cast<int>(per_batch) * n);
     for (long j = 0; j < m; ++j) {
       ++s.prompts;
       const CandidateSet& set = sets[static_cast<std::size_t>(j)];

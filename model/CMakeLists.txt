@@ -26,6 +26,10 @@ find_path(DNNL_INCLUDE_DIR oneapi/dnnl/dnnl.hpp REQUIRED)
 find_library(DNNL_LIBRARY dnnl REQUIRED)
 target_link_libraries(meshlm_model PUBLIC meshlm_data meshlm_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json ${DNNL_LIBRARY})
 target_include_directories(meshlm_model PRIVATE ${DNNL_INCLUDE_DIR})
+# The OpenMP runtime LibTorch runs on (libgomp), for a generation thread's own
+# thread count (candidates.cpp); linked only, no -fopenmp.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(meshlm_model PRIVATE ${OpenMP_CXX_LIBRARIES})
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})
 target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)
 # The attention's row kernels: `omp simd` reductions (no OpenMP runtime), no

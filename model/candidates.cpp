@@ -1,9 +1,14 @@
 #include "model/candidates.hpp"
 
+#include <ATen/Parallel.h>
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/parallel_for.hpp"
 #include "data/mesh/chamfer.hpp"
 #include "data/mesh/quantize.hpp"
 
@@ -30,6 +35,29 @@ int pick_candidate(const std::vector<double>& scores) {
   return best;
 }
 
+int batches_at_once(const SamplingOptions& options) {
+  return std::max(1, options.parallel_batches > 0 ? options.parallel_batches : at::get_num_threads());
+}
+
+void decode_in_parallel(std::size_t batches, int parallel_batches, const std::function<void(std::size_t)>& decode) {
+  const int threads = at::get_num_threads();
+  SamplingOptions asked;
+  asked.parallel_batches = parallel_batches;
+  const int workers = static_cast<int>(std::min<std::size_t>(batches, static_cast<std::size_t>(batches_at_once(asked))));
+  if (workers <= 1) {
+    for (std::size_t b = 0; b < batches; ++b) decode(b);
+    return;
+  }
+  const int each = std::max(1, threads / workers);
+  parallel_for(batches, workers, [&](std::size_t b) {
+    // ATen sets a new thread's OpenMP threads to the process's count at its
+    // first parallel call; after that, this thread's own share.
+    at::internal::lazy_init_num_threads();
+    omp_set_num_threads(each);
+    decode(b);
+  });
+}
+
 std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const std::vector<PointCloud>& inputs,
                                               const std::vector<int>& faces, const SamplingOptions& options, int count,
                                               int rows_per_batch, const std::vector<QuantizedMesh>& references) {
@@ -44,7 +72,10 @@ std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const st
   std::vector<CandidateSet> sets(inputs.size());
   // Row r of the whole job is candidate r % count of input r / count.
   const std::size_t rows = inputs.size() * static_cast<std::size_t>(count);
-  for (std::size_t first = 0; first < rows; first += static_cast<std::size_t>(rows_per_batch)) {
+  const std::size_t batches = (rows + static_cast<std::size_t>(rows_per_batch) - 1) / static_cast<std::size_t>(rows_per_batch);
+  std::vector<std::vector<MeshGenerationResult>> results(batches);
+  auto decode = [&](std::size_t b) {
+    const std::size_t first = b * static_cast<std::size_t>(rows_per_batch);
     const std::size_t n = std::min(rows - first, static_cast<std::size_t>(rows_per_batch));
     std::vector<PointCloud> batch;
     std::vector<int> batch_faces;
@@ -58,16 +89,21 @@ std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const st
       if (!references.empty()) batch_references.push_back(references[input]);
       sampling.row_seeds.push_back(candidate_seed(options.seed + input, static_cast<int>(r % static_cast<std::size_t>(count))));
     }
-    std::vector<MeshGenerationResult> results = generator.generate_batch(batch, batch_faces, sampling, batch_references);
-    for (std::size_t j = 0; j < n; ++j) sets[(first + j) / static_cast<std::size_t>(count)].candidates.push_back(std::move(results[j]));
-  }
-  for (std::size_t i = 0; i < sets.size(); ++i) {
+    results[b] = generator.generate_batch(batch, batch_faces, sampling, batch_references);
+  };
+  decode_in_parallel(batches, options.parallel_batches, decode);
+  for (std::size_t b = 0; b < batches; ++b)
+    for (std::size_t j = 0; j < results[b].size(); ++j)
+      sets[(b * static_cast<std::size_t>(rows_per_batch) + j) / static_cast<std::size_t>(count)].candidates.push_back(
+          std::move(results[b][j]));
+  // Scoring is torch-free (surface sampling, k-d trees): a thread per core.
+  parallel_for(sets.size(), at::get_num_threads(), [&](std::size_t i) {
     CandidateSet& s = sets[i];
     for (const MeshGenerationResult& c : s.candidates)
       s.scores.push_back(c.mesh && c.mesh->faces.rows() > 0 ? candidate_score(dequantize(*c.mesh), inputs[i], options.seed + i)
                                                             : std::numeric_limits<double>::quiet_NaN());
     s.chosen = pick_candidate(s.scores);
-  }
+  });
   return sets;
 }
 

@@ -3,7 +3,9 @@
 // so the pick may use the cloud and nothing else.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "data/mesh/mesh.hpp"
@@ -47,6 +49,18 @@ struct CandidateSet {
   // is then the one reported).
   const MeshGenerationResult& best() const { return candidates[chosen >= 0 ? static_cast<std::size_t>(chosen) : 0]; }
 };
+
+// decode(b) for b in [0, batches), on `parallel_batches` threads at once (0:
+// one per intra-op thread), each with an equal share of the intra-op
+// threads: a decode step at batch 16 keeps a second thread busy only
+// briefly (tiny model: 2609 tokens/s on one thread, 2666 on two), so two
+// threads each decoding batches of their own nearly double the rows per
+// second. Each b runs once whatever the schedule; the first error is
+// rethrown after every thread has stopped.
+void decode_in_parallel(std::size_t batches, int parallel_batches, const std::function<void(std::size_t)>& decode);
+// How many batches decode_in_parallel runs at once under `options` (callers
+// hand generate_candidates that many batches' inputs per call).
+int batches_at_once(const SamplingOptions& options);
 
 // `count` candidates for each input (encoder inputs, as generate_batch takes
 // them), decoded `rows_per_batch` rows at a time. Input i's candidates draw

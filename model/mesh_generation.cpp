@@ -1,6 +1,7 @@
 #include "model/mesh_generation.hpp"
 
 #include <map>
+#include <mutex>
 
 #include "core/error.hpp"
 #include "data/tokenizers/tokenizer.hpp"
@@ -15,6 +16,7 @@ struct MeshGenerator::State {
   // The loaded weights never change: packed at the first float32
   // generation, for every later one (declared after the model: dropped first).
   std::unique_ptr<PackedWeightsScope> packed;
+  std::mutex packing;  // generate_batch may run on several threads at once
 };
 
 MeshGenerator::MeshGenerator(const std::string& weights, const std::string& config_path)
@@ -49,10 +51,15 @@ std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vecto
                    << references.size() << " for " << inputs.size() << " inputs");
   if (inputs.empty()) return {};
   torch::NoGradGuard no_grad;
-  if (!options.packed_weights || options.bfloat16) {
-    state_->packed.reset();  // ATen's products asked for
-  } else if (!state_->packed) {
-    state_->packed = std::make_unique<PackedWeightsScope>(*state_->model->transformer, true);
+  {
+    // Concurrent calls share the options (generate_candidates' batches), so
+    // only the first packs; none drops what another is using.
+    std::lock_guard<std::mutex> lock(state_->packing);
+    if (!options.packed_weights || options.bfloat16) {
+      state_->packed.reset();  // ATen's products asked for
+    } else if (!state_->packed) {
+      state_->packed = std::make_unique<PackedWeightsScope>(*state_->model->transformer, true);
+    }
   }
   // Each prefix encoded on its own: the same numbers as one at a time, and
   // clouds of different sizes need no padding.

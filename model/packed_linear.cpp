@@ -2,6 +2,8 @@
 
 #include <map>
 #include <mutex>
+#include <thread>
+#include <utility>
 
 #include <ATen/autocast_mode.h>
 #include <oneapi/dnnl/dnnl.hpp>
@@ -46,7 +48,10 @@ struct PackedLinear::Impl {
     std::string impl;
   };
   mutable std::mutex mutex;
-  mutable std::map<int64_t, Kernel> kernels;  // by row count
+  // By thread and row count: oneDNN's library scratchpad lets a primitive
+  // run only in the thread that made it, and generation decodes batches on
+  // several threads at once (model/candidates.cpp).
+  mutable std::map<std::pair<std::thread::id, int64_t>, Kernel> kernels;
   // Training's packed rows vary from step to step: past this many row
   // counts the kernels are made again as needed (oneDNN caches their code).
   static constexpr std::size_t kMaxKernels = 64;
@@ -68,9 +73,11 @@ struct PackedLinear::Impl {
     return dnnl::matmul::primitive_desc(d, cpu_engine());
   }
 
-  const Kernel& kernel_for(int64_t rows) const {
+  // A copy (handles): another thread may clear the map while this one runs it.
+  Kernel kernel_for(int64_t rows) const {
+    const std::pair<std::thread::id, int64_t> key(std::this_thread::get_id(), rows);
     std::lock_guard<std::mutex> lock(mutex);
-    auto it = kernels.find(rows);
+    auto it = kernels.find(key);
     if (it != kernels.end()) return it->second;
     if (kernels.size() >= kMaxKernels) kernels.clear();
     Kernel k;
@@ -85,7 +92,7 @@ struct PackedLinear::Impl {
       }
     }
     if (!k.packed) k.impl.clear();
-    return kernels.emplace(rows, std::move(k)).first->second;
+    return kernels.emplace(key, std::move(k)).first->second;
   }
 };
 
@@ -119,7 +126,7 @@ torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
   MESHLM_CHECK(x.size(-1) == m.in, "PackedLinear: input of " << x.size(-1) << " features, the layer takes " << m.in);
   if (x.scalar_type() != torch::kFloat32) return torch::linear(x, m.weight, m.bias);
   const int64_t rows = x.numel() / m.in;
-  const Impl::Kernel& k = m.kernel_for(rows);
+  const Impl::Kernel k = m.kernel_for(rows);
   if (!k.packed) return torch::linear(x, m.weight, m.bias);
   const torch::Tensor src = x.contiguous();
   std::vector<int64_t> shape = x.sizes().vec();

@@ -23,6 +23,9 @@ struct SamplingOptions {
   // Samples drawn per input; the one whose surface lies nearest the input
   // cloud is kept (model/candidates.hpp). 1: today's single sample.
   int candidates = 1;
+  // Batches decoded at once, each on its own thread with an equal share of
+  // the intra-op threads (model/candidates.hpp); 0: one per intra-op thread.
+  int parallel_batches = 0;
   // Row b of a batch samples with row_seeds[b] when given, else seed + b.
   std::vector<std::uint64_t> row_seeds;
 };

@@ -105,6 +105,37 @@ TEST_CASE("candidates: one is today's sample, the batch does not change a draw, 
   CHECK_THROWS_WITH(generate_candidates(generator, inputs, faces, o, kMaxCandidates + 1, 8), Catch::Contains("1..256"));
 }
 
+TEST_CASE("candidates: batches decoded on two threads at once draw what one thread draws", "[generation][candidates][threads]") {
+  TempDir dir;
+  test::trained_tiny_run(dir);
+  MeshGenerator generator(resolve_model_file(dir.path("run")));
+  const DatasetReader data(dir.path("data/train.h5"));
+  std::vector<PointCloud> inputs;
+  for (long i = 0; i < 3; ++i) inputs.push_back(encoder_points(data.read(i).points, 128));
+  const std::vector<int> faces(inputs.size(), -1);
+  const int threads = at::get_num_threads();
+  torch::set_num_threads(2);
+  for (const bool packed : {true, false}) {
+    INFO("packed weights " << packed);
+    SamplingOptions o;
+    o.seed = 9;
+    o.max_tokens = 60;
+    o.packed_weights = packed;
+    o.parallel_batches = 1;
+    const std::vector<CandidateSet> one = generate_candidates(generator, inputs, faces, o, 4, 3);  // 4 batches
+    o.parallel_batches = 2;
+    const std::vector<CandidateSet> two = generate_candidates(generator, inputs, faces, o, 4, 3);
+    CHECK(tokens_of(two) == tokens_of(one));
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      CHECK(two[i].chosen == one[i].chosen);
+      for (std::size_t c = 0; c < 4; ++c)
+        if (std::isfinite(one[i].scores[c])) CHECK(two[i].scores[c] == one[i].scores[c]);
+    }
+    CHECK(at::get_num_threads() == 2);  // the workers' own counts stay theirs
+  }
+  torch::set_num_threads(threads);
+}
+
 TEST_CASE("eval --candidates with --retrieval: scores, the pick, the oracle and the hybrid row", "[eval][candidates]") {
   TempDir dir;
   test::trained_tiny_run(dir);
