@@ -16,6 +16,7 @@
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "core/machine_share.hpp"
+#include "core/parallel_for.hpp"
 #include "core/run_folder.hpp"
 #include "data/dataset.hpp"
 #include "data/io/load_quantized.hpp"
@@ -312,7 +313,7 @@ PendingSample prepare_sample(long i, DatasetRecord record, const ModelConfig& co
 // condition matching over all samples.
 SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, const PointCloud& input, const ModelConfig& config,
                            const EvalOptions& o, const MetricOptions& metric_options, const RetrievalIndex* retrieval,
-                           EvalSummary* summary, Mesh* truth, std::optional<Mesh>* generation) {
+                           double* metric_seconds, Mesh* truth, std::optional<Mesh>* generation) {
   SampleResult& row = p.row;
   const GroundTruth& gt = p.gt;
   const MeshGenerationResult& g = candidates.best();
@@ -336,7 +337,7 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
   if (retrieval) {
     add_retrieval(&row, p.record, input, gt.mesh, *retrieval, config, metric_options, score_seed,
                   (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string());
-    summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+    *metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   }
   if (!g.mesh) {
     row.decode_error = g.decode_error;
@@ -351,7 +352,7 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
     row.metrics = compare_meshes(generated, gt.mesh, metric_options);
     row.boundary_edges = boundary_edge_share(generated.faces);
     row.near_misses = near_miss_share(generated, config.bins);
-    summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+    *metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
     if (retrieval) {
       const RetrievalMatch copy = retrieval->nearest_mesh(generated);
       row.nearest_train_uid = copy.uid;
@@ -377,7 +378,7 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
         row.oracle_candidate = static_cast<int>(c);
       }
     }
-    summary->metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
+    *metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   }
   if (retrieval) {
     // The retrieved mesh is one more candidate: a generation is kept only
@@ -515,13 +516,21 @@ EvalSummary run_evaluation(const EvalOptions& options) {
                             static_cast<int>(samples_per_batch) * candidate_count, references);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary.generation_seconds += seconds;
-    for (long j = 0; j < n; ++j) {
-      const auto k = static_cast<std::size_t>(first + j);
-      PendingSample& p = pending[static_cast<std::size_t>(j)];
+    // The samples' metrics are torch-free and independent: scored on every
+    // thread (each writes only its own row, files and truth / generation).
+    std::vector<double> metric_seconds(static_cast<std::size_t>(n), 0.0);
+    std::vector<SampleResult> finished(static_cast<std::size_t>(n));
+    parallel_for(static_cast<std::size_t>(n), torch::get_num_threads(), [&](std::size_t j) {
+      const auto k = static_cast<std::size_t>(first) + j;
+      PendingSample& p = pending[j];
       p.row.seconds = seconds / static_cast<double>(n);  // the batch's time, shared
+      finished[j] = finish_sample(p, generated[j], inputs[j], config, o, metric_options, retrieval.get(), &metric_seconds[j],
+                                  &truths[k], &generations[k]);
+    });
+    for (long j = 0; j < n; ++j) {
       const CandidateSet& set = generated[static_cast<std::size_t>(j)];
-      summary.rows.push_back(finish_sample(p, set, inputs[static_cast<std::size_t>(j)], config, o, metric_options,
-                                           retrieval.get(), &summary, &truths[k], &generations[k]));
+      summary.metric_seconds += metric_seconds[static_cast<std::size_t>(j)];
+      summary.rows.push_back(std::move(finished[static_cast<std::size_t>(j)]));
       for (const MeshGenerationResult& c : set.candidates)
         summary.generated_tokens += static_cast<long>(c.generated.tokens.size());
       if (o.progress)
