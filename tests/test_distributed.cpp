@@ -235,6 +235,10 @@ TEST_CASE("train.local_ranks is refused with a batch it does not divide, and und
   fails_with("train --quiet --config " + config + " --run-dir " + dir.path("a") + " train.local_ranks=2 train.batch_size=3",
              "train.batch_size (3) must be a multiple of train.local_ranks (2)");
   CHECK_FALSE(std::filesystem::exists(dir.path("a")));
+  // auto opens the training split to count its samples: a missing one is named by its key.
+  fails_with("train --quiet --config " + config + " --run-dir " + dir.path("a") + " train.train_data=" + dir.path("none.h5"),
+             "train.train_data: " + dir.path("none.h5") + ": no such dataset");
+  CHECK_FALSE(std::filesystem::exists(dir.path("a")));
   const std::string port = std::to_string(29500 + (getpid() + 7) % 2000);
   fails_with("launch --nproc 2 --master-port " + port + " -- train --quiet --config " + config + " --run-dir " + dir.path("b") +
                  " train.local_ranks=4 train.batch_size=4",

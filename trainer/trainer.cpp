@@ -338,6 +338,7 @@ RunConfig run_config_of(const TrainRunOptions& o) {
 int local_ranks_of(const TrainRunOptions& o) {
   const RunConfig c = read_run_config(o);
   if (c.train.local_ranks != "auto") return c.train.local_rank_count();
+  check_dataset("train.train_data", c.train.train_data);  // a missing file named by its key, as the run's start does
   const long samples = DatasetReader(c.train.train_data).size();
   return auto_local_ranks(c.train, static_cast<int>(std::thread::hardware_concurrency()), samples);
 }
