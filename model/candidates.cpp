@@ -39,16 +39,11 @@ int batches_at_once(const SamplingOptions& options) {
   return std::max(1, options.parallel_batches > 0 ? options.parallel_batches : at::get_num_threads());
 }
 
-void decode_in_parallel(std::size_t batches, int parallel_batches, const std::function<void(std::size_t)>& decode) {
+void decode_in_parallel(std::size_t batches, int at_once, const std::function<void(std::size_t)>& decode) {
   const int threads = at::get_num_threads();
-  SamplingOptions asked;
-  asked.parallel_batches = parallel_batches;
-  const int workers = static_cast<int>(std::min<std::size_t>(batches, static_cast<std::size_t>(batches_at_once(asked))));
-  if (workers <= 1) {
-    for (std::size_t b = 0; b < batches; ++b) decode(b);
-    return;
-  }
+  const int workers = static_cast<int>(std::min<std::size_t>(batches, static_cast<std::size_t>(std::max(1, at_once))));
   const int each = std::max(1, threads / workers);
+  // One worker runs on the calling thread, whose count `each` then keeps.
   parallel_for(batches, workers, [&](std::size_t b) {
     // ATen sets a new thread's OpenMP threads to the process's count at its
     // first parallel call; after that, this thread's own share.
@@ -91,7 +86,7 @@ std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const st
     }
     results[b] = generator.generate_batch(batch, batch_faces, sampling, batch_references);
   };
-  decode_in_parallel(batches, options.parallel_batches, decode);
+  decode_in_parallel(batches, batches_at_once(options), decode);
   for (std::size_t b = 0; b < batches; ++b)
     for (std::size_t j = 0; j < results[b].size(); ++j)
       sets[(b * static_cast<std::size_t>(rows_per_batch) + j) / static_cast<std::size_t>(count)].candidates.push_back(

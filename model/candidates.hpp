@@ -50,16 +50,16 @@ struct CandidateSet {
   const MeshGenerationResult& best() const { return candidates[chosen >= 0 ? static_cast<std::size_t>(chosen) : 0]; }
 };
 
-// decode(b) for b in [0, batches), on `parallel_batches` threads at once (0:
-// one per intra-op thread), each with an equal share of the intra-op
+// decode(b) for b in [0, batches), on `at_once` threads at once
+// (batches_at_once), each with an equal share of the intra-op
 // threads: a decode step at batch 16 keeps a second thread busy only
 // briefly (tiny model: 2609 tokens/s on one thread, 2666 on two), so two
 // threads each decoding batches of their own nearly double the rows per
 // second. Each b runs once whatever the schedule; the first error is
 // rethrown after every thread has stopped.
-void decode_in_parallel(std::size_t batches, int parallel_batches, const std::function<void(std::size_t)>& decode);
-// How many batches decode_in_parallel runs at once under `options` (callers
-// hand generate_candidates that many batches' inputs per call).
+void decode_in_parallel(std::size_t batches, int at_once, const std::function<void(std::size_t)>& decode);
+// How many batches run at once under `options`: parallel_batches, 0 one per
+// intra-op thread (callers hand generate_candidates that many batches' inputs per call).
 int batches_at_once(const SamplingOptions& options);
 
 // `count` candidates for each input (encoder inputs, as generate_batch takes

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "core/checkpoint_folder.hpp"
@@ -42,6 +43,22 @@ std::vector<std::vector<int>> tokens_of(const std::vector<CandidateSet>& sets) {
   return out;
 }
 
+// A trained tiny run's generator and the encoder inputs of its first three
+// training shapes, without a face-count condition.
+struct TrainedGenerator {
+  TempDir dir;
+  std::unique_ptr<MeshGenerator> generator;
+  std::vector<PointCloud> inputs;
+  std::vector<int> faces;
+  TrainedGenerator() {
+    test::trained_tiny_run(dir);
+    generator = std::make_unique<MeshGenerator>(resolve_model_file(dir.path("run")));
+    const DatasetReader data(dir.path("data/train.h5"));
+    for (long i = 0; i < 3; ++i) inputs.push_back(encoder_points(data.read(i).points, 128));
+    faces.assign(inputs.size(), -1);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("candidate score: the pick follows the input cloud, not the ground truth", "[generation][candidates]") {
@@ -65,13 +82,10 @@ TEST_CASE("candidate score: the pick follows the input cloud, not the ground tru
 }
 
 TEST_CASE("candidates: one is today's sample, the batch does not change a draw, greedy refused", "[generation][candidates]") {
-  TempDir dir;
-  test::trained_tiny_run(dir);
-  MeshGenerator generator(resolve_model_file(dir.path("run")));
-  const DatasetReader data(dir.path("data/train.h5"));
-  std::vector<PointCloud> inputs;
-  for (long i = 0; i < 3; ++i) inputs.push_back(encoder_points(data.read(i).points, 128));
-  const std::vector<int> faces(inputs.size(), -1);
+  const TrainedGenerator trained;
+  MeshGenerator& generator = *trained.generator;
+  const std::vector<PointCloud>& inputs = trained.inputs;
+  const std::vector<int>& faces = trained.faces;
   SamplingOptions o;
   o.seed = 5;
   o.max_tokens = 60;
@@ -106,13 +120,10 @@ TEST_CASE("candidates: one is today's sample, the batch does not change a draw, 
 }
 
 TEST_CASE("candidates: batches decoded on two threads at once draw what one thread draws", "[generation][candidates][threads]") {
-  TempDir dir;
-  test::trained_tiny_run(dir);
-  MeshGenerator generator(resolve_model_file(dir.path("run")));
-  const DatasetReader data(dir.path("data/train.h5"));
-  std::vector<PointCloud> inputs;
-  for (long i = 0; i < 3; ++i) inputs.push_back(encoder_points(data.read(i).points, 128));
-  const std::vector<int> faces(inputs.size(), -1);
+  const TrainedGenerator trained;
+  MeshGenerator& generator = *trained.generator;
+  const std::vector<PointCloud>& inputs = trained.inputs;
+  const std::vector<int>& faces = trained.faces;
   const int threads = at::get_num_threads();
   torch::set_num_threads(2);
   for (const bool packed : {true, false}) {
