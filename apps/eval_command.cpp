@@ -24,7 +24,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--retrieval", o->retrieval,
                   "training split (.h5): the retrieval baseline beside the generations, and each generation's nearest training mesh");
   sub->add_option("--reference", o->reference,
-                  "model.reference: nearest (retrieval's pick) or random (a seeded random training mesh) as each shape's reference")
+                  "model.reference: nearest (retrieval's pick), random (a seeded random training mesh) or self (the shape's own "
+                  "training record: training shapes only) as each shape's reference")
       ->capture_default_str();
   sub->add_option("--limit", o->limit, "samples to generate (0: all)")->capture_default_str();
   sub->add_option("--samples", o->samples, "metric samples per mesh (the paper: 10000; 100000 for finer edges)")

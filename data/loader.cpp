@@ -36,6 +36,11 @@ void LoaderConfig::validate() const {
                "train.tokens_per_batch works with one process only so far; use train.batch_size with train.pack: true");
   MESHLM_CHECK(reference_corrupt_share >= 0 && reference_corrupt_share <= 1,
                "loader.reference_corrupt_share must be in [0, 1], got " << reference_corrupt_share);
+  const ReferenceCorruption& rc = reference_corruption;
+  MESHLM_CHECK(rc.drop_faces >= 0 && rc.drop_faces < 1,
+               "loader.reference_corruption.drop_faces must be in [0, 1), got " << rc.drop_faces);
+  MESHLM_CHECK(rc.jitter >= 0 && rc.max_degrees >= 0 && rc.max_shift >= 0,
+               "loader.reference_corruption: jitter, max_degrees and max_shift must not be negative");
   MESHLM_CHECK(!reference || !occupancy, "model.reference trains meshes, not occupancy");
 }
 
@@ -43,7 +48,7 @@ Loader::Loader(const std::string& dataset, const LoaderConfig& config)
     : config_(config), reader_(std::make_unique<DatasetReader>(dataset)) {
   config_.validate();
   tokenizer_ = make_tokenizer(config.tokenizer, config.tokenizer_options);
-  if (config_.reference) index_references();
+  if (config_.reference && !config_.reference_is_target) index_references();
 }
 
 void Loader::index_references() {
@@ -79,8 +84,12 @@ void Loader::make_reference(long index, int epoch, const Mesh& own, const Eigen:
   std::mt19937_64 rng(seq);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Mesh m;
-  if (u(rng) < config_.reference_corrupt_share) {
-    m = corrupt_reference(own, rng);
+  if (config_.reference_is_target) {
+    m = own;
+    out->reference_is_copy = true;
+    out->reference_uid = out->uid;
+  } else if (u(rng) < config_.reference_corrupt_share) {
+    m = corrupt_reference(own, rng, config_.reference_corruption);
     out->reference_is_copy = true;
     out->reference_uid = out->uid;
   } else {

@@ -15,6 +15,7 @@
 
 #include "core/config_reader.hpp"
 #include "data/dataset.hpp"
+#include "data/reference_corruption.hpp"
 #include "data/reference_neighbours.hpp"
 #include "data/tokenizers/tokenizer.hpp"
 
@@ -63,7 +64,12 @@ struct LoaderConfig {
   std::string reference_data;
   ReferenceNeighbours reference_table;
   double reference_corrupt_share = 0.1;
+  ReferenceCorruption reference_corruption;  // how those copies are changed
   bool reference_draw = true;  // one of a row's neighbours drawn per sample; false: the nearest
+  // Every reference is the sample's own mesh, unchanged, and no neighbours
+  // file is read: `eval --reference self`, which asks whether the model
+  // copies a reference at all. Not a setting.
+  bool reference_is_target = false;
 
   // The settings of the `loader:` mapping (core/settings_table.hpp); the
   // others are derived from the model and train settings.
@@ -75,6 +81,10 @@ struct LoaderConfig {
     f("", "prefetch", c.prefetch, "batches made ahead");
     f("", "reference_corrupt_share", c.reference_corrupt_share,
       "model.reference: share of samples whose reference is a corrupted copy of the target");
+    f("reference_corruption", "drop_faces", c.reference_corruption.drop_faces, "share of the copy's faces dropped");
+    f("reference_corruption", "jitter", c.reference_corruption.jitter, "std-dev of each copied vertex coordinate's noise");
+    f("reference_corruption", "max_degrees", c.reference_corruption.max_degrees, "largest rotation of the copy about the vertical axis");
+    f("reference_corruption", "max_shift", c.reference_corruption.max_shift, "largest shift of the copy per axis");
     f("augment", "enabled", c.augment, "random scale, rotation and shift of each training sample");
     f("augment", "scale_min", c.scale_min, "smallest scale per axis");
     f("augment", "scale_max", c.scale_max, "largest scale per axis");

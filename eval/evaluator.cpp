@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/machine_share.hpp"
 #include "core/parallel_for.hpp"
+#include "core/reference_pick.hpp"
 #include "core/run_folder.hpp"
 #include "data/dataset.hpp"
 #include "data/io/load_quantized.hpp"
@@ -236,8 +237,7 @@ EvalOptions resolve_options(const EvalOptions& options) {
                "eval: --candidates must lie in 1.." << kMaxCandidates << " (got " << o.sampling.candidates << ")");
   MESHLM_CHECK(!(o.sampling.greedy && o.sampling.candidates > 1),
                "eval: --candidates " << o.sampling.candidates << " with --greedy: greedy decoding draws the same mesh every time");
-  MESHLM_CHECK(o.reference == "nearest" || o.reference == "random",
-               "eval: --reference must be nearest or random, got '" << o.reference << "'");
+  MESHLM_CHECK(is_reference_pick(o.reference), "eval: --reference must be " << kReferencePicks << ", got '" << o.reference << "'");
   return o;
 }
 
@@ -268,6 +268,12 @@ void add_retrieval(SampleResult* row, const DatasetRecord& record, const PointCl
 // `cloud`) edits, by EvalOptions::reference; never a record of its own uid.
 long reference_record(const RetrievalIndex& index, const std::string& uid, const PointCloud& cloud, long i, const EvalOptions& o) {
   if (o.reference == "nearest") return index.nearest_cloud(cloud, uid).index;
+  if (o.reference == "self") {
+    for (long r = 0; r < index.size(); ++r)
+      if (index.uid(r) == uid) return r;
+    MESHLM_FAIL("eval: --reference self: '" << uid << "' is not in the training split " << o.retrieval
+                                            << " (self shows each shape itself, so it evaluates training shapes only)");
+  }
   std::mt19937_64 rng(o.sampling.seed + static_cast<std::uint64_t>(i) * 7919 + 1);
   for (int tries = 0; tries < 1000; ++tries) {
     const long pick = static_cast<long>(rng() % static_cast<std::uint64_t>(index.size()));
@@ -406,7 +412,9 @@ void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const 
   MeshLM model(generator.model());
   LoaderConfig lc = config.loader_settings();
   lc.batch_size = 1;
-  if (config.has_reference()) {
+  if (config.has_reference() && o.reference == "self") {
+    lc.reference_is_target = true;
+  } else if (config.has_reference()) {
     // Each shape's tokens after the reference its generation edited.
     const DatasetReader data(o.data);
     for (long i = 0; i < data.size(); ++i) {

@@ -33,10 +33,8 @@ struct EvalOptions {
   // generation's nearest training mesh. "" : neither.
   std::string retrieval;
   int retrieval_points = 1024;  // per cloud / surface compared
-  // model.reference: which training mesh each shape edits. "nearest": the
-  // retrieval baseline's pick (a training shape's own uid passed over);
-  // "random": a seeded random other training mesh (does the model read its
-  // reference?).
+  // model.reference: which training mesh each shape edits
+  // (core/reference_pick.hpp); "nearest" passes a training shape's own uid over.
   std::string reference = "nearest";
   long limit = 0;            // samples to generate (0: all)
   int samples = 10000;       // metric samples per mesh

@@ -21,6 +21,7 @@
 #include "core/config_reader.hpp"
 #include "core/error.hpp"
 #include "core/number_format.hpp"
+#include "core/reference_pick.hpp"
 #include "core/run_folder.hpp"
 #include "core/settings_table.hpp"
 #include "sweep/sweep_rows.hpp"
@@ -39,8 +40,8 @@ SweepEval read_eval(ConfigReader r, const SweepEval& defaults) {
   read_settings(r, [&](auto&& f) { SweepEval::for_each_setting(e, f); });
   MESHLM_CHECK(e.limit >= 0 && e.samples > 0 && e.faces_scale > 0 && e.points >= 0 && e.candidates >= 1,
                r.where("eval") << ": limit, samples, faces_scale, points, candidates out of range");
-  MESHLM_CHECK(e.reference == "nearest" || e.reference == "random", r.where("eval") << ": reference must be nearest or random, got '"
-                                                                                   << e.reference << "'");
+  MESHLM_CHECK(is_reference_pick(e.reference),
+               r.where("eval") << ": reference must be " << kReferencePicks << ", got '" << e.reference << "'");
   return e;
 }
 

@@ -44,7 +44,7 @@ struct SweepEval {
   // A training split for the retrieval baseline beside the variant's row
   // ("train": the run's own train.train_data; "": none).
   std::string retrieval;
-  // model.reference variants: nearest (retrieval's pick) or random references (eval --reference).
+  // model.reference variants: which references eval takes (core/reference_pick.hpp).
   std::string reference = "nearest";
 
   // The `eval:` mapping of a sweep or variant (core/settings_table.hpp).
@@ -59,7 +59,7 @@ struct SweepEval {
     f("", "candidates", c.candidates, "samples per shape, the one nearest the input cloud kept");
     f("", "points", c.points, "encoder points per sample (0: the run's train.points)");
     f("", "retrieval", c.retrieval, "training split of the retrieval row (train: the run's)");
-    f("", "reference", c.reference, "model.reference: nearest or random references");
+    f("", "reference", c.reference, "model.reference: nearest, random or self references (eval --reference)");
   }
 };
 

@@ -283,6 +283,35 @@ TEST_CASE("model.reference: the loader's references are other training meshes or
     REQUIRE(loader.make_sample(0, 0, &again));
     CHECK(again.reference.tokens == s.reference.tokens);  // seeded by (seed, epoch, index)
   }
+  // A copy with every change off stands in the target's frame: its tokens are the target's.
+  {
+    LoaderConfig unchanged = lc;
+    unchanged.reference_corruption = {0, 0, 0, 0};
+    Loader loader(train, unchanged);
+    for (long i = 0; i < data.size(); ++i) {
+      Sample s;
+      REQUIRE(loader.make_sample(i, 0, &s));
+      CHECK(s.reference_is_copy);
+      CHECK(s.reference.tokens == s.encoded.tokens);
+    }
+    unchanged.reference_corruption.drop_faces = 0.1;
+    Loader dropping(train, unchanged);
+    Sample s;
+    REQUIRE(dropping.make_sample(0, 0, &s));
+    CHECK(s.reference.tokens != s.encoded.tokens);  // faces dropped (the sequence may grow: holes break strips)
+  }
+  // eval --reference self: the target itself, with no neighbours file.
+  {
+    LoaderConfig self = lc;
+    self.reference_table = {};
+    self.reference_corrupt_share = 0;
+    self.reference_is_target = true;
+    Loader loader(train, self.for_scoring());
+    Sample s;
+    REQUIRE(loader.make_sample(1, 0, &s));
+    CHECK(s.reference_uid == s.uid);
+    CHECK(s.reference.tokens == s.encoded.tokens);
+  }
   // Validation's references: each held-out mesh's nearest training meshes.
   const ReferenceNeighbours for_eval = find_reference_neighbours(train, {held}, 1, ro, held);
   REQUIRE(static_cast<long>(for_eval.rows.size()) == DatasetReader(held).size());
@@ -358,8 +387,21 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   const std::string table = compare_evaluations({{"nearest", dir.path("eval")}, {"random", dir.path("eval-random")}});
   CHECK_THAT(table, Catch::Contains("| nearest | nearest | ") && Catch::Contains("| random | random | ") &&
                         Catch::Contains("generation to reference"));
+  // self: the shape itself as its reference, for training shapes; a held-out shape is refused by uid.
+  o.reference = "self";
+  o.out = dir.path("eval-self");
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains(DatasetReader(held).read(0).uid) && Catch::Contains("training shapes only"));
+  CHECK_FALSE(std::filesystem::exists(dir.path("eval-self")));
+  o.data = train;
+  o.limit = 2;
+  const EvalSummary self = run_evaluation(o);
+  CHECK(self.reference_pick == "self");
+  CHECK(std::isfinite(self.perplexity));
+  for (const auto& r : self.rows) CHECK(r.reference_uid == r.uid);
+  o.data = held;
+  o.limit = 0;
   o.reference = "nearer";
-  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--reference must be nearest or random"));
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--reference must be nearest, random or self"));
 
   // generate: the reference is the retrieved training mesh, named; without --retrieval, refused.
   const std::string mesh = dir.path("ref-input.obj");

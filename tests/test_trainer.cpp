@@ -178,6 +178,10 @@ TEST_CASE("training: bad input fails before the first step, nothing overwritten"
                     Catch::Contains("train.max_tokens 5000 is below one batch"));
   CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"train.ema_decay=1"}, true, 0}),
                     Catch::Contains("train.ema_decay must be in [0, 1)"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"loader.reference_corruption.drop_faces=1"}, true, 0}),
+                    Catch::Contains("loader.reference_corruption.drop_faces must be in [0, 1)"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"loader.reference_corruption.jitter=-0.1"}, true, 0}),
+                    Catch::Contains("loader.reference_corruption: jitter"));
   CHECK_FALSE(std::filesystem::exists(dir.path("r")));  // nothing written by any of them
   run_training({config, dir.path("r"), false, {"train.steps=5"}, true, 0});
   const auto before = losses(dir.path("r"));
