@@ -496,10 +496,10 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   // o.batch is the decoder's rows: with N candidates, o.batch / N samples.
   const int candidate_count = o.sampling.candidates;
   summary.candidates = candidate_count;
-  const long samples_per_batch = std::max<long>(1, o.batch / candidate_count);
   // As many batches at a time as threads: generate_candidates decodes them
   // at once, a thread each (model/candidates.hpp), each batch as before.
-  const long samples_at_once = samples_per_batch * batches_at_once(o.sampling);
+  const CandidateBatching batching = candidate_batching(o.batch, o.sampling);
+  const long samples_at_once = batching.inputs_per_call;
   for (long first = 0; first < count; first += samples_at_once) {
     const long n = std::min<long>(samples_at_once, count - first);
     std::vector<PendingSample> pending;
@@ -521,7 +521,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<CandidateSet> generated =
         generate_candidates(generator, inputs, faces, sampling, candidate_count,
-                            static_cast<int>(samples_per_batch) * candidate_count, references);
+                            batching.rows_per_batch, references);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary.generation_seconds += seconds;
     // The samples' metrics are torch-free and independent: scored on every

@@ -97,8 +97,8 @@ SelfSampleSummary run_self_sample(const SelfSampleOptions& o) {
   DatasetWriter out(o.out, real.layout());
   for (long i = 0; i < real.size(); ++i) out.append(real.read(i));
   const int n = o.sampling.candidates;
-  const long per_batch = std::max<long>(1, o.batch / n);
-  const long at_once = per_batch * batches_at_once(o.sampling);  // decoded a batch per thread
+  const CandidateBatching batching = candidate_batching(o.batch, o.sampling);
+  const long at_once = batching.inputs_per_call;  // decoded a batch per thread
   for (long first = 0; first < count; first += at_once) {
     const long m = std::min(at_once, count - first);
     std::vector<PointCloud> inputs;
@@ -106,7 +106,7 @@ SelfSampleSummary run_self_sample(const SelfSampleOptions& o) {
     SamplingOptions sampling = o.sampling;
     sampling.seed = o.sampling.seed + static_cast<std::uint64_t>(first);
     const std::vector<CandidateSet> sets = generate_candidates(generator, inputs, std::vector<int>(inputs.size(), -1), sampling, n,
-                                                               static_cast<int>(per_batch) * n);
+                                                               batching.rows_per_batch);
     for (long j = 0; j < m; ++j) {
       ++s.prompts;
       const CandidateSet& set = sets[static_cast<std::size_t>(j)];

@@ -39,6 +39,14 @@ int batches_at_once(const SamplingOptions& options) {
   return std::max(1, options.parallel_batches > 0 ? options.parallel_batches : at::get_num_threads());
 }
 
+CandidateBatching candidate_batching(int rows, const SamplingOptions& options) {
+  CandidateBatching b;
+  b.inputs_per_batch = std::max<long>(1, rows / options.candidates);
+  b.rows_per_batch = static_cast<int>(b.inputs_per_batch) * options.candidates;
+  b.inputs_per_call = b.inputs_per_batch * batches_at_once(options);
+  return b;
+}
+
 void decode_in_parallel(std::size_t batches, int at_once, const std::function<void(std::size_t)>& decode) {
   const int threads = at::get_num_threads();
   const int workers = static_cast<int>(std::min<std::size_t>(batches, static_cast<std::size_t>(std::max(1, at_once))));

@@ -61,6 +61,15 @@ void decode_in_parallel(std::size_t batches, int at_once, const std::function<vo
 // How many batches run at once under `options`: parallel_batches, 0 one per
 // intra-op thread (callers hand generate_candidates that many batches' inputs per call).
 int batches_at_once(const SamplingOptions& options);
+// A caller's batching of `rows` decoder rows at options.candidates rows per
+// input: inputs per batch (at least one), the rows that makes, and the
+// inputs to hand generate_candidates per call (a batch per thread).
+struct CandidateBatching {
+  long inputs_per_batch = 1;
+  int rows_per_batch = 1;
+  long inputs_per_call = 1;
+};
+CandidateBatching candidate_batching(int rows, const SamplingOptions& options);
 
 // `count` candidates for each input (encoder inputs, as generate_batch takes
 // them), decoded `rows_per_batch` rows at a time. Input i's candidates draw

@@ -119,6 +119,25 @@ TEST_CASE("candidates: one is today's sample, the batch does not change a draw, 
   CHECK_THROWS_WITH(generate_candidates(generator, inputs, faces, o, kMaxCandidates + 1, 8), Catch::Contains("1..256"));
 }
 
+TEST_CASE("candidates: a caller's batching of decoder rows into inputs, and inputs per call", "[generation][candidates]") {
+  SamplingOptions o;
+  o.parallel_batches = 2;
+  o.candidates = 4;
+  CandidateBatching b = candidate_batching(16, o);
+  CHECK(b.inputs_per_batch == 4);
+  CHECK(b.rows_per_batch == 16);
+  CHECK(b.inputs_per_call == 8);
+  o.candidates = 16;
+  b = candidate_batching(4, o);  // fewer rows than candidates: one input, all its candidates
+  CHECK(b.inputs_per_batch == 1);
+  CHECK(b.rows_per_batch == 16);
+  CHECK(b.inputs_per_call == 2);
+  o.candidates = 3;
+  b = candidate_batching(16, o);  // whole inputs only
+  CHECK(b.inputs_per_batch == 5);
+  CHECK(b.rows_per_batch == 15);
+}
+
 TEST_CASE("candidates: batches decoded on two threads at once draw what one thread draws", "[generation][candidates][threads]") {
   const TrainedGenerator trained;
   MeshGenerator& generator = *trained.generator;
