@@ -47,7 +47,10 @@ torch::Tensor recompute_last(MeshLM& model, const torch::Tensor& prefix, const t
   const int64_t b = prefix.size(0), p = prefix.size(1), l = tokens.size(1);
   const torch::Tensor x = torch::cat({prefix, decoder->embed(tokens, roles)}, 1);
   const torch::Tensor segment = torch::cat({torch::zeros({b, p}, torch::kLong), torch::ones({b, l}, torch::kLong)}, 1);
-  const torch::Tensor positions = torch::arange(p + l, torch::kLong).unsqueeze(0).expand({b, p + l});
+  const torch::Tensor positions =
+      torch::cat({torch::arange(p, torch::kLong), model->config().target_start(p) + torch::arange(l, torch::kLong)})
+          .unsqueeze(0)
+          .expand({b, p + l});
   const torch::Tensor h = decoder->forward(x, segment, positions, {}, nullptr);
   return model->transformer->logits(h.index({torch::indexing::Slice(), -1}));
 }

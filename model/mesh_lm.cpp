@@ -171,13 +171,14 @@ LossOutput MeshLMImpl::forward_packed(const torch::Tensor& points, const PackedT
     torch::Tensor head = prefix.narrow(0, s, 1);
     if (!references.empty()) head = reference_prefix(head, references[static_cast<std::size_t>(s)]);
     const int64_t p = head.size(1);
-    MESHLM_CHECK(p + l <= config_.max_positions(), "sequence of " << l << " tokens after a prefix of " << p
-                                                                  << " exceeds max positions " << config_.max_positions());
+    const int64_t start = config_.target_start(p);
+    MESHLM_CHECK(start + l <= config_.max_positions(), "sequence of " << l << " tokens after a prefix of " << p
+                                                                      << " exceeds max positions " << config_.max_positions());
     pieces.push_back(head);
     pieces.push_back(embedded.narrow(1, token_at, l));
     for (int64_t j = 0; j < p + l; ++j) {
       segment.push_back(j < p ? 0 : 1);
-      positions.push_back(j);
+      positions.push_back(j < p ? j : start + j - p);
       sample_ids.push_back(s);
     }
     // Position j predicts the token at j + 1: the last prefix position predicts bos.
@@ -196,13 +197,14 @@ torch::Tensor MeshLMImpl::start(const torch::Tensor& prefix, KVCache* cache) {
   const int64_t b = prefix.size(0), p = prefix.size(1);
   const torch::Tensor segment = torch::zeros({b, p}, torch::kLong);
   const torch::Tensor positions = torch::arange(p, torch::kLong).unsqueeze(0).expand({b, p});
+  cache->position_shift = p - config_.target_start(p);
   return decoder_logits(prefix, segment, positions, {}, cache).index({Slice(), -1});
 }
 
 torch::Tensor MeshLMImpl::step(const torch::Tensor& tokens, const torch::Tensor& roles, KVCache* cache) {
   const int64_t b = tokens.size(0);
   OptDecoder& decoder = transformer->model->decoder;
-  const int64_t position = cache->length();
+  const int64_t position = cache->length() - cache->position_shift;
   MESHLM_CHECK(position < config_.max_positions(), "generation reached max positions " << config_.max_positions());
   const torch::Tensor x = decoder->embed(tokens.view({b, 1}), roles.view({b, 1}));
   const torch::Tensor segment = torch::ones({b, 1}, torch::kLong);

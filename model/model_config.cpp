@@ -76,6 +76,7 @@ void ModelConfig::validate() const {
   // max_positions() is int arithmetic: refuse what would wrap it.
   MESHLM_CHECK(reference == "none" || reference == "nearest",
                "model.reference must be none or nearest, got '" << reference << "'");
+  MESHLM_CHECK(!reference_aligned || has_reference(), "model.reference_aligned needs model.reference: nearest");
   MESHLM_CHECK(static_cast<double>(max_faces) * 18 * max_seq_ratio + cond_length() + 8 < (1 << 30),
                "model.max_faces (" << max_faces << ") and model.encoder.num_latents (" << encoder.num_latents
                                    << ") make more positions than a model can hold");

@@ -33,6 +33,9 @@ class LayerCache {
 // starts them together and drops finished ones).
 struct KVCache {
   std::vector<LayerCache> layers;
+  // Cached rows before the first position id of the decoded tokens minus
+  // that id: 0, or an aligned reference's length (model.reference_aligned).
+  int64_t position_shift = 0;
   int64_t length() const { return layers.empty() ? 0 : layers[0].length(); }
   void keep_rows(const torch::Tensor& rows) {
     for (LayerCache& l : layers) l.keep_rows(rows);
