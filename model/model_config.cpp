@@ -77,6 +77,8 @@ void ModelConfig::validate() const {
   MESHLM_CHECK(reference == "none" || reference == "nearest",
                "model.reference must be none or nearest, got '" << reference << "'");
   MESHLM_CHECK(!reference_aligned || has_reference(), "model.reference_aligned needs model.reference: nearest");
+  MESHLM_CHECK(reference_lead == 0 || (reference_aligned && reference_lead == 1),
+               "model.reference_lead must be 0, or 1 with model.reference_aligned: true, got " << reference_lead);
   MESHLM_CHECK(static_cast<double>(max_faces) * 18 * max_seq_ratio + cond_length() + 8 < (1 << 30),
                "model.max_faces (" << max_faces << ") and model.encoder.num_latents (" << encoder.num_latents
                                    << ") make more positions than a model can hold");

@@ -80,6 +80,11 @@ struct ModelConfig {
   // token k of each shares a position and a copy lines up; false: the
   // target's follow the reference's (the first tries of issue 41).
   bool reference_aligned = false;
+  // With reference_aligned: the reference's token k + lead shares the
+  // position of the target's token k. 1: the token the target writes next
+  // sits at the query's own position (a copy is attention to one's own
+  // position id, which every decoder already does); 0: the same token.
+  int reference_lead = 0;
 
   // Every setting of the `model:` mapping, once (core/settings_table.hpp).
   template <typename Config, typename F>
@@ -97,6 +102,7 @@ struct ModelConfig {
     f("", "face_count_noise", c.face_count_noise, "relative noise of the face count in training");
     f("", "reference", c.reference, "none, or nearest: a training mesh's tokens as a second prefix to edit");
     f("", "reference_aligned", c.reference_aligned, "the target's positions start where the reference's do (false: after them)");
+    f("", "reference_lead", c.reference_lead, "reference_aligned: the reference's token k + lead shares the target's token k's position");
     f("decoder", "layers", c.decoder.layers, "OPT decoder blocks");
     f("decoder", "hidden", c.decoder.hidden, "width of the residual stream");
     f("decoder", "heads", c.decoder.heads, "attention heads (divide hidden)");
@@ -134,10 +140,12 @@ struct ModelConfig {
   bool has_reference() const { return reference == "nearest"; }
   // Positions a reference takes at most (bos ... eos): as many as a target.
   int reference_positions() const { return has_reference() ? max_mesh_tokens() : 0; }
-  int max_positions() const { return max_mesh_tokens() + prefix_length() + (reference_aligned ? 0 : reference_positions()); }
+  int max_positions() const {
+    return max_mesh_tokens() + prefix_length() + (reference_aligned ? reference_lead : reference_positions());
+  }
   // The position of a target's bos after a prefix of `prefix` rows (point
   // prefix and reference): the target follows its reference unless aligned.
-  int64_t target_start(int64_t prefix) const { return reference_aligned ? prefix_length() : prefix; }
+  int64_t target_start(int64_t prefix) const { return reference_aligned ? prefix_length() + reference_lead : prefix; }
 
   // Reads the `model:` mapping of a config; unknown keys are left for the
   // caller's finish() so that one file can hold several sections.

@@ -131,69 +131,81 @@ TEST_CASE("model.reference: the loss covers the target's tokens only (float64, g
 
 TEST_CASE("model.reference_aligned: the target takes a plain model's positions; teacher forcing, the cache and recomputation agree",
           "[reference][model]") {
+  for (int lead : {0, 1}) {
+    INFO("reference_lead " << lead);
+    ModelConfig mc = reference_config();
+    mc.reference_aligned = true;
+    mc.reference_lead = lead;
+    // The reference reuses the target's rows (and one more for a lead).
+    CHECK(mc.max_positions() == mc.max_mesh_tokens() + mc.prefix_length() + lead);
+    torch::manual_seed(4);
+    MeshLM model(mc);
+    model->to(torch::kFloat64);
+    model->eval();
+    const auto tokenizer = make_tokenizer(mc.tokenizer, mc.tokenizer_options());
+    const Encoded target = tokens_of(test::cube(), *tokenizer, mc.bins);
+    const Encoded reference = tokens_of(test::icosphere(), *tokenizer, mc.bins);
+    const torch::Tensor points = torch::rand({1, 32, 6}, torch::kFloat64);
+    const PackedTokens t = make_packed_tokens({target});
+    const LossOutput out = model->forward_packed(points, t, {}, {reference});
+    const int64_t l = t.tokens.size(0);
+    REQUIRE(out.logits.size(1) == l);
+
+    // By hand: the reference right after the point prefix, the target's
+    // positions from the prefix length (plus the lead) on.
+    const torch::Tensor head = model->reference_prefix(model->encode_prefix(points), reference);
+    const int64_t p = head.size(1), p0 = mc.prefix_length();
+    REQUIRE(p > p0);
+    OptDecoder& decoder = model->transformer->model->decoder;
+    const torch::Tensor x = torch::cat({head, decoder->embed(t.tokens.unsqueeze(0), t.roles.unsqueeze(0))}, 1);
+    const torch::Tensor segment = torch::cat({torch::zeros({1, p}, torch::kLong), torch::ones({1, l}, torch::kLong)}, 1);
+    auto logits_with = [&](const torch::Tensor& positions) {
+      return model->transformer->lm_head(decoder->forward(x, segment, positions.unsqueeze(0), {}, nullptr))[0].narrow(0, p - 1, l);
+    };
+    const torch::Tensor aligned = torch::cat({torch::arange(p, torch::kLong), p0 + lead + torch::arange(l, torch::kLong)});
+    CHECK((logits_with(aligned) - out.logits[0]).abs().max().item<double>() < 1e-10);
+    CHECK((logits_with(torch::arange(p + l, torch::kLong)) - out.logits[0]).abs().max().item<double>() > 1e-6);
+
+    // Decoding through the cache gives the same logits, token by token.
+    KVCache cache;
+    std::vector<torch::Tensor> stepped = {model->start(head, &cache)};
+    CHECK(cache.position_shift == p - p0 - lead);
+    for (int64_t j = 0; j + 1 < l; ++j) stepped.push_back(model->step(t.tokens.narrow(0, j, 1), t.roles.narrow(0, j, 1), &cache));
+    CHECK((torch::cat(stepped, 0) - out.logits[0]).abs().max().item<double>() < 1e-10);
+
+    // Generation draws the same with the cache and by recomputing everything.
+    torch::manual_seed(4);
+    const std::string file = (std::filesystem::temp_directory_path() / "meshlm-aligned-test.safetensors").string();
+    {
+      MeshLM saved(mc);
+      save_model(*saved, file);
+    }
+    MeshGenerator generator(file);
+    std::filesystem::remove(file);
+    const PointCloud cloud = encoder_points(sample_surface(normalize_to_unit_box(test::cube()), 256, 0), 64);
+    const QuantizedMesh ref = clean(quantize(normalize_to_unit_box(test::icosphere()), mc.bins));
+    SamplingOptions o;
+    o.seed = 2;
+    o.max_tokens = 40;
+    o.packed_weights = false;
+    const MeshGenerationResult cached = generator.generate_batch({cloud}, {-1}, o, {ref}).front();
+    o.use_cache = false;
+    const MeshGenerationResult recomputed = generator.generate_batch({cloud}, {-1}, o, {ref}).front();
+    CHECK(cached.generated.tokens.size() > 3);
+    CHECK(cached.generated.tokens == recomputed.generated.tokens);
+    CHECK(ModelConfig::from_yaml_text(mc.to_yaml(), "test").reference_lead == lead);
+  }
   ModelConfig mc = reference_config();
   mc.reference_aligned = true;
-  CHECK(mc.max_positions() == mc.max_mesh_tokens() + mc.prefix_length());  // the reference reuses the target's rows
-  torch::manual_seed(4);
-  MeshLM model(mc);
-  model->to(torch::kFloat64);
-  model->eval();
-  const auto tokenizer = make_tokenizer(mc.tokenizer, mc.tokenizer_options());
-  const Encoded target = tokens_of(test::cube(), *tokenizer, mc.bins);
-  const Encoded reference = tokens_of(test::icosphere(), *tokenizer, mc.bins);
-  const torch::Tensor points = torch::rand({1, 32, 6}, torch::kFloat64);
-  const PackedTokens t = make_packed_tokens({target});
-  const LossOutput out = model->forward_packed(points, t, {}, {reference});
-  const int64_t l = t.tokens.size(0);
-  REQUIRE(out.logits.size(1) == l);
-
-  // By hand: the reference right after the point prefix, the target's
-  // positions from the prefix length on, as if there were no reference.
-  const torch::Tensor head = model->reference_prefix(model->encode_prefix(points), reference);
-  const int64_t p = head.size(1), p0 = mc.prefix_length();
-  REQUIRE(p > p0);
-  OptDecoder& decoder = model->transformer->model->decoder;
-  const torch::Tensor x = torch::cat({head, decoder->embed(t.tokens.unsqueeze(0), t.roles.unsqueeze(0))}, 1);
-  const torch::Tensor segment = torch::cat({torch::zeros({1, p}, torch::kLong), torch::ones({1, l}, torch::kLong)}, 1);
-  auto logits_with = [&](const torch::Tensor& positions) {
-    return model->transformer->lm_head(decoder->forward(x, segment, positions.unsqueeze(0), {}, nullptr))[0].narrow(0, p - 1, l);
-  };
-  const torch::Tensor aligned = torch::cat({torch::arange(p, torch::kLong), p0 + torch::arange(l, torch::kLong)});
-  CHECK((logits_with(aligned) - out.logits[0]).abs().max().item<double>() < 1e-10);
-  CHECK((logits_with(torch::arange(p + l, torch::kLong)) - out.logits[0]).abs().max().item<double>() > 1e-6);
-
-  // Decoding through the cache gives the same logits, token by token.
-  KVCache cache;
-  std::vector<torch::Tensor> stepped = {model->start(head, &cache)};
-  CHECK(cache.position_shift == p - p0);
-  for (int64_t j = 0; j + 1 < l; ++j) stepped.push_back(model->step(t.tokens.narrow(0, j, 1), t.roles.narrow(0, j, 1), &cache));
-  CHECK((torch::cat(stepped, 0) - out.logits[0]).abs().max().item<double>() < 1e-10);
-
-  // Generation draws the same with the cache and by recomputing everything.
-  torch::manual_seed(4);
-  const std::string file = (std::filesystem::temp_directory_path() / "meshlm-aligned-test.safetensors").string();
-  {
-    MeshLM saved(mc);
-    save_model(*saved, file);
-  }
-  MeshGenerator generator(file);
-  std::filesystem::remove(file);
-  const PointCloud cloud = encoder_points(sample_surface(normalize_to_unit_box(test::cube()), 256, 0), 64);
-  const QuantizedMesh ref = clean(quantize(normalize_to_unit_box(test::icosphere()), mc.bins));
-  SamplingOptions o;
-  o.seed = 2;
-  o.max_tokens = 40;
-  o.packed_weights = false;
-  const MeshGenerationResult cached = generator.generate_batch({cloud}, {-1}, o, {ref}).front();
-  o.use_cache = false;
-  const MeshGenerationResult recomputed = generator.generate_batch({cloud}, {-1}, o, {ref}).front();
-  CHECK(cached.generated.tokens.size() > 3);
-  CHECK(cached.generated.tokens == recomputed.generated.tokens);
-
+  CHECK(ModelConfig::from_yaml_text(mc.to_yaml(), "test").reference_aligned);
   ModelConfig plain = mc;
   plain.reference = "none";
   CHECK_THROWS_WITH(plain.validate(), Catch::Contains("model.reference_aligned needs model.reference: nearest"));
-  CHECK(ModelConfig::from_yaml_text(mc.to_yaml(), "test").reference_aligned);
+  mc.reference_lead = 2;
+  CHECK_THROWS_WITH(mc.validate(), Catch::Contains("model.reference_lead must be 0, or 1"));
+  mc.reference_aligned = false;
+  mc.reference_lead = 1;
+  CHECK_THROWS_WITH(mc.validate(), Catch::Contains("model.reference_lead must be 0, or 1"));
 }
 
 TEST_CASE("model.reference: a reference too long is refused whole, a plain model is today's", "[reference][model][bad-input]") {
