@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <random>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -499,5 +501,52 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
       CHECK(code != 0);
       CHECK_THAT(log, Catch::Contains("--retrieval TRAIN.h5"));
     }
+  }
+}
+
+// Whether the decoder can learn to read its reference at all: random token
+// sequences whose reference is the sequence itself and whose point clouds
+// say nothing, so that copying is the only way below chance. For each
+// layout: the loss of the last 20 of 800 Adam steps against log(bins)
+// (about 3.2 until step 500, then below 0.02).
+TEST_CASE("model.reference: a decoder learns to copy a reference that is its target (each position layout)",
+          "[reference][model][copy]") {
+  struct Layout {
+    bool aligned;
+    int lead;
+  };
+  for (const Layout layout : {Layout{false, 0}, Layout{true, 0}, Layout{true, 1}}) {
+    INFO("aligned " << layout.aligned << ", lead " << layout.lead);
+    ModelConfig mc = reference_config();
+    mc.decoder = DecoderConfig{2, 64, 4, 128, true, 0.0, 0.0};
+    mc.reference_aligned = layout.aligned;
+    mc.reference_lead = layout.lead;
+    torch::manual_seed(7);
+    MeshLM model(mc);
+    model->train();
+    torch::optim::Adam adam(model->parameters(), torch::optim::AdamOptions(1e-3));
+    std::mt19937_64 rng(3);
+    std::uniform_int_distribution<int> coordinate(0, mc.bins - 1);
+    double last = 0;
+    const int steps = 800;  // the copy forms at about step 550 in every layout (a phase change, as induction heads do)
+    for (int step = 0; step < steps; ++step) {
+      std::vector<Encoded> targets;
+      for (int s = 0; s < 4; ++s) {
+        Encoded e;
+        for (int j = 0; j < 24; ++j) {
+          e.tokens.push_back(coordinate(rng));
+          e.roles.push_back(j % 3);
+        }
+        targets.push_back(e);
+      }
+      const LossOutput out = model->forward_packed(torch::zeros({4, 16, 6}), make_packed_tokens(targets), {}, targets);
+      adam.zero_grad();
+      out.loss.backward();
+      adam.step();
+      if (step >= steps - 20) last += out.loss.item<double>() / 20;
+    }
+    const double chance = std::log(static_cast<double>(mc.bins));
+    UNSCOPED_INFO("loss " << last << " against chance " << chance);
+    CHECK(last < 0.5 * chance);
   }
 }
