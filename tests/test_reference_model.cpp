@@ -131,7 +131,7 @@ TEST_CASE("model.reference: the loss covers the target's tokens only (float64, g
   CHECK(std::abs(model->forward_packed(points, packed, {}, {references[1], references[0]}).loss.item<double>() - loss) > 1e-6);
 }
 
-TEST_CASE("model.reference_aligned: the target takes a plain model's positions; teacher forcing, the cache and recomputation agree",
+TEST_CASE("model.reference_aligned: the target takes a plain model's positions, and teacher forcing, the cache and recomputation agree",
           "[reference][model]") {
   for (int lead : {0, 1}) {
     INFO("reference_lead " << lead);
