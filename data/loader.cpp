@@ -84,12 +84,8 @@ void Loader::make_reference(long index, int epoch, const Mesh& own, const Eigen:
   std::mt19937_64 rng(seq);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Mesh m;
-  if (config_.reference_is_target) {
-    m = own;
-    out->reference_is_copy = true;
-    out->reference_uid = out->uid;
-  } else if (u(rng) < config_.reference_corrupt_share) {
-    m = corrupt_reference(own, rng, config_.reference_corruption);
+  if (config_.reference_is_target || u(rng) < config_.reference_corrupt_share) {
+    m = config_.reference_is_target ? own : corrupt_reference(own, rng, config_.reference_corruption);
     out->reference_is_copy = true;
     out->reference_uid = out->uid;
   } else {
