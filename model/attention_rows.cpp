@@ -36,17 +36,60 @@ __attribute__((always_inline)) inline float exp_nonpositive(float x) {
 }  // namespace
 
 MESHLM_VECTOR_CLONES
-float dot(const float* a, const float* b, int64_t n) {
+void attend_one_query(const float* q, const float* k, int64_t ks, const float* v, int64_t vs, int64_t t, int64_t d,
+                      float* scores, float* out) {
+  // Four keys per pass over q, and four values per pass over out: each load
+  // of q or of out serves four rows of the cache, which is read once.
+  int64_t j = 0;
+  for (; j + 4 <= t; j += 4) {
+    const float *k0 = k + j * ks, *k1 = k0 + ks, *k2 = k1 + ks, *k3 = k2 + ks;
+    float s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+#pragma omp simd reduction(+ : s0, s1, s2, s3)
+    for (int64_t c = 0; c < d; ++c) {
+      s0 += q[c] * k0[c];
+      s1 += q[c] * k1[c];
+      s2 += q[c] * k2[c];
+      s3 += q[c] * k3[c];
+    }
+    scores[j] = s0;
+    scores[j + 1] = s1;
+    scores[j + 2] = s2;
+    scores[j + 3] = s3;
+  }
+  for (; j < t; ++j) {
+    const float* kj = k + j * ks;
+    float s = 0;
+#pragma omp simd reduction(+ : s)
+    for (int64_t c = 0; c < d; ++c) s += q[c] * kj[c];
+    scores[j] = s;
+  }
+  float m = -std::numeric_limits<float>::infinity();
+#pragma omp simd reduction(max : m)
+  for (int64_t c = 0; c < t; ++c) m = scores[c] > m ? scores[c] : m;
   float sum = 0;
 #pragma omp simd reduction(+ : sum)
-  for (int64_t c = 0; c < n; ++c) sum += a[c] * b[c];
-  return sum;
-}
-
-MESHLM_VECTOR_CLONES
-void axpy(float alpha, const float* x, float* y, int64_t n) {
+  for (int64_t c = 0; c < t; ++c) {
+    const float p = exp_nonpositive(scores[c] - m);
+    scores[c] = p;
+    sum += p;
+  }
+  for (int64_t c = 0; c < d; ++c) out[c] = 0;
+  j = 0;
+  for (; j + 4 <= t; j += 4) {
+    const float *v0 = v + j * vs, *v1 = v0 + vs, *v2 = v1 + vs, *v3 = v2 + vs;
+    const float p0 = scores[j], p1 = scores[j + 1], p2 = scores[j + 2], p3 = scores[j + 3];
 #pragma omp simd
-  for (int64_t c = 0; c < n; ++c) y[c] += alpha * x[c];
+    for (int64_t c = 0; c < d; ++c) out[c] += p0 * v0[c] + p1 * v1[c] + p2 * v2[c] + p3 * v3[c];
+  }
+  for (; j < t; ++j) {
+    const float* vj = v + j * vs;
+    const float p = scores[j];
+#pragma omp simd
+    for (int64_t c = 0; c < d; ++c) out[c] += p * vj[c];
+  }
+  const float inv = 1.0f / sum;
+#pragma omp simd
+  for (int64_t c = 0; c < d; ++c) out[c] *= inv;
 }
 
 MESHLM_VECTOR_CLONES

@@ -21,10 +21,12 @@ float exp_shifted(float* s, int64_t n, int64_t lo, int64_t hi, float m, const bo
 // ds[c] <- p[c] * (ds[c] - delta).
 void softmax_grad(float* p, float* ds, int64_t n, int64_t lo, int64_t hi, float lse, float delta, const bool* keys);
 
-// The dot product of a and b, and y += alpha * x, over n floats: the key
-// and value loops of attention for a single query (decode_attention.hpp).
-float dot(const float* a, const float* b, int64_t n);
-void axpy(float alpha, const float* x, float* y, int64_t n);
+// One query's attention over t keys and values (rows of d floats, `ks` and
+// `vs` floats apart): out = softmax(K q) V, with `scores` (t floats) as
+// scratch. One call per (batch, head) of a decode step
+// (decode_attention.hpp): a call per key cost more than the key itself.
+void attend_one_query(const float* q, const float* k, int64_t ks, const float* v, int64_t vs, int64_t t, int64_t d,
+                      float* scores, float* out);
 
 // bfloat16 bits <-> float, rounding to nearest even on the way back.
 void bf16_to_float(const uint16_t* in, float* out, int64_t n);

@@ -2,8 +2,6 @@
 
 #include <ATen/Parallel.h>
 
-#include <algorithm>
-#include <cmath>
 #include <vector>
 
 #include "core/error.hpp"
@@ -32,15 +30,8 @@ torch::Tensor decode_attention(const torch::Tensor& q_in, const torch::Tensor& k
     std::vector<float> scores(t);
     for (int64_t idx = begin; idx < end; ++idx) {
       const int64_t bi = idx / h, hi = idx % h;
-      const float* qi = qd + idx * d;
-      const float* ki = kd + bi * k.stride(0) + hi * k.stride(1);
-      const float* vi = vd + bi * v.stride(0) + hi * v.stride(1);
-      for (int64_t j = 0; j < t; ++j) scores[j] = rows::dot(qi, ki + j * k.stride(2), d);
-      const float m = *std::max_element(scores.begin(), scores.end());
-      const float sum = rows::exp_shifted(scores.data(), t, 0, t, m, nullptr);
-      float* o = od + idx * d;
-      std::fill(o, o + d, 0.0f);
-      for (int64_t j = 0; j < t; ++j) rows::axpy(scores[j] / sum, vi + j * v.stride(2), o, d);
+      rows::attend_one_query(qd + idx * d, kd + bi * k.stride(0) + hi * k.stride(1), k.stride(2),
+                             vd + bi * v.stride(0) + hi * v.stride(1), v.stride(2), t, d, scores.data(), od + idx * d);
     }
   });
   return out;

@@ -117,19 +117,22 @@ TEST_CASE("fused attention refuses mismatched shapes", "[attention]") {
 
 TEST_CASE("decode attention (one query on a strided cache) is within 1e-5 of the float64 reference", "[attention]") {
   torch::manual_seed(4);
-  for (int64_t t : {1, 7, 130, 700}) {
-    INFO("keys " << t);
-    // The cache's storage holds more positions than are filled, as LayerCache does.
-    const torch::Tensor storage_k = torch::randn({3, 4, t + 50, 16}), storage_v = torch::randn({3, 4, t + 50, 16});
-    const torch::Tensor k = storage_k.narrow(2, 0, t), v = storage_v.narrow(2, 0, t);
-    const torch::Tensor q = torch::randn({3, 4, 1, 16}) * 2.0;
-    torch::NoGradGuard no_grad;
-    REQUIRE(decode_attention_applies(q, k, v));
-    AttentionOptions causal;
-    causal.causal = true;
-    const torch::Tensor want = reference_attention(q.to(torch::kDouble), k.to(torch::kDouble), v.to(torch::kDouble), causal);
-    CHECK(relative_error(decode_attention(q, k, v), want) < 1e-5);
-    CHECK(relative_error(attention(q, k, v, causal), want) < 1e-5);  // what the model's step calls
+  // Key counts off the kernel's blocks of four, and head widths off its vectors.
+  for (int64_t t : {1, 3, 7, 130, 700}) {
+    for (int64_t d : {16, 12, 64}) {
+      INFO("keys " << t << ", head width " << d);
+      // The cache's storage holds more positions than are filled, as LayerCache does.
+      const torch::Tensor storage_k = torch::randn({3, 4, t + 50, d}), storage_v = torch::randn({3, 4, t + 50, d});
+      const torch::Tensor k = storage_k.narrow(2, 0, t), v = storage_v.narrow(2, 0, t);
+      const torch::Tensor q = torch::randn({3, 4, 1, d}) * 2.0;
+      torch::NoGradGuard no_grad;
+      REQUIRE(decode_attention_applies(q, k, v));
+      AttentionOptions causal;
+      causal.causal = true;
+      const torch::Tensor want = reference_attention(q.to(torch::kDouble), k.to(torch::kDouble), v.to(torch::kDouble), causal);
+      CHECK(relative_error(decode_attention(q, k, v), want) < 1e-5);
+      CHECK(relative_error(attention(q, k, v, causal), want) < 1e-5);  // what the model's step calls
+    }
   }
   // Not for training, several queries, or other types.
   const torch::Tensor q = torch::randn({1, 2, 1, 8}, torch::requires_grad()), k = torch::randn({1, 2, 5, 8});
