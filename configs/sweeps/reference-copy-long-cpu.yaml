@@ -16,4 +16,5 @@ sweep:
   eval: {limit: 64, samples: 10000, seed: 0, greedy: false, retrieval: train}
   variants:
     - {name: copy-long-unseen}
+    - {name: copy-long-unseen-random, eval: {reference: random}}
     - {name: copy-long-seen-self, eval: {data: generalization-data/meshes/train.h5, limit: 32, reference: self}}
