@@ -5,6 +5,11 @@
 # retrieval's pick, 58.95 with the shape itself, after 6000 steps) becomes
 # a copy. Rerun the same command to continue it.
 #   build/meshlm sweep --config configs/sweeps/reference-copy-long-cpu.yaml
+# It did by step 7800 (training loss 3.5 at step 5000, 0.005 at 7800), so
+# it was stopped at step 8092 and that checkpoint evaluated as the variants
+# below would be, by hand (`meshlm eval --checkpoint
+# sweeps-out/reference-copy-long-cpu/copier-step-8092 ...`, the variants'
+# settings; docs/results/reference.md), and the eighth try started from it.
 sweep:
   base: ../train/generalization-cpu.yaml
   out: sweeps-out/reference-copy-long-cpu
