@@ -5,7 +5,6 @@
 
 #include "apps/renamed_flags.hpp"
 #include "core/error.hpp"
-#include "core/heap_tuning.hpp"
 
 namespace meshlm::cli {
 
@@ -23,7 +22,6 @@ int run_app(CLI::App& app, const std::vector<CommandAdder>& adders, int argc, ch
     actions[app.get_subcommands({})[before]] = action;
   }
   warn_renamed_flags(argc, argv);
-  keep_freed_memory();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

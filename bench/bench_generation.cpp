@@ -24,7 +24,6 @@
 #include <vector>
 
 #include "bench/machine_peak.hpp"
-#include "core/heap_tuning.hpp"
 #include "core/statistics.hpp"
 #include "model/generator.hpp"
 #include "model/packed_linear.hpp"
@@ -125,8 +124,6 @@ int main(int argc, char** argv) {
               "%d threads, OPENBLAS_CORETYPE=%s\n",
               name.c_str(), static_cast<long long>(params), weight_bytes / 1e6, tokens, c.prefix_length(),
               torch::get_num_threads(), std::getenv("OPENBLAS_CORETYPE") ? std::getenv("OPENBLAS_CORETYPE") : "(unset)");
-  std::printf("heap: %s\n", keep_freed_memory() ? "freed memory kept (core/heap_tuning.hpp, as meshlm runs)"
-                                                : "glibc's own thresholds (a MALLOC_ variable is set)");
   const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
   std::printf("%s", bench::describe(peak).c_str());
   std::printf("read bandwidth %.1f GB/s (sum of 256 MB)\n", bandwidth);

@@ -26,7 +26,6 @@
 #include <vector>
 
 #include "bench/machine_peak.hpp"
-#include "core/heap_tuning.hpp"
 #include "core/statistics.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
@@ -201,8 +200,6 @@ int main(int argc, char** argv) {
   // LibTorch's default can be 1 here; use every core unless MESHLM_THREADS says otherwise.
   const char* threads = std::getenv("MESHLM_THREADS");
   torch::set_num_threads(threads ? std::atoi(threads) : static_cast<int>(std::thread::hardware_concurrency()));
-  std::printf("heap: %s\n", keep_freed_memory() ? "freed memory kept (core/heap_tuning.hpp, as meshlm runs)"
-                                                : "glibc's own thresholds (a MALLOC_ variable is set)");
   const char* coretype = std::getenv("OPENBLAS_CORETYPE");
   std::printf("threads: %d   OPENBLAS_CORETYPE: %s\n", torch::get_num_threads(), coretype ? coretype : "(unset)");
   const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());

@@ -8,6 +8,9 @@
 #   bench/bench_step_ratio.sh CONFIG STEPS ROUNDS "SET1" "SET2" ...
 #   e.g. bench/bench_step_ratio.sh configs/train/generalization-cpu.yaml 60 2 \
 #          "model.tokenizer=amt" "model.tokenizer=edgebreaker" "model.tokenizer=bpt"
+# A set that starts with bin=PATH runs that meshlm (two builds compared in
+# one run: "bin=/tmp/old/meshlm" "bin=build/meshlm"); the others run
+# $MESHLM, or build/meshlm.
 set -eu
 config=$1 steps=$2 rounds=$3
 shift 3
@@ -20,9 +23,16 @@ while [ "$r" -le "$rounds" ]; do
   i=0
   for set in "$@"; do
     i=$((i + 1))
+    run_bin=$bin overrides=$set
+    case $set in bin=*)
+      run_bin=${set%% *}
+      run_bin=${run_bin#bin=}
+      overrides=${set#bin=}
+      case $overrides in *" "*) overrides=${overrides#* } ;; *) overrides= ;; esac
+    esac
     # shellcheck disable=SC2086  # a set is several overrides
-    "$bin" train --quiet --config "$config" --run-dir "$work/r$r-s$i" train.steps="$steps" train.log_every=10 \
-      train.eval_every=100000 train.checkpoint_every=100000 train.probe.data= $set > /dev/null
+    "$run_bin" train --quiet --config "$config" --run-dir "$work/r$r-s$i" train.steps="$steps" train.log_every=10 \
+      train.eval_every=100000 train.checkpoint_every=100000 train.probe.data= $overrides > /dev/null
     /usr/bin/python3 -c "
 import json
 v = [json.loads(l)['s_per_step'] for l in open('$work/r$r-s$i/metrics.jsonl') if 's_per_step' in l][1:]

@@ -20,7 +20,6 @@ add_executable(meshlm_tests
   test_machine_share.cpp
   test_assimp_formats.cpp
   test_core_helpers.cpp
-  test_heap_tuning.cpp
   test_probe_log.cpp
   test_occupancy_data.cpp
   test_retrieval.cpp
