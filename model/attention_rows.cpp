@@ -63,16 +63,7 @@ void attend_one_query(const float* q, const float* k, int64_t ks, const float* v
     for (int64_t c = 0; c < d; ++c) s += q[c] * kj[c];
     scores[j] = s;
   }
-  float m = -std::numeric_limits<float>::infinity();
-#pragma omp simd reduction(max : m)
-  for (int64_t c = 0; c < t; ++c) m = scores[c] > m ? scores[c] : m;
-  float sum = 0;
-#pragma omp simd reduction(+ : sum)
-  for (int64_t c = 0; c < t; ++c) {
-    const float p = exp_nonpositive(scores[c] - m);
-    scores[c] = p;
-    sum += p;
-  }
+  const float sum = exp_shifted(scores, t, 0, t, visible_max(scores, 0, t, nullptr), nullptr);
   for (int64_t c = 0; c < d; ++c) out[c] = 0;
   j = 0;
   for (; j + 4 <= t; j += 4) {

@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <filesystem>
+#include <random>
 #include <nlohmann/json.hpp>
 
 #include "core/checkpoint_folder.hpp"
