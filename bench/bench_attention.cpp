@@ -1,6 +1,8 @@
 // Attention forward + backward, fused kernel against the plain reference, at
 // OPT-125M's heads (12 x 64), batch 1, causal: time and peak tensor memory.
-// Fused rows are medians of 5 alternating float32 / bfloat16 runs; the
+// Fused rows are medians of 5 alternating float32 / bfloat16 runs, and float32
+// with every tile product through ATen (OpenBLAS) rather than oneDNN's brgemm
+// (set_fused_attention_brgemm) alternating with them; the
 // reference is a median of 5 up to T = 2048, 3 at 4096, one run at 8192.
 //
 //   build/bench/bench_attention [--quick] [--fused-only]
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
   std::vector<int64_t> lengths = quick ? std::vector<int64_t>{1024, 2048} : std::vector<int64_t>{1024, 2048, 4096, 8192};
   struct Row {
     int64_t t;
-    Measure fused, reference, fused_bf16;
+    Measure fused, reference, fused_bf16, fused_aten;
   };
   std::vector<Row> rows;
   for (int64_t t : lengths) {
@@ -79,23 +81,27 @@ int main(int argc, char** argv) {
     // noisy moment on a shared machine cannot make or break the bf16 gain;
     // the slow reference runs once at large T.
     const int reference_runs = fused_only ? 0 : t <= 2048 ? 5 : t <= 4096 ? 3 : 1;
-    std::vector<Measure> fp32, bf16, reference;
+    std::vector<Measure> fp32, bf16, reference, aten;
     for (int r = 0; r < 5; ++r) {
       fp32.push_back(fwd_bwd(true, t, torch::kFloat32));
+      set_fused_attention_brgemm(false);
+      aten.push_back(fwd_bwd(true, t, torch::kFloat32));
+      set_fused_attention_brgemm(true);
       bf16.push_back(fwd_bwd(true, t, torch::kBFloat16));
       if (r < reference_runs) reference.push_back(fwd_bwd(false, t, torch::kFloat32));
     }
-    Row row{t, median(fp32), fused_only ? Measure{0, 0} : median(reference), median(bf16)};
+    Row row{t, median(fp32), fused_only ? Measure{0, 0} : median(reference), median(bf16), median(aten)};
     std::printf("T=%lld done\n", static_cast<long long>(t));
     std::fflush(stdout);
     rows.push_back(row);
   }
-  std::printf("\n%6s %12s %12s %8s %14s %14s %14s %10s\n", "T", "fused s", "reference s", "speedup", "fused MB",
-              "reference MB", "fused bf16 s", "bf16 gain");
+  std::printf("\n%6s %12s %12s %8s %14s %14s %14s %10s %14s %12s\n", "T", "fused s", "reference s", "speedup", "fused MB",
+              "reference MB", "fused bf16 s", "bf16 gain", "ATen tiles s", "brgemm gain");
   for (const Row& r : rows) {
-    std::printf("%6lld %12.3f %12.3f %7.1fx %14.1f %14.1f %14.3f %9.2fx\n", static_cast<long long>(r.t), r.fused.seconds,
-                r.reference.seconds, r.reference.seconds / r.fused.seconds, r.fused.peak_mb, r.reference.peak_mb,
-                r.fused_bf16.seconds, r.fused.seconds / r.fused_bf16.seconds);
+    std::printf("%6lld %12.3f %12.3f %7.1fx %14.1f %14.1f %14.3f %9.2fx %14.3f %11.2fx\n", static_cast<long long>(r.t),
+                r.fused.seconds, r.reference.seconds, r.reference.seconds / r.fused.seconds, r.fused.peak_mb,
+                r.reference.peak_mb, r.fused_bf16.seconds, r.fused.seconds / r.fused_bf16.seconds, r.fused_aten.seconds,
+                r.fused_aten.seconds / r.fused.seconds);
   }
   return 0;
 }

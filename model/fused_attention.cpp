@@ -3,12 +3,14 @@
 #include <ATen/Parallel.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <type_traits>
 
 #include "core/error.hpp"
 #include "model/attention_rows.hpp"
+#include "model/tile_product.hpp"
 
 namespace meshlm {
 namespace {
@@ -52,18 +54,41 @@ bool native_bf16_products() {
   return yes;
 }
 
-// The products of a tile go through ATen, which calls BLAS (float, double)
-// or oneDNN (bfloat16) on strided views without copying them; bfloat16 tiles
-// are multiplied in float where the CPU has no bfloat16 units.
+// Float tiles on oneDNN's brgemm where it has a kernel (AVX-512, AMX; see
+// model/tile_product.hpp), unless switched off for comparison.
+std::atomic<bool> use_brgemm_tiles{true};
+
+bool brgemm_product(Tensor& c, const Tensor& a, const Tensor& b, bool accumulate) {
+  if (!use_brgemm_tiles.load(std::memory_order_relaxed) || c.scalar_type() != torch::kFloat32 ||
+      a.scalar_type() != torch::kFloat32 || b.scalar_type() != torch::kFloat32 || c.stride(1) != 1)
+    return false;
+  return brgemm_tile_product({a.data_ptr<float>(), a.stride(0), a.stride(1)}, {b.data_ptr<float>(), b.stride(0), b.stride(1)},
+                             c.data_ptr<float>(), c.stride(0), a.size(0), a.size(1), b.size(1), accumulate);
+}
+
+// out = a b for a tile's scores.
+void tile_product(Tensor out, const Tensor& a, const Tensor& b) {
+  if (!brgemm_product(out, a, b, false)) at::mm_out(out, a, b);
+}
+
+// The products that do not run on brgemm go through ATen, which calls BLAS
+// (float, double) or oneDNN (bfloat16); bfloat16 tiles are multiplied in
+// float where the CPU has no bfloat16 units.
 template <typename T>
 void accumulate_product(Tensor acc, const Tensor& a, const Tensor& b) {
   if (acc.scalar_type() == a.scalar_type()) {
-    acc.addmm_(a, b);
+    if (!brgemm_product(acc, a, b, true)) acc.addmm_(a, b);
   } else if (native_bf16_products()) {
     acc.add_(at::mm(a, b));  // bfloat16 product into a float accumulator
   } else {
     acc.addmm_(a.to(acc.scalar_type()), b.to(acc.scalar_type()));
   }
+}
+
+// The first rows x cols elements of a tile buffer as a dense matrix: oneDNN's
+// brgemm (oneDNN 2.6) takes only matrices whose rows (or columns) are adjacent.
+Tensor dense_tile(const Tensor& buffer, int64_t rows, int64_t cols) {
+  return buffer.view(-1).narrow(0, 0, rows * cols).view({rows, cols});
 }
 
 // Row work in float: float tiles in place, bfloat16 rows through a float copy.
@@ -108,11 +133,11 @@ void forward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tenso
     A* acc_data = acc.data_ptr<A>();
     for (int64_t j0 = s.first_tile(i0); j0 < key_end; j0 += kKeyTile) {
       const int64_t nk = std::min(kKeyTile, key_end - j0);
-      Tensor sij = scores.narrow(0, 0, nq).narrow(1, 0, nk);
-      at::mm_out(sij, qi, k.narrow(0, j0, nk).t());
+      Tensor sij = dense_tile(scores, nq, nk);
+      tile_product(sij, qi, k.narrow(0, j0, nk).t());
       T* sdata = scores.data_ptr<T>();
       for (int64_t r = 0; r < nq; ++r) {
-        T* row = sdata + r * kKeyTile;
+        T* row = sdata + r * nk;
         const int64_t i = i0 + r;
         A tile_max = -inf, sum = 0;
         if constexpr (std::is_same_v<T, double>) {  // the reference path: std::exp, element by element
@@ -175,16 +200,16 @@ void backward_slice(const Slice& s, const Tensor& q, const Tensor& k, const Tens
     for (int64_t j0 = s.first_tile(i0); j0 < key_end; j0 += kKeyTile) {
       const int64_t nk = std::min(kKeyTile, key_end - j0);
       const Tensor kj = k.narrow(0, j0, nk), vj = v.narrow(0, j0, nk);
-      Tensor pij = probs.narrow(0, 0, nq).narrow(1, 0, nk);
-      Tensor dsij = dscores.narrow(0, 0, nq).narrow(1, 0, nk);
-      at::mm_out(pij, qi, kj.t());
-      at::mm_out(dsij, gi, vj.t());
+      Tensor pij = dense_tile(probs, nq, nk);
+      Tensor dsij = dense_tile(dscores, nq, nk);
+      tile_product(pij, qi, kj.t());
+      tile_product(dsij, gi, vj.t());
       T* pdata = probs.data_ptr<T>();
       T* ddata = dscores.data_ptr<T>();
       for (int64_t r = 0; r < nq; ++r) {
         const int64_t i = i0 + r;
-        T* prow = pdata + r * kKeyTile;
-        T* drow = ddata + r * kKeyTile;
+        T* prow = pdata + r * nk;
+        T* drow = ddata + r * nk;
         if constexpr (std::is_same_v<T, double>) {
           for (int64_t c = 0; c < nk; ++c) {
             const A p = s.visible(i, j0 + c) ? std::exp(static_cast<A>(prow[c]) - lse[i]) : A(0);
@@ -276,8 +301,10 @@ std::pair<Tensor, Tensor> forward_kernel(const Tensor& q, const Tensor& k, const
   };
   for_each_slice(b, h, buffers, [&](int64_t bi, int64_t hi, int64_t idx, std::pair<Tensor, Tensor>& tiles) {
     const Slice s = make_slice(q, k, causal, keys, starts, bi);
-    forward_slice<T>(s, q[bi][hi], k[bi][hi], v[bi][hi], out_data + (bi * tq * h + hi) * d, h * d, lse_data + idx * tq,
-                     tiles.first, tiles.second);
+    // Dense copies of the slice (the decoder's heads are interleaved), so
+    // that every tile is a dense matrix; a copy is O(T D) against O(T^2 D).
+    forward_slice<T>(s, q[bi][hi].contiguous(), k[bi][hi].contiguous(), v[bi][hi].contiguous(),
+                     out_data + (bi * tq * h + hi) * d, h * d, lse_data + idx * tq, tiles.first, tiles.second);
   });
   return {out, lse};
 }
@@ -291,9 +318,10 @@ std::vector<Tensor> backward_kernel(const Tensor& q, const Tensor& k, const Tens
   const auto acc_options = q.options().dtype(c10::CppTypeToScalarType<A>::value);
   // delta_i = dO_i . O_i, the softmax backward's row term, in float or double.
   const Tensor delta = (grad_out.to(acc_options.dtype()) * out.to(acc_options.dtype())).sum(-1).contiguous();
-  Tensor dq = torch::zeros({b, q.size(2), h, q.size(3)}, acc_options).transpose(1, 2);
-  Tensor dk = torch::zeros({b, k.size(2), h, k.size(3)}, acc_options).transpose(1, 2);
-  Tensor dv = torch::zeros({b, v.size(2), h, v.size(3)}, acc_options).transpose(1, 2);
+  // (B, H, T, D): each slice's gradients dense, as its tiles' products need.
+  Tensor dq = torch::zeros({b, h, q.size(2), q.size(3)}, acc_options);
+  Tensor dk = torch::zeros({b, h, k.size(2), k.size(3)}, acc_options);
+  Tensor dv = torch::zeros({b, h, v.size(2), v.size(3)}, acc_options);
   const A* lse_data = lse.data_ptr<A>();
   const A* delta_data = delta.data_ptr<A>();
   auto buffers = [&] {
@@ -301,8 +329,9 @@ std::vector<Tensor> backward_kernel(const Tensor& q, const Tensor& k, const Tens
   };
   for_each_slice(b, h, buffers, [&](int64_t bi, int64_t hi, int64_t idx, std::pair<Tensor, Tensor>& tiles) {
     const Slice s = make_slice(q, k, causal, keys, starts, bi);
-    backward_slice<T>(s, q[bi][hi], k[bi][hi], v[bi][hi], grad_out[bi][hi], lse_data + idx * s.tq, delta_data + idx * s.tq,
-                      dq[bi][hi], dk[bi][hi], dv[bi][hi], tiles.first, tiles.second);
+    backward_slice<T>(s, q[bi][hi].contiguous(), k[bi][hi].contiguous(), v[bi][hi].contiguous(),
+                      grad_out[bi][hi].contiguous(), lse_data + idx * s.tq, delta_data + idx * s.tq, dq[bi][hi],
+                      dk[bi][hi], dv[bi][hi], tiles.first, tiles.second);
   });
   const auto type = q.scalar_type();
   return {dq.to(type), dk.to(type), dv.to(type)};
@@ -343,6 +372,8 @@ struct FusedAttentionFunction : public torch::autograd::Function<FusedAttentionF
 };
 
 }  // namespace
+
+void set_fused_attention_brgemm(bool on) { use_brgemm_tiles.store(on); }
 
 Tensor fused_attention(const Tensor& q, const Tensor& k, const Tensor& v, bool causal, const Tensor& key_mask,
                        const Tensor& sample_ids) {

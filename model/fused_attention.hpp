@@ -21,4 +21,9 @@ namespace meshlm {
 torch::Tensor fused_attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v, bool causal,
                               const torch::Tensor& key_mask, const torch::Tensor& sample_ids = {});
 
+
+// Whether float32 tiles may run on oneDNN's brgemm (the default) or always
+// go through ATen (OpenBLAS), for benchmarks that compare the two.
+void set_fused_attention_brgemm(bool on);
+
 }  // namespace meshlm

@@ -9,6 +9,7 @@
 #include <oneapi/dnnl/dnnl.hpp>
 
 #include "core/error.hpp"
+#include "model/onednn_engine.hpp"
 #include "model/step_packed_linear.hpp"
 
 namespace meshlm {
@@ -19,20 +20,10 @@ using dnnl::memory;
 using tag = memory::format_tag;
 using dt = memory::data_type;
 
-dnnl::engine& cpu_engine() {
-  static dnnl::engine engine(dnnl::engine::kind::cpu, 0);
-  return engine;
-}
-
-// The layout is chosen at this row count: a decode step's batch.
+// Packed layouts are read by oneDNN's brgemm kernels only, so on AVX2-only
+// CPUs every layer keeps torch::linear. The layout is chosen at this row
+// count: a decode step's batch.
 constexpr int64_t kLayoutRows = 16;
-
-// Only oneDNN's brgemm matmul reads weights in the layout chosen for it;
-// its `gemm` matmul calls an sgemm that packs at every call as BLAS does,
-// and its `ref` one is slow. Stock oneDNN dispatches the float32 brgemm on
-// AVX-512 and AMX only (its AVX2 one is opt-in: uxlfoundation/oneDNN#1486),
-// so on AVX2-only CPUs every layer keeps torch::linear.
-bool packing_kernel(const std::string& impl) { return impl.rfind("brg", 0) == 0; }
 
 }  // namespace
 
@@ -60,8 +51,8 @@ struct PackedLinear::Impl {
     // W^T (in, out) row-major first: oneDNN's reorder from W's own layout
     // (W^T column-major) measured 2.4 s for opt-125m's decoder.
     const torch::Tensor transposed = weight.t().contiguous();
-    memory plain({{in, out}, dt::f32, tag::ab}, cpu_engine(), transposed.data_ptr<float>());
-    dnnl::stream stream(cpu_engine());
+    memory plain({{in, out}, dt::f32, tag::ab}, onednn_cpu_engine(), transposed.data_ptr<float>());
+    dnnl::stream stream(onednn_cpu_engine());
     dnnl::reorder(plain, packed).execute(stream, plain, packed);
     stream.wait();
   }
@@ -70,7 +61,7 @@ struct PackedLinear::Impl {
     const memory::desc src({rows, in}, dt::f32, tag::ab), dst({rows, out}, dt::f32, tag::ab);
     const dnnl::matmul::desc d = bias.defined() ? dnnl::matmul::desc(src, weights, memory::desc({1, out}, dt::f32, tag::ab), dst)
                                                 : dnnl::matmul::desc(src, weights, dst);
-    return dnnl::matmul::primitive_desc(d, cpu_engine());
+    return dnnl::matmul::primitive_desc(d, onednn_cpu_engine());
   }
 
   // A copy (handles): another thread may clear the map while this one runs it.
@@ -85,7 +76,7 @@ struct PackedLinear::Impl {
       try {
         const dnnl::matmul::primitive_desc pd = describe(rows, packed_desc);
         k.impl = pd.impl_info_str();
-        k.packed = packing_kernel(k.impl);
+        k.packed = is_brgemm(k.impl);
         if (k.packed) k.matmul = dnnl::matmul(pd);
       } catch (const dnnl::error&) {
         k.packed = false;  // no kernel reads this layout at this row count
@@ -109,11 +100,11 @@ PackedLinear::PackedLinear(const torch::Tensor& weight, const torch::Tensor& bia
   if (bias.defined()) m.bias = bias.detach().contiguous();
   try {
     const dnnl::matmul::primitive_desc pd = m.describe(kLayoutRows, memory::desc({m.in, m.out}, dt::f32, tag::any));
-    if (!packing_kernel(pd.impl_info_str())) return;  // torch::linear throughout
+    if (!is_brgemm(pd.impl_info_str())) return;  // torch::linear throughout
     m.packed_desc = pd.weights_desc();
-    m.packed = memory(m.packed_desc, cpu_engine());
+    m.packed = memory(m.packed_desc, onednn_cpu_engine());
     m.reorder();
-    if (m.bias.defined()) m.bias_memory = memory({{1, m.out}, dt::f32, tag::ab}, cpu_engine(), m.bias.data_ptr<float>());
+    if (m.bias.defined()) m.bias_memory = memory({{1, m.out}, dt::f32, tag::ab}, onednn_cpu_engine(), m.bias.data_ptr<float>());
   } catch (const dnnl::error&) {
     m.packed_desc = memory::desc();  // oneDNN has no matmul here: torch::linear throughout
   }
@@ -132,11 +123,11 @@ torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
   std::vector<int64_t> shape = x.sizes().vec();
   shape.back() = m.out;
   torch::Tensor dst = torch::empty(shape, x.options());
-  memory src_memory({{rows, m.in}, dt::f32, tag::ab}, cpu_engine(), src.data_ptr<float>());
-  memory dst_memory({{rows, m.out}, dt::f32, tag::ab}, cpu_engine(), dst.data_ptr<float>());
+  memory src_memory({{rows, m.in}, dt::f32, tag::ab}, onednn_cpu_engine(), src.data_ptr<float>());
+  memory dst_memory({{rows, m.out}, dt::f32, tag::ab}, onednn_cpu_engine(), dst.data_ptr<float>());
   std::unordered_map<int, memory> args = {{DNNL_ARG_SRC, src_memory}, {DNNL_ARG_WEIGHTS, m.packed}, {DNNL_ARG_DST, dst_memory}};
   if (m.bias.defined()) args.emplace(DNNL_ARG_BIAS, m.bias_memory);
-  dnnl::stream stream(cpu_engine());
+  dnnl::stream stream(onednn_cpu_engine());
   k.matmul.execute(stream, args);
   stream.wait();
   return dst;
@@ -173,11 +164,11 @@ torch::Tensor brgemm_mm(const torch::Tensor& a, const torch::Tensor& b) {
     const memory::desc src_d({m, k}, dt::f32, memory::dims{a.stride(0), a.stride(1)});
     const memory::desc b_d({k, n}, dt::f32, memory::dims{b.stride(0), b.stride(1)});
     const memory::desc dst_d({m, n}, dt::f32, tag::ab);
-    const dnnl::matmul::primitive_desc pd(dnnl::matmul::desc(src_d, b_d, dst_d), cpu_engine());
-    if (!packing_kernel(pd.impl_info_str())) return torch::mm(a, b);
-    memory src_m(src_d, cpu_engine(), a.data_ptr<float>()), b_m(b_d, cpu_engine(), b.data_ptr<float>()),
-        dst_m(dst_d, cpu_engine(), dst.data_ptr<float>());
-    dnnl::stream stream(cpu_engine());
+    const dnnl::matmul::primitive_desc pd(dnnl::matmul::desc(src_d, b_d, dst_d), onednn_cpu_engine());
+    if (!is_brgemm(pd.impl_info_str())) return torch::mm(a, b);
+    memory src_m(src_d, onednn_cpu_engine(), a.data_ptr<float>()), b_m(b_d, onednn_cpu_engine(), b.data_ptr<float>()),
+        dst_m(dst_d, onednn_cpu_engine(), dst.data_ptr<float>());
+    dnnl::stream stream(onednn_cpu_engine());
     dnnl::matmul(pd).execute(stream, {{DNNL_ARG_SRC, src_m}, {DNNL_ARG_WEIGHTS, b_m}, {DNNL_ARG_DST, dst_m}});
     stream.wait();
     return dst;

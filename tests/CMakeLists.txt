@@ -79,9 +79,9 @@ add_dependencies(meshlm_model_tests meshlm meshlm-torch)
 target_precompile_headers(meshlm_model_tests REUSE_FROM meshlm_model)
 catch_discover_tests(meshlm_model_tests)
 # oneDNN's float32 brgemm, which reads packed weights, runs on AVX-512 (avx512_core) and AMX only.
-add_test(NAME avx512-brgemm:step-packed-linear-gradients,packed-once-per-step
+add_test(NAME avx512-brgemm:step-packed-linear-gradients,packed-once-per-step,attention-tile-products
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh cpu:avx512bw $<TARGET_FILE:meshlm_model_tests> [brgemm])
-set_tests_properties(avx512-brgemm:step-packed-linear-gradients,packed-once-per-step PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(avx512-brgemm:step-packed-linear-gradients,packed-once-per-step,attention-tile-products PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the-other
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh netns $<TARGET_FILE:meshlm_model_tests> [netns])
 set_tests_properties(netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the-other

@@ -5,6 +5,8 @@
 
 #include "model/attention.hpp"
 #include "model/fused_attention.hpp"
+#include "model/packed_linear.hpp"
+#include "model/tile_product.hpp"
 
 using namespace meshlm;
 
@@ -139,4 +141,64 @@ TEST_CASE("decode attention (one query on a strided cache) is within 1e-5 of the
   CHECK_FALSE(decode_attention_applies(q, k, k));
   CHECK_FALSE(decode_attention_applies(torch::randn({1, 2, 3, 8}), k, k));
   CHECK_FALSE(decode_attention_applies(q.detach().to(torch::kDouble), k.to(torch::kDouble), k.to(torch::kDouble)));
+}
+
+// oneDNN's brgemm for the float32 tiles (model/tile_product.hpp). Hidden
+// ([.brgemm]): ctest runs it through tests/run_or_skip.sh, which skips it on
+// a CPU without AVX-512, where every tile goes through ATen.
+TEST_CASE("attention tile products on brgemm: every layout the kernel uses against float64", "[.brgemm][attention]") {
+  REQUIRE(packed_linear_available());
+  torch::manual_seed(9);
+  struct Shape {
+    int64_t m, k, n;
+  };
+  // Scores (queries x keys, heads of 64 and 16), P V, P^T dO, and edge
+  // tiles; each operand dense, row-major or transposed, as the kernel makes them.
+  for (const Shape& sh : {Shape{256, 64, 512}, Shape{256, 512, 64}, Shape{512, 256, 64}, Shape{37, 16, 5}, Shape{1, 64, 1}}) {
+    for (const bool a_transposed : {false, true})
+      for (const bool b_transposed : {false, true})
+        for (const bool accumulate : {false, true}) {
+          CAPTURE(sh.m, sh.k, sh.n, a_transposed, b_transposed, accumulate);
+          const torch::Tensor a = a_transposed ? torch::randn({sh.k, sh.m}).t() : torch::randn({sh.m, sh.k});
+          const torch::Tensor b = b_transposed ? torch::randn({sh.n, sh.k}).t() : torch::randn({sh.k, sh.n});
+          torch::Tensor c = torch::randn({sh.m, sh.n});
+          const torch::Tensor c0 = c.clone();
+          REQUIRE(brgemm_tile_product({a.data_ptr<float>(), a.stride(0), a.stride(1)}, {b.data_ptr<float>(), b.stride(0), b.stride(1)},
+                                      c.data_ptr<float>(), c.stride(0), sh.m, sh.k, sh.n, accumulate));
+          torch::Tensor want = torch::mm(a.to(torch::kFloat64), b.to(torch::kFloat64));
+          if (accumulate) want += c0.to(torch::kFloat64);
+          CHECK((c.to(torch::kFloat64) - want).abs().max().item<double>() < 1e-4 * std::max<double>(1.0, std::sqrt(sh.k)));
+        }
+  }
+  // Rows further apart than their width (interleaved heads): no brgemm in
+  // oneDNN 2.6, so false, and the output untouched for ATen to write.
+  {
+    const torch::Tensor wide = torch::randn({64, 3 * 64});
+    const torch::Tensor a = wide.narrow(1, 64, 64), b = torch::randn({64, 32});
+    torch::Tensor c = torch::randn({64, 32});
+    const torch::Tensor c0 = c.clone();
+    CHECK_FALSE(brgemm_tile_product({a.data_ptr<float>(), a.stride(0), a.stride(1)}, {b.data_ptr<float>(), b.stride(0), b.stride(1)},
+                                    c.data_ptr<float>(), c.stride(0), 64, 64, 32, false));
+    CHECK(torch::equal(c, c0));
+  }
+  // The whole kernel in the decoder's layout, (B, T, H, D) seen as (B, H, T, D),
+  // with brgemm tiles and with ATen's, against float64.
+  const auto f64 = torch::TensorOptions().dtype(torch::kFloat64);
+  const int64_t b = 2, t = 700, h = 3, d = 64;
+  const torch::Tensor q = (torch::randn({b, t, h, d}, f64) * 0.5).transpose(1, 2);
+  const torch::Tensor k = (torch::randn({b, t, h, d}, f64) * 0.5).transpose(1, 2);
+  const torch::Tensor v = torch::randn({b, t, h, d}, f64).transpose(1, 2);
+  const torch::Tensor grad = torch::randn({b, h, t, d}, f64);
+  const torch::Tensor mask = random_key_mask(b, t);
+  const Result want = run(false, q, k, v, mask, grad, torch::kFloat64, true);
+  for (const bool brgemm : {true, false}) {
+    CAPTURE(brgemm);
+    set_fused_attention_brgemm(brgemm);
+    const Result got = run(true, q, k, v, mask, grad, torch::kFloat32, true);
+    CHECK(relative_error(got.out, want.out) < 1e-5);
+    CHECK(relative_error(got.dq, want.dq) < 1e-5);
+    CHECK(relative_error(got.dk, want.dk) < 1e-5);
+    CHECK(relative_error(got.dv, want.dv) < 1e-5);
+  }
+  set_fused_attention_brgemm(true);
 }
