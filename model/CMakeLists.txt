@@ -28,9 +28,13 @@ find_library(DNNL_LIBRARY dnnl REQUIRED)
 target_link_libraries(meshlm_model PUBLIC meshlm_data meshlm_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json ${DNNL_LIBRARY})
 target_include_directories(meshlm_model PRIVATE ${DNNL_INCLUDE_DIR})
 # The OpenMP runtime LibTorch runs on (libgomp), for a generation thread's own
-# thread count (candidates.cpp); linked only, no -fopenmp.
+# thread count (candidates.cpp), and -fopenmp: without _OPENMP, ATen's inline
+# at::parallel_for (the attention kernels' loop over batch x heads) runs
+# every slice on the calling thread. PUBLIC, so that every target that reuses
+# this precompiled header compiles with the same flags.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(meshlm_model PRIVATE ${OpenMP_CXX_LIBRARIES})
+target_compile_options(meshlm_model PUBLIC ${OpenMP_CXX_FLAGS})
 target_compile_options(meshlm_model PUBLIC ${TORCH_CXX_FLAGS})
 target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)
 # The attention's row kernels: `omp simd` reductions (no OpenMP runtime), no
