@@ -40,7 +40,7 @@ target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)
 # The attention's row kernels: `omp simd` reductions (no OpenMP runtime), no
 # FP-exception semantics (so the clamp in exp does not block vectorizing), and
 # no torch header, so no precompiled header either.
-# tile_product.cpp: oneDNN only, no torch header.
-set_source_files_properties(tile_product.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 set_source_files_properties(attention_rows.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-trapping-math"
                             SKIP_PRECOMPILE_HEADERS ON)
+# tile_product.cpp: oneDNN only, no torch header.
+set_source_files_properties(tile_product.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
