@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "model/onednn_engine.hpp"
 #include "model/step_packed_linear.hpp"
+#include "model/tile_product.hpp"
 
 namespace meshlm {
 
@@ -159,22 +160,11 @@ torch::Tensor brgemm_mm(const torch::Tensor& a, const torch::Tensor& b) {
   if (a.scalar_type() != torch::kFloat32 || b.scalar_type() != torch::kFloat32) return torch::mm(a, b);
   const int64_t m = a.size(0), k = a.size(1), n = b.size(1);
   torch::Tensor dst = torch::empty({m, n}, a.options());
-  try {
-    // oneDNN reads a view's strides; its primitive cache keeps a shape's kernel between calls.
-    const memory::desc src_d({m, k}, dt::f32, memory::dims{a.stride(0), a.stride(1)});
-    const memory::desc b_d({k, n}, dt::f32, memory::dims{b.stride(0), b.stride(1)});
-    const memory::desc dst_d({m, n}, dt::f32, tag::ab);
-    const dnnl::matmul::primitive_desc pd(dnnl::matmul::desc(src_d, b_d, dst_d), onednn_cpu_engine());
-    if (!is_brgemm(pd.impl_info_str())) return torch::mm(a, b);
-    memory src_m(src_d, onednn_cpu_engine(), a.data_ptr<float>()), b_m(b_d, onednn_cpu_engine(), b.data_ptr<float>()),
-        dst_m(dst_d, onednn_cpu_engine(), dst.data_ptr<float>());
-    dnnl::stream stream(onednn_cpu_engine());
-    dnnl::matmul(pd).execute(stream, {{DNNL_ARG_SRC, src_m}, {DNNL_ARG_WEIGHTS, b_m}, {DNNL_ARG_DST, dst_m}});
-    stream.wait();
+  // oneDNN reads a view's strides; the primitive is kept per thread and shape.
+  if (brgemm_tile_product({a.data_ptr<float>(), a.stride(0), a.stride(1)}, {b.data_ptr<float>(), b.stride(0), b.stride(1)},
+                          dst.data_ptr<float>(), n, m, k, n, false))
     return dst;
-  } catch (const dnnl::error&) {
-    return torch::mm(a, b);
-  }
+  return torch::mm(a, b);
 }
 
 bool packed_linear_available() {

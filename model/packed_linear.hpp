@@ -47,11 +47,9 @@ std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer);
 torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
                          const torch::Tensor& x);
 
-// a (M, K) times b (K, N), float32, either possibly transposed views, on
-// oneDNN's brgemm where it runs at this shape, else torch::mm. For products
-// of two activations (a weight's gradient, dy^T x), which ATen would hand to
-// OpenBLAS's kernels for the core type it was told (AVX2 under
-// OPENBLAS_CORETYPE=Haswell, on an AVX-512 CPU too).
+// a (M, K) times b (K, N), float32, either possibly transposed views, for
+// products of two activations (a weight's gradient, dy^T x): on oneDNN's
+// brgemm where it runs (model/tile_product.hpp), else torch::mm.
 torch::Tensor brgemm_mm(const torch::Tensor& a, const torch::Tensor& b);
 
 // Whether this build and CPU have a kernel that reads packed weights
