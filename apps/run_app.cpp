@@ -5,6 +5,7 @@
 
 #include "apps/renamed_flags.hpp"
 #include "core/error.hpp"
+#include "core/heap_policy.hpp"
 
 namespace meshlm::cli {
 
@@ -15,6 +16,7 @@ std::vector<CommandAdder> torch_free_commands() {
 }
 
 int run_app(CLI::App& app, const std::vector<CommandAdder>& adders, int argc, char** argv) {
+  keep_freed_memory_in_heap();
   std::map<CLI::App*, std::function<int()>> actions;
   for (const auto& adder : adders) {
     const std::size_t before = app.get_subcommands({}).size();

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bench/machine_peak.hpp"
+#include "core/heap_policy.hpp"
 #include "core/statistics.hpp"
 #include "model/generator.hpp"
 #include "model/packed_linear.hpp"
@@ -84,6 +85,7 @@ std::vector<int> parse_list(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  meshlm::keep_freed_memory_in_heap();  // as meshlm's own commands do (apps/run_app.cpp)
   std::string name = "tiny", weights = "both";
   int tokens = 1024, rounds = 3, threads = static_cast<int>(std::thread::hardware_concurrency());
   std::vector<int> batches = {1, 4, 16};

@@ -12,7 +12,10 @@
 //   build/bench/bench_model [--quick] [--rounds N] [--peak] [--steps MODEL:T,...] [--path fp32|fp32p|bf16]
 //   (--quick: tiny only, shorter decode; N alternating rounds, default 5;
 //   --peak: the machine's peak alone; --steps: only these training steps,
-//   no decode rows; --path: that step path alone and no eager step, for a profiler)
+//   no decode rows; --path: that step path alone and no eager step, for a profiler;
+//   --glibc-heap: glibc's own return of freed memory, as before
+//   core/heap_policy.hpp, to compare in the same build)
+#include <sys/resource.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -26,6 +29,7 @@
 #include <vector>
 
 #include "bench/machine_peak.hpp"
+#include "core/heap_policy.hpp"
 #include "core/statistics.hpp"
 #include "model/autocast.hpp"
 #include "model/mesh_lm.hpp"
@@ -128,10 +132,19 @@ class TrainStep {
     run();  // warm-up
   }
   double seconds() {
+    rusage before{}, after{};
+    getrusage(RUSAGE_SELF, &before);
     const auto t0 = Clock::now();
     run();
-    return seconds_since(t0);
+    const double s = seconds_since(t0);
+    getrusage(RUSAGE_SELF, &after);
+    auto cpu = [](const timeval& a, const timeval& b) { return (b.tv_sec - a.tv_sec) + 1e-6 * (b.tv_usec - a.tv_usec); };
+    const double system = cpu(before.ru_stime, after.ru_stime), user = cpu(before.ru_utime, after.ru_utime);
+    kernel_share_ = system + user > 0 ? system / (system + user) : 0;
+    return s;
   }
+  // The share of the last step's CPU time spent in the kernel (page faults, mostly).
+  double kernel_share() const { return kernel_share_; }
   const ModelConfig& config() const { return config_; }
   int vocab() const { return model_->vocab_size(); }
 
@@ -159,6 +172,7 @@ class TrainStep {
   MeshLM model_{nullptr};
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   torch::Tensor ids_;
+  double kernel_share_ = 0;
 };
 
 // The same step in PyTorch eager (bench/eager_step.py, Debian's python3-torch),
@@ -183,7 +197,7 @@ double eager_step_seconds(const ModelConfig& c, int length, int vocab, bool bf16
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, peak_only = false;
+  bool quick = false, peak_only = false, glibc_heap = false;
   int rounds = 5;
   std::string only_steps, only_path;
   for (int i = 1; i < argc; ++i) {
@@ -191,17 +205,20 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--steps") == 0 && i + 1 < argc) only_steps = argv[++i];
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     if (std::strcmp(argv[i], "--peak") == 0) peak_only = true;
+    if (std::strcmp(argv[i], "--glibc-heap") == 0) glibc_heap = true;
     if (std::strcmp(argv[i], "--rounds") == 0 && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
   }
   if (!only_path.empty() && only_path != "fp32" && only_path != "fp32p" && only_path != "bf16") {
     std::fprintf(stderr, "bench_model: --path fp32, fp32p or bf16, got '%s'\n", only_path.c_str());
     return 2;
   }
+  if (!glibc_heap) keep_freed_memory_in_heap();
   // LibTorch's default can be 1 here; use every core unless MESHLM_THREADS says otherwise.
   const char* threads = std::getenv("MESHLM_THREADS");
   torch::set_num_threads(threads ? std::atoi(threads) : static_cast<int>(std::thread::hardware_concurrency()));
   const char* coretype = std::getenv("OPENBLAS_CORETYPE");
-  std::printf("threads: %d   OPENBLAS_CORETYPE: %s\n", torch::get_num_threads(), coretype ? coretype : "(unset)");
+  std::printf("threads: %d   OPENBLAS_CORETYPE: %s   heap: %s\n", torch::get_num_threads(), coretype ? coretype : "(unset)",
+              glibc_heap ? "glibc's default" : "kept (core/heap_policy.hpp)");
   const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
   std::printf("%s", bench::describe(peak).c_str());
   if (peak_only) return 0;
@@ -251,8 +268,8 @@ int main(int argc, char** argv) {
   std::printf("\nTraining step (decoder forward + backward + AdamW, batch 1; GFLOP/s of the causal model's matmuls; "
               "fp32p: float32 with weights packed once per step, %s):\n",
               packed_linear_available() ? "oneDNN's brgemm on this CPU" : "no brgemm on this CPU, so ATen's path again");
-  std::printf("%-9s %5s %5s | %9s %9s %8s %7s %7s | %9s %9s %8s | %8s\n", "model", "T", "prec", "meshlm s", "tok/s",
-              "GFLOP/s", "of GEMM", "of peak", "eager s", "tok/s", "GFLOP/s", "speedup");
+  std::printf("%-9s %5s %5s | %9s %9s %8s %7s %7s %7s | %9s %9s %8s | %8s\n", "model", "T", "prec", "meshlm s", "tok/s",
+              "GFLOP/s", "of GEMM", "of peak", "kernel", "eager s", "tok/s", "GFLOP/s", "speedup");
   std::fflush(stdout);
   for (const auto& sc : steps) {
     // The three paths side by side, each round running all of them and
@@ -263,11 +280,12 @@ int main(int argc, char** argv) {
     for (const int mode : {0, 1, 2}) paths.push_back(std::make_unique<TrainStep>(named_config(sc.model), sc.length, mode == 2, mode == 1));
     const ModelConfig& c = paths[0]->config();
     const int vocab = paths[0]->vocab();
-    std::vector<double> mine_s[3], eager_s[2];
+    std::vector<double> mine_s[3], kernel[3], eager_s[2];
     for (int r = 0; r < rounds; ++r) {
       for (int mode = 0; mode < 3; ++mode) {
         if (!only_path.empty() && only_path != names[mode]) continue;
         mine_s[mode].push_back(paths[mode]->seconds());
+        kernel[mode].push_back(paths[mode]->kernel_share());
         if (mode == 1 || !only_path.empty()) continue;
         const double e = eager_step_seconds(c, sc.length, vocab, mode == 2, 1, torch::get_num_threads());
         if (e > 0) eager_s[mode == 2].push_back(e);
@@ -277,9 +295,9 @@ int main(int argc, char** argv) {
       if (mine_s[mode].empty()) continue;  // left out by --path
       const bool bf16 = mode == 2;
       const StepResult mine = step_result(c, sc.length, vocab, median(mine_s[mode]));
-      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, names[mode],
+      std::printf("%-9s %5d %5s | %9.3f %9.1f %8.1f %6.0f%% %6.0f%% %6.0f%% | ", sc.model.c_str(), sc.length, names[mode],
                   mine.seconds, mine.tokens_per_s, mine.gflops, 100 * mine.gflops / (bf16 ? gemm_bf16 : gemm_ffn),
-                  share(mine.gflops, bf16));
+                  share(mine.gflops, bf16), 100 * median(kernel[mode]));
       const std::vector<double>& e = eager_s[bf16];
       if (!e.empty()) {
         const StepResult eager = step_result(c, sc.length, vocab, median(e));
@@ -299,6 +317,6 @@ int main(int argc, char** argv) {
   }
   std::printf("medians of %d alternating rounds (meshlm step, eager step in its own process); \"of GEMM\" against the "
               "GEMM rate of the step's precision, \"of peak\" against the FMA peak on all cores (bfloat16: its dot-product "
-              "peak where the CPU has one)\n", rounds);
+              "peak where the CPU has one), \"kernel\" the share of the step's CPU time in the kernel\n", rounds);
   return 0;
 }

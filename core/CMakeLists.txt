@@ -14,6 +14,7 @@ add_library(meshlm_core
   probe_log.cpp
   csv_table.cpp
   cpu_features.cpp
+  heap_policy.cpp
   run_folder.cpp
 )
 target_include_directories(meshlm_core PUBLIC ${PROJECT_SOURCE_DIR})

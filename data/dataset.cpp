@@ -1,7 +1,5 @@
 #include "data/dataset.hpp"
 
-#include <malloc.h>
-
 #include <H5Cpp.h>
 
 #include <filesystem>
@@ -12,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/heap_policy.hpp"
 
 namespace meshlm {
 namespace {
@@ -110,13 +109,7 @@ struct DatasetWriter::Impl {
 };
 
 DatasetWriter::DatasetWriter(const std::string& path, const DatasetLayout& layout) : impl_(new Impl) {
-  // HDF5's deflate filter allocates and frees zlib's state (about 300 KB) for
-  // every chunk it writes, and glibc gave that top of the heap back to the
-  // OS each time: faulting it in again made writes 4-6x slower, nearly all
-  // system time (bench_large_dataset). 16 MB of slack kept at the top of the
-  // heap, for the whole process, ends that.
-  static const bool heap_slack = mallopt(M_TOP_PAD, 16 << 20) == 1;
-  (void)heap_slack;
+  keep_freed_memory_in_heap();  // zlib's state per chunk stays in the heap (core/heap_policy.hpp)
   MESHLM_CHECK(layout.sampling.points > 0, path << ": points per mesh must be positive");
   std::lock_guard<std::mutex> lock(h5_mutex());
   impl_->path = path;
