@@ -85,7 +85,8 @@ std::vector<int> parse_list(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  meshlm::keep_freed_memory_in_heap();  // as meshlm's own commands do (apps/run_app.cpp)
+  std::printf("heap: %s\n", meshlm::keep_freed_memory_in_heap() ? "freed memory kept (core/heap_policy.hpp, as meshlm runs)"
+                                                                 : "glibc's settings (the environment's)");
   std::string name = "tiny", weights = "both";
   int tokens = 1024, rounds = 3, threads = static_cast<int>(std::thread::hardware_concurrency());
   std::vector<int> batches = {1, 4, 16};

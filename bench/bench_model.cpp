@@ -14,7 +14,7 @@
 //   --peak: the machine's peak alone; --steps: only these training steps,
 //   no decode rows; --path: that step path alone and no eager step, for a profiler;
 //   --glibc-heap: glibc's own return of freed memory, as before
-//   core/heap_policy.hpp, to compare in the same build)
+//   core/heap_policy.hpp, for a comparison in one build)
 #include <sys/resource.h>
 #include <torch/torch.h>
 
@@ -212,13 +212,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_model: --path fp32, fp32p or bf16, got '%s'\n", only_path.c_str());
     return 2;
   }
-  if (!glibc_heap) keep_freed_memory_in_heap();
+  const bool heap_kept = !glibc_heap && keep_freed_memory_in_heap();
   // LibTorch's default can be 1 here; use every core unless MESHLM_THREADS says otherwise.
   const char* threads = std::getenv("MESHLM_THREADS");
   torch::set_num_threads(threads ? std::atoi(threads) : static_cast<int>(std::thread::hardware_concurrency()));
   const char* coretype = std::getenv("OPENBLAS_CORETYPE");
   std::printf("threads: %d   OPENBLAS_CORETYPE: %s   heap: %s\n", torch::get_num_threads(), coretype ? coretype : "(unset)",
-              glibc_heap ? "glibc's default" : "kept (core/heap_policy.hpp)");
+              heap_kept ? "freed memory kept (core/heap_policy.hpp)" : "glibc's settings");
   const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
   std::printf("%s", bench::describe(peak).c_str());
   if (peak_only) return 0;

@@ -3,23 +3,28 @@
 #include <malloc.h>
 
 #include <climits>
+#include <cstdlib>
+#include <cstring>
 
 namespace meshlm {
 
-void keep_freed_memory_in_heap() {
-  static const bool done = [] {
-    // The mmap threshold must come first: setting the trim threshold alone
-    // also freezes the mmap threshold at its 128 KiB start, and then every
-    // activation is mmapped and unmapped (measured: 1.09M faults a step).
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, INT_MAX);
-    // HDF5's deflate filter allocates and frees zlib's state (about 300 KB)
-    // for every chunk it writes; slack at the top of the heap keeps it
-    // there (writes were 4-6x slower without, bench_large_dataset).
-    mallopt(M_TOP_PAD, 16 << 20);
-    return true;
-  }();
-  (void)done;
+bool keep_freed_memory_in_heap() {
+  // Set on every call (mallopt is cheap), so that a process that changed
+  // the settings since gets them back.
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_") ||
+      std::getenv("MALLOC_TOP_PAD_") || (tunables && std::strstr(tunables, "glibc.malloc.")))
+    return false;
+  // The mmap threshold must come first: setting the trim threshold alone
+  // also freezes the mmap threshold at its 128 KiB start, and then every
+  // activation is mmapped and unmapped (measured: 1.09M faults a step).
+  const bool mmap_set = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1;
+  const bool trim_set = mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1;
+  // HDF5's deflate filter allocates and frees zlib's state (about 300 KB)
+  // for every chunk it writes; slack at the heap's top keeps it there
+  // (dataset writes were 4-6x slower without, bench_large_dataset).
+  const bool pad_set = mallopt(M_TOP_PAD, 16 << 20) == 1;
+  return mmap_set && trim_set && pad_set;
 }
 
 }  // namespace meshlm
