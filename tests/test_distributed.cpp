@@ -168,27 +168,31 @@ TEST_CASE("train.local_ranks 2 splits batch_size between two processes it starts
   CHECK(std::filesystem::exists(dir.path("ranks/checkpoints/step_5/manifest.json")));
 }
 
-TEST_CASE("train.local_ranks auto: as many ranks as the run's threads that the batch and the data allow", "[distributed][config]") {
+TEST_CASE("train.local_ranks auto: as many ranks as the run's threads that the batch and the data allow and one for a large decoder", "[distributed][config]") {
   TrainConfig t;
+  const DecoderConfig tiny{4, 256, 4, 1024}, opt125m{12, 768, 12, 3072};
+  REQUIRE(decoder_weights(tiny) == 4 * (4 * 256 * 256 + 2 * 256 * 1024));
   t.train_data = "x.h5";
   t.batch_size = 4;
-  CHECK(auto_local_ranks(t, 2, 100) == 2);  // threads 0: the machine's cores
-  CHECK(auto_local_ranks(t, 1, 100) == 1);
-  CHECK(auto_local_ranks(t, 8, 100) == 4);  // no more ranks than samples in a batch
+  CHECK(auto_local_ranks(t, tiny, 2, 100) == 2);  // threads 0: the machine's cores
+  CHECK(auto_local_ranks(t, tiny, 1, 100) == 1);
+  CHECK(auto_local_ranks(t, tiny, 8, 100) == 4);  // no more ranks than samples in a batch
+  CHECK(auto_local_ranks(t, opt125m, 2, 100) == 1);  // its gradients' all-reduce and AdamW outweigh the ranks' gain
+  CHECK(decoder_weights(opt125m) >= kOneProcessDecoderWeights);
   t.threads = 1;
-  CHECK(auto_local_ranks(t, 8, 100) == 1);  // a one-thread run stays one process
+  CHECK(auto_local_ranks(t, tiny, 8, 100) == 1);  // a one-thread run stays one process
   t.threads = 3;
-  CHECK(auto_local_ranks(t, 8, 100) == 2);  // the largest count up to 3 that divides 4
+  CHECK(auto_local_ranks(t, tiny, 8, 100) == 2);  // the largest count up to 3 that divides 4
   t.threads = 2;
-  CHECK(auto_local_ranks(t, 2, 1) == 1);  // a rank without a sample would have no epoch
+  CHECK(auto_local_ranks(t, tiny, 2, 1) == 1);  // a rank without a sample would have no epoch
   t.batch_size = 3;
-  CHECK(auto_local_ranks(t, 2, 100) == 1);
+  CHECK(auto_local_ranks(t, tiny, 2, 100) == 1);
   t.batch_size = 4;
   t.tokens_per_batch = 512;
-  CHECK(auto_local_ranks(t, 2, 100) == 1);  // a token budget is one process's
+  CHECK(auto_local_ranks(t, tiny, 2, 100) == 1);  // a token budget is one process's
   t.tokens_per_batch = 0;
   t.objective = "occupancy";
-  CHECK(auto_local_ranks(t, 2, 100) == 1);
+  CHECK(auto_local_ranks(t, tiny, 2, 100) == 1);
   for (const char* bad : {"0", "-1", "two", "2x", ""}) {
     t.local_ranks = bad;
     CHECK_THROWS_WITH(t.local_rank_count(), Catch::Contains("train.local_ranks must be auto or at least 1") &&

@@ -65,8 +65,13 @@ int TrainConfig::local_rank_count() const {
   return n;
 }
 
-int auto_local_ranks(const TrainConfig& t, int cores, long samples) {
-  if (t.tokens_per_batch > 0 || t.occupancy()) return 1;
+long decoder_weights(const DecoderConfig& d) {
+  const long h = d.hidden;
+  return static_cast<long>(d.layers) * (4 * h * h + 2 * h * d.ffn);
+}
+
+int auto_local_ranks(const TrainConfig& t, const DecoderConfig& decoder, int cores, long samples) {
+  if (t.tokens_per_batch > 0 || t.occupancy() || decoder_weights(decoder) >= kOneProcessDecoderWeights) return 1;
   const int threads = t.threads > 0 ? t.threads : cores;
   for (int n = std::min(threads, t.batch_size); n > 1; --n)
     if (t.batch_size % n == 0 && samples >= n) return n;

@@ -26,7 +26,9 @@ struct TrainConfig {
   // Data-parallel processes this training starts on its own machine, a
   // thread each, splitting batch_size between them (train launches itself):
   // on 2 cores two one-thread processes ran 1.19x-1.39x the tokens/s of one
-  // two-thread process (bench/results-launch-vs-one.txt). A number, or
+  // two-thread process (bench/results-launch-vs-one.txt), before the model
+  // library's own loops ran on every thread; since, the tiny model's are
+  // level and opt-125m's one process 1.27x faster (docs/benchmarks.md). A number, or
   // "auto": `meshlm train` picks one when the run starts (auto_local_ranks)
   // and writes it into config.yaml, so that a resume keeps the same ranks.
   std::string local_ranks = "auto";
@@ -176,9 +178,20 @@ struct RunConfig {
 // train.local_ranks "auto" on a machine of `cores` cores: the largest count
 // up to the run's threads (train.threads, 0: `cores`) that divides
 // batch_size and leaves each rank at least one of the training split's
-// `samples`; 1 for a token budget (tokens_per_batch) and for encoder
-// pretraining, which one process runs.
-int auto_local_ranks(const TrainConfig& train, int cores, long samples);
+// `samples`; 1 for a token budget (tokens_per_batch), for encoder
+// pretraining, which one process runs, and for a decoder of at least
+// kOneProcessDecoderWeights weights: every rank all-reduces every gradient
+// and runs the whole AdamW step, work that grows with the weights.
+int auto_local_ranks(const TrainConfig& train, const DecoderConfig& decoder, int cores, long samples);
+
+// Measured on 2 cores (2026-12-24, AMD EPYC, bench/bench_step_ratio.sh on
+// the generalization recipe): the tiny decoder (3.1M weights) trained
+// 0.93-1.03x as fast as one process as two ranks, opt-125m's (85M) 1.27x
+// faster in float32 and bfloat16. The line is drawn between them.
+constexpr long kOneProcessDecoderWeights = 16'000'000;
+
+// The decoder's weight matrices (attention and FFN; no embeddings, norms or biases).
+long decoder_weights(const DecoderConfig& decoder);
 
 // Every setting a run config can hold, with its default and doc line, in the
 // order RUN/config.yaml writes them (train --help lists them).

@@ -340,7 +340,7 @@ int local_ranks_of(const TrainRunOptions& o) {
   if (c.train.local_ranks != "auto") return c.train.local_rank_count();
   check_dataset("train.train_data", c.train.train_data);  // a missing file named by its key, as the run's start does
   const long samples = DatasetReader(c.train.train_data).size();
-  return auto_local_ranks(c.train, static_cast<int>(std::thread::hardware_concurrency()), samples);
+  return auto_local_ranks(c.train, c.model.decoder, static_cast<int>(std::thread::hardware_concurrency()), samples);
 }
 
 TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
