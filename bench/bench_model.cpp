@@ -13,8 +13,8 @@
 //   (--quick: tiny only, shorter decode; N alternating rounds, default 5;
 //   --peak: the machine's peak alone; --steps: only these training steps,
 //   no decode rows; --path: that step path alone and no eager step, for a profiler;
-//   --glibc-heap: glibc's own return of freed memory, as before
-//   core/heap_policy.hpp, for a comparison in one build)
+//   --glibc-heap: glibc's own settings instead of core/heap_policy.hpp's,
+//   for a comparison in one build)
 #include <sys/resource.h>
 #include <torch/torch.h>
 
