@@ -13,7 +13,8 @@
 namespace meshlm {
 
 // Keeps blocks up to 32 MiB (glibc's ceiling for the mmap threshold) in the
-// heap, never trims a heap's top below 2 GiB free, and pads its growth by
+// heap, and larger ones too where a thread's arena can hold them (no mmap
+// count), never trims a heap's top below 2 GiB free, and pads its growth by
 // 16 MiB. Leaves glibc alone where the environment sets its own malloc
 // settings (MALLOC_*_ variables or glibc.malloc tunables). Call
 // once at a process's entry, before the first large allocation. Returns

@@ -28,7 +28,7 @@ long minor_faults() {
 
 // Allocating, filling and freeing blocks of a training step's tensor sizes.
 void churn(int round) {
-  for (std::size_t mb : {4, 24}) {
+  for (std::size_t mb : {4, 24, 48}) {  // 48 MB: above glibc's largest mmap threshold
     char* block = static_cast<char*>(std::malloc(mb << 20));
     std::memset(block, round + 1, mb << 20);
     asm volatile("" : : "r"(block) : "memory");  // the compiler may not drop the block
@@ -55,6 +55,7 @@ int faults_in_child(bool keep) {
   if (pid == 0) {
     mallopt(M_MMAP_THRESHOLD, 128 << 10);  // glibc's starting values, fixed
     mallopt(M_TRIM_THRESHOLD, 128 << 10);
+    mallopt(M_MMAP_MAX, 65536);
     if (keep && !meshlm::keep_freed_memory_in_heap()) _exit(255);
     const long faults = faults_of_a_later_round();
     _exit(static_cast<int>(std::min<long>(faults / 100, 254)));
@@ -69,11 +70,12 @@ int faults_in_child(bool keep) {
 TEST_CASE("keep_freed_memory_in_heap: freed blocks are reused without page faults on any thread", "[core][heap]") {
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   if (std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_") || std::getenv("MALLOC_TOP_PAD_") ||
+      std::getenv("MALLOC_MMAP_MAX_") ||
       (tunables && std::strstr(tunables, "glibc.malloc."))) {
     CHECK_FALSE(meshlm::keep_freed_memory_in_heap());  // the environment's choice stands
     return;
   }
-  // Two threads' 28 MB are 14336 pages: glibc's starting thresholds fault nearly all in each round.
+  // Two threads' 76 MB are 38912 pages: glibc's starting thresholds fault nearly all in each round.
   const int fresh = faults_in_child(false);
   const int kept = faults_in_child(true);
   INFO("hundreds of page faults in the fifth round: starting thresholds " << fresh << ", kept " << kept);
