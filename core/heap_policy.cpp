@@ -8,14 +8,17 @@
 
 namespace meshlm {
 
+bool environment_sets_malloc() {
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  return std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_") ||
+         std::getenv("MALLOC_TOP_PAD_") || std::getenv("MALLOC_MMAP_MAX_") ||
+         (tunables && std::strstr(tunables, "glibc.malloc."));
+}
+
 bool keep_freed_memory_in_heap() {
   // Set on every call (mallopt is cheap), so that a process that changed
   // the settings since gets them back.
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_") ||
-      std::getenv("MALLOC_TOP_PAD_") ||
-      std::getenv("MALLOC_MMAP_MAX_") || (tunables && std::strstr(tunables, "glibc.malloc.")))
-    return false;
+  if (environment_sets_malloc()) return false;
   // The mmap threshold must come first: setting the trim threshold alone
   // also freezes the mmap threshold at its 128 KiB start, and then every
   // activation is mmapped and unmapped (measured: 1.09M faults a step).

@@ -21,4 +21,8 @@ namespace meshlm {
 // whether the settings are in force.
 bool keep_freed_memory_in_heap();
 
+// Whether the environment sets glibc's malloc settings itself (MALLOC_*_
+// variables or glibc.malloc tunables), which keep_freed_memory_in_heap leaves.
+bool environment_sets_malloc();
+
 }  // namespace meshlm

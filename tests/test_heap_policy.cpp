@@ -68,10 +68,7 @@ int faults_in_child(bool keep) {
 }  // namespace
 
 TEST_CASE("keep_freed_memory_in_heap: freed blocks are reused without page faults on any thread", "[core][heap]") {
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_") || std::getenv("MALLOC_TOP_PAD_") ||
-      std::getenv("MALLOC_MMAP_MAX_") ||
-      (tunables && std::strstr(tunables, "glibc.malloc."))) {
+  if (meshlm::environment_sets_malloc()) {
     CHECK_FALSE(meshlm::keep_freed_memory_in_heap());  // the environment's choice stands
     return;
   }
