@@ -39,8 +39,8 @@ void LoaderConfig::validate() const {
   const ReferenceCorruption& rc = reference_corruption;
   MESHLM_CHECK(rc.drop_faces >= 0 && rc.drop_faces < 1,
                "loader.reference_corruption.drop_faces must be in [0, 1), got " << rc.drop_faces);
-  MESHLM_CHECK(rc.jitter >= 0 && rc.max_degrees >= 0 && rc.max_shift >= 0,
-               "loader.reference_corruption: jitter, max_degrees and max_shift must not be negative");
+  MESHLM_CHECK(rc.jitter >= 0 && rc.max_degrees >= 0 && rc.max_shift >= 0 && rc.max_scale >= 0,
+               "loader.reference_corruption: jitter, max_degrees, max_shift and max_scale must not be negative");
   MESHLM_CHECK(!reference || !occupancy, "model.reference trains meshes, not occupancy");
 }
 

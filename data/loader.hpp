@@ -85,6 +85,8 @@ struct LoaderConfig {
     f("reference_corruption", "jitter", c.reference_corruption.jitter, "std-dev of each copied vertex coordinate's noise");
     f("reference_corruption", "max_degrees", c.reference_corruption.max_degrees, "largest rotation of the copy about the vertical axis");
     f("reference_corruption", "max_shift", c.reference_corruption.max_shift, "largest shift of the copy per axis");
+    f("reference_corruption", "max_scale", c.reference_corruption.max_scale,
+      "largest stretch of the copy per axis, as a share (0.25: factors 0.8..1.25)");
     f("augment", "enabled", c.augment, "random scale, rotation and shift of each training sample");
     f("augment", "scale_min", c.scale_min, "smallest scale per axis");
     f("augment", "scale_max", c.scale_max, "largest scale per axis");

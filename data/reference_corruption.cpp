@@ -20,10 +20,13 @@ Mesh corrupt_reference(const Mesh& mesh, std::mt19937_64& rng, const ReferenceCo
   const Eigen::Matrix3d rotation = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
   Eigen::Vector3d shift;
   for (int k = 0; k < 3; ++k) shift(k) = (2 * u(rng) - 1) * how.max_shift;
+  Eigen::Vector3d stretch = Eigen::Vector3d::Ones();
+  if (how.max_scale > 0)
+    for (int k = 0; k < 3; ++k) stretch(k) = std::exp((2 * u(rng) - 1) * std::log1p(how.max_scale));
   out.vertices.resize(mesh.vertices.rows(), 3);
   for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
     Eigen::Vector3d x = mesh.vertices.row(v).transpose();
-    for (int k = 0; k < 3; ++k) x(k) += noise(rng);
+    for (int k = 0; k < 3; ++k) x(k) = x(k) * stretch(k) + noise(rng);
     out.vertices.row(v) = (rotation * x + shift).transpose();
   }
   return out;

@@ -15,6 +15,12 @@ struct ReferenceCorruption {
   double jitter = 0.01;        // std-dev of each vertex coordinate's noise (the mesh spans 1)
   double max_degrees = 15;     // rotation about the vertical axis, either way
   double max_shift = 0.05;     // per axis
+  // Each axis stretched by a factor in [1 / (1 + max_scale), 1 + max_scale]
+  // (log-uniform): a neighbour of the same kind differs from its target in
+  // proportions, and a stretch keeps every coordinate's order, so the copy
+  // keeps its tokens' structure and only its values must move toward the
+  // cloud. 0: no draw, so that runs without it keep their streams.
+  double max_scale = 0;
 };
 
 // `mesh` changed as above, drawn from `rng`; unused vertices stay (cleaning
