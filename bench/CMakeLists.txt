@@ -53,3 +53,6 @@ target_link_libraries(scale_inputs PRIVATE meshlm_prepare)
 add_executable(bench_packed_linear bench_packed_linear.cpp)
 target_link_libraries(bench_packed_linear PRIVATE meshlm_model meshlm_machine_peak)
 target_precompile_headers(bench_packed_linear REUSE_FROM meshlm_model)
+
+add_executable(retrieval_stretch retrieval_stretch.cpp)
+target_link_libraries(retrieval_stretch PRIVATE meshlm_metrics meshlm_io)
