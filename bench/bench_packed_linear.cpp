@@ -1,9 +1,13 @@
 // One linear layer's product y = x W^T + b, ATen's float32 (BLAS, which
 // packs W at every call) against weights packed once (model/packed_linear.hpp),
 // at the shapes the models run: decode rows (1, 16), a packed training
-// micro-batch's rows (2048), the tiny model's and opt-125m's layers. Each
-// shape alternates the two paths round by round; rates are printed as a
-// share of the float32 FMA peak measured in the same run.
+// micro-batch's rows (2048), the tiny model's and opt-125m's layers; at
+// 2048 rows also the backward's two products as training runs them
+// (model/step_packed_linear.hpp): the input's gradient dy W on W^T packed
+// once ("dx"), and the weights' gradient dy^T x on brgemm_mm against
+// torch::mm ("dw"). Each shape alternates the two paths round by round;
+// rates are printed as a share of the float32 FMA peak measured in the same
+// run.
 //
 //   build/bench/bench_packed_linear [--threads N] [--rounds R]
 #include <torch/torch.h>
@@ -52,8 +56,16 @@ int main(int argc, char** argv) {
               std::getenv("OPENBLAS_CORETYPE") ? std::getenv("OPENBLAS_CORETYPE") : "(unset)");
   const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
   std::printf("%s", bench::describe(peak).c_str());
-  std::printf("%-10s %6s %6s %6s %12s %12s %8s %9s %9s  %s\n", "layer", "rows", "in", "out", "aten GF/s", "packed GF/s", "ratio",
+  std::printf("%-12s %6s %6s %6s %12s %12s %8s %9s %9s  %s\n", "layer", "m", "k", "n", "aten GF/s", "packed GF/s", "ratio",
               "aten %pk", "packed %pk", "kernel");
+  const double p = peak.float32_all_cores;
+  // rows x in -> out: m, k, n of the product.
+  const auto print_row = [p](const char* name, int64_t m, int64_t k, int64_t n, const std::vector<double>& aten,
+                             const std::vector<double>& mine, const std::vector<double>& ratio, const std::string& kernel) {
+    std::printf("%-12s %6lld %6lld %6lld %12.1f %12.1f %7.2fx %8.1f%% %8.1f%%  %s\n", name, static_cast<long long>(m),
+                static_cast<long long>(k), static_cast<long long>(n), median(aten), median(mine), median(ratio),
+                100 * median(aten) / p, 100 * median(mine) / p, kernel.c_str());
+  };
   struct Shape {
     const char* name;
     int64_t in, out;
@@ -72,13 +84,30 @@ int main(int argc, char** argv) {
         mine.push_back(gflops([&] { packed.forward(x); }, rows, sh.in, sh.out));
         ratio.push_back(mine.back() / aten.back());
       }
-      const double p = peak.float32_all_cores;
-      std::printf("%-10s %6lld %6lld %6lld %12.1f %12.1f %7.2fx %8.1f%% %8.1f%%  %s\n", sh.name, static_cast<long long>(rows),
-                  static_cast<long long>(sh.in), static_cast<long long>(sh.out), median(aten), median(mine), median(ratio),
-                  100 * median(aten) / p, 100 * median(mine) / p, packed.kernel(rows).empty() ? "torch::linear" : packed.kernel(rows).c_str());
+      print_row(sh.name, rows, sh.in, sh.out, aten, mine, ratio, packed.kernel(rows).empty() ? "torch::linear" : packed.kernel(rows));
     }
+    // The backward at a training micro-batch's rows: dy (rows, out).
+    const int64_t rows = 2048;
+    const torch::Tensor x = torch::randn({rows, sh.in}), dy = torch::randn({rows, sh.out});
+    const PackedLinear transposed(w.t(), torch::Tensor());
+    std::vector<double> aten, mine, ratio;
+    for (int r = 0; r < rounds; ++r) {
+      aten.push_back(gflops([&] { torch::mm(dy, w); }, rows, sh.out, sh.in));
+      mine.push_back(gflops([&] { transposed.forward(dy); }, rows, sh.out, sh.in));
+      ratio.push_back(mine.back() / aten.back());
+    }
+    print_row((std::string(sh.name) + " dx").c_str(), rows, sh.out, sh.in, aten, mine, ratio,
+              transposed.kernel(rows).empty() ? "torch::mm" : transposed.kernel(rows));
+    aten.clear(), mine.clear(), ratio.clear();
+    for (int r = 0; r < rounds; ++r) {
+      aten.push_back(gflops([&] { torch::mm(dy.t(), x); }, sh.out, rows, sh.in));
+      mine.push_back(gflops([&] { brgemm_mm(dy.t(), x); }, sh.out, rows, sh.in));
+      ratio.push_back(mine.back() / aten.back());
+    }
+    print_row((std::string(sh.name) + " dw").c_str(), sh.out, rows, sh.in, aten, mine, ratio, "brgemm_mm");
   }
-  std::printf("(medians of %d alternating rounds; ratio: packed / aten per round; %%pk: of the float32 FMA peak on %d threads)\n",
+  std::printf("(m x k times k x n: forward rows x in x out, dx rows x out x in, dw out x rows x in; medians of %d alternating\n"
+              " rounds; ratio: packed / aten per round; %%pk: of the float32 FMA peak on %d threads)\n",
               rounds, torch::get_num_threads());
   return 0;
 }
