@@ -277,13 +277,23 @@ int main(int argc, char** argv) {
     // so that a noisy spell falls on every path; medians over rounds.
     const char* names[3] = {"fp32", "fp32p", "bf16"};
     std::vector<std::unique_ptr<TrainStep>> paths;
-    for (const int mode : {0, 1, 2}) paths.push_back(std::make_unique<TrainStep>(named_config(sc.model), sc.length, mode == 2, mode == 1));
-    const ModelConfig& c = paths[0]->config();
-    const int vocab = paths[0]->vocab();
+    int first = -1;
+    for (const int mode : {0, 1, 2}) {
+      const bool runs = only_path.empty() || only_path == names[mode];
+      paths.push_back(runs ? std::make_unique<TrainStep>(named_config(sc.model), sc.length, mode == 2, mode == 1) : nullptr);
+      if (runs && first < 0) first = mode;
+    }
+    const ModelConfig& c = paths[static_cast<std::size_t>(first)]->config();
+    const int vocab = paths[static_cast<std::size_t>(first)]->vocab();
+    // One untimed round first: a path's first step after the others' holds
+    // blocks the heap has not had yet, so it faults them in (opt-125m at
+    // T = 1024: 3.4-3.7 s with 19-20% in the kernel, against 2.1 s after).
+    for (const auto& path : paths)
+      if (path) path->seconds();
     std::vector<double> mine_s[3], kernel[3], eager_s[2];
     for (int r = 0; r < rounds; ++r) {
       for (int mode = 0; mode < 3; ++mode) {
-        if (!only_path.empty() && only_path != names[mode]) continue;
+        if (!paths[static_cast<std::size_t>(mode)]) continue;
         mine_s[mode].push_back(paths[mode]->seconds());
         kernel[mode].push_back(paths[mode]->kernel_share());
         if (mode == 1 || !only_path.empty()) continue;
