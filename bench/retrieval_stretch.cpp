@@ -3,10 +3,16 @@
 // factors (a grid in [1 / (1 + s), 1 + s]) whose surface lies nearest the
 // input cloud, chosen without the truth, against the retrieved mesh as
 // eval scores it (quantized, cleaned, 10000 samples). A model that learns
-// only to stretch its reference reaches about this row.
-//   build/bench/retrieval_stretch EVAL.h5 TRAIN.h5 LIMIT [MAX_SCALE=0.25]
+// only to stretch its reference reaches about this row. With OUT.h5, each
+// stretched mesh is written there as a record of its own (uid: the training
+// mesh's, then "~" and the shape's index), with a cloud sampled as prepare
+// samples it: `eval --retrieval OUT.h5` then shows the stretched lookup as
+// its retrieval row, and gives a model.reference model the stretched mesh
+// as its reference.
+//   build/bench/retrieval_stretch EVAL.h5 TRAIN.h5 LIMIT [MAX_SCALE=0.25 [OUT.h5]]
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +21,7 @@
 #include "data/io/load_quantized.hpp"
 #include "data/mesh/point_cloud.hpp"
 #include "data/mesh/quantize.hpp"
+#include "data/mesh/surface_sampling.hpp"
 #include "eval/bootstrap.hpp"
 #include "eval/metrics.hpp"
 #include "eval/retrieval.hpp"
@@ -38,11 +45,16 @@ Mesh stretched(const Mesh& m, const Eigen::Vector3d& factors) {
 
 int main(int argc, char** argv) {
   try {
-    MESHLM_CHECK(argc == 4 || argc == 5, "usage: retrieval_stretch EVAL.h5 TRAIN.h5 LIMIT [MAX_SCALE]");
+    MESHLM_CHECK(argc >= 4 && argc <= 6, "usage: retrieval_stretch EVAL.h5 TRAIN.h5 LIMIT [MAX_SCALE [OUT.h5]]");
     const DatasetReader eval(argv[1]);
     const RetrievalIndex index(argv[2]);
     const long limit = std::min(std::stol(argv[3]), eval.size());
-    const double max_scale = argc == 5 ? std::stod(argv[4]) : 0.25;
+    const double max_scale = argc >= 5 ? std::stod(argv[4]) : 0.25;
+    const DatasetReader train(argv[2]);
+    DatasetLayout layout = train.layout();
+    layout.has_occupancy = false;
+    std::unique_ptr<DatasetWriter> out;
+    if (argc == 6) out = std::make_unique<DatasetWriter>(argv[5], layout);
     MESHLM_CHECK(limit > 0 && max_scale > 0, "LIMIT and MAX_SCALE must be positive");
     std::vector<double> grid;
     for (int i = 0; i < kGridSteps; ++i)
@@ -68,12 +80,21 @@ int main(int argc, char** argv) {
             const double d = compare_samples(sample_surface(s, kScoreSamples, 1), record.points, score).cd;
             if (d < best) best = d, best_factors = f, best_mesh = s;
           }
+      if (out) {
+        DatasetRecord r;
+        r.uid = match.uid + "~" + std::to_string(i);
+        r.source = "retrieval_stretch";
+        r.mesh = best_mesh;
+        r.points = round_to_half(stored_cloud(best_mesh, r.uid, layout.sampling));
+        out->append(r);
+      }
       plain.push_back(compare_meshes(retrieved, truth, metrics).cd);
       fitted.push_back(compare_meshes(best_mesh, truth, metrics).cd);
       std::printf("%ld\t%s\t%.4f\t%.4f\t%.3f,%.3f,%.3f\n", i, record.uid.c_str(), 100 * plain.back(), 100 * fitted.back(),
                   best_factors(0), best_factors(1), best_factors(2));
       std::fflush(stdout);
     }
+    if (out) out->close();
     const PairedDifference d = paired_difference(fitted, plain);
     double mp = 0, mf = 0;
     for (std::size_t i = 0; i < plain.size(); ++i) mp += plain[i], mf += fitted[i];
