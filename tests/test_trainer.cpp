@@ -182,6 +182,8 @@ TEST_CASE("training: bad input fails before the first step, nothing overwritten"
                     Catch::Contains("loader.reference_corruption.drop_faces must be in [0, 1)"));
   CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"loader.reference_corruption.jitter=-0.1"}, true, 0}),
                     Catch::Contains("loader.reference_corruption: jitter"));
+  CHECK_THROWS_WITH(run_training({config, dir.path("r"), false, {"loader.reference_corruption.max_scale=-0.1"}, true, 0}),
+                    Catch::Contains("max_scale must not be negative"));
   CHECK_FALSE(std::filesystem::exists(dir.path("r")));  // nothing written by any of them
   run_training({config, dir.path("r"), false, {"train.steps=5"}, true, 0});
   const auto before = losses(dir.path("r"));
