@@ -3,7 +3,8 @@
 // runs it) on random weights, every row decoding `tokens` tokens, beside the
 // roofline of a decode step: the bytes it must read (weights once per step,
 // each row's keys and values) at the memory bandwidth measured in the same
-// run, and its FLOPs at the GEMM rate measured in the same run; the CPU's
+// run, and its FLOPs at the rate its path's products run at, measured in the
+// same run (ATen's, or the packed layer's); the CPU's
 // FMA peak (bench/machine_peak.hpp) heads the output, and each step's
 // model arithmetic is printed as a share of it. Each batch runs with ATen's
 // float32 products (BLAS packs the weights at every call) and with weights
@@ -49,14 +50,18 @@ double read_gbytes_per_s() {
   return median(rates);
 }
 
-// The rate of a decode step's products at batch b: (b x hidden) by (hidden x ffn).
-double gemm_gflops(int m, int k, int n) {
-  const torch::Tensor a = torch::randn({m, k}), w = torch::randn({k, n});
-  torch::mm(a, w);
+// The product's rate at m rows of a k -> n layer: ATen's (BLAS, W repacked
+// per call) or, with `packed`, on W packed once (model/packed_linear.hpp),
+// so that each path's roofline takes the rate its own layers run at.
+double gemm_gflops(int m, int k, int n, bool packed) {
+  const torch::Tensor a = torch::randn({m, k}), w = torch::randn({n, k});
+  const PackedLinear layer(w, torch::Tensor());
+  const auto run = [&] { return packed ? layer.forward(a) : torch::mm(a, w.t()); };
+  run();
   int reps = 0;
   const auto t0 = Clock::now();
   while (seconds_since(t0) < 0.5 || reps < 3) {
-    torch::mm(a, w);
+    run();
     ++reps;
   }
   return 2.0 * m * k * n * reps / seconds_since(t0) / 1e9;
@@ -170,11 +175,11 @@ int main(int argc, char** argv) {
     // keys and values of every layer (float32).
     const double kv_bytes = b * mean_length * d * 4 * 2 * layers;
     const double bytes = static_cast<double>(weight_bytes - embedding * 4) + kv_bytes;
-    const double gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn);
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
-    const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
     for (int packed = 0; packed < 2; ++packed) {
       if (median(rates[packed]) == 0) continue;  // the path --weights left out
+      const double gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn, packed == 1);
+      const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
       const double rate = median(rates[packed]);
       if (base[packed] == 0) base[packed] = rate;
       // The decoder step's arithmetic per second against the float32 FMA peak.
@@ -190,7 +195,7 @@ int main(int argc, char** argv) {
                 median(raw[0]) / median(raw[1]));
   }
   std::printf("(medians of %d runs per batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
-              "alone; roofline = max(bytes / bandwidth, FLOPs / ATen's GEMM "
-              "rate at that batch); of peak: the model step's FLOPs per second against the float32 FMA peak on all cores)\n", rounds);
+              "alone; roofline = max(bytes / bandwidth, FLOPs / the row's own GEMM rate at that batch: ATen's, or "
+              "the packed layer's); of peak: the model step's FLOPs per second against the float32 FMA peak on all cores)\n", rounds);
   return 0;
 }
