@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -55,8 +56,8 @@ double read_gbytes_per_s() {
 // so that each path's roofline takes the rate its own layers run at.
 double gemm_gflops(int m, int k, int n, bool packed) {
   const torch::Tensor a = torch::randn({m, k}), w = torch::randn({n, k});
-  const PackedLinear layer(w, torch::Tensor());
-  const auto run = [&] { return packed ? layer.forward(a) : torch::mm(a, w.t()); };
+  const auto layer = packed ? std::make_unique<PackedLinear>(w, torch::Tensor()) : nullptr;
+  const auto run = [&] { return layer ? layer->forward(a) : torch::mm(a, w.t()); };
   run();
   int reps = 0;
   const auto t0 = Clock::now();

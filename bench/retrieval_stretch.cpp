@@ -50,12 +50,11 @@ int main(int argc, char** argv) {
     const RetrievalIndex index(argv[2]);
     const long limit = std::min(std::stol(argv[3]), eval.size());
     const double max_scale = argc >= 5 ? std::stod(argv[4]) : 0.25;
-    const DatasetReader train(argv[2]);
-    DatasetLayout layout = train.layout();
+    MESHLM_CHECK(limit > 0 && max_scale > 0, "LIMIT and MAX_SCALE must be positive");
+    DatasetLayout layout = DatasetReader(argv[2]).layout();
     layout.has_occupancy = false;
     std::unique_ptr<DatasetWriter> out;
     if (argc == 6) out = std::make_unique<DatasetWriter>(argv[5], layout);
-    MESHLM_CHECK(limit > 0 && max_scale > 0, "LIMIT and MAX_SCALE must be positive");
     std::vector<double> grid;
     for (int i = 0; i < kGridSteps; ++i)
       grid.push_back(std::exp((2.0 * i / (kGridSteps - 1) - 1) * std::log1p(max_scale)));
