@@ -19,7 +19,9 @@ inline void add_sampling_flags(CLI::App* sub, SamplingOptions* s, const char* se
   sub->add_option("--top-p", s->top_p, "sample within the smallest set of tokens whose probability reaches p")
       ->capture_default_str();
   sub->add_option("--max-tokens", s->max_tokens, "token limit per generation (0: the model's)")->capture_default_str();
-  sub->add_flag("--bf16", s->bfloat16, "bfloat16 autocast");
+  sub->add_flag("--bf16", s->bfloat16,
+                "bfloat16 products and KV cache: on weights packed once as bfloat16 where the CPU has bfloat16 units "
+                "(all else float32), else autocast");
   sub->add_flag("--kv-bf16", s->kv_bfloat16,
                 "keep the KV cache in bfloat16 (keys and values rounded): half the bytes a step reads at large batches");
   sub->add_option("--candidates", s->candidates,

@@ -10,12 +10,15 @@
 // float32 products (BLAS packs the weights at every call) and with weights
 // packed once (model/packed_linear.hpp), and with the KV cache in float32 or
 // bfloat16 as asked, alternating round by round, and prints the ratios.
+// `--weights bf16` adds generate's --bf16 on a CPU with bfloat16 units:
+// weights packed once as bfloat16, the cache in bfloat16 ("bf16").
 //
 //   build/bench/bench_generation [--model tiny|opt-125m] [--tokens N] [--batches 1,4,16] [--rounds R]
-//                                [--weights both|aten|packed]   (one path alone: for a profiler)
+//                                [--weights both|aten|packed|bf16|packed,bf16]   (one path alone: for a profiler)
 //                                [--kv float32|bfloat16|both]   (the KV cache's storage, SamplingOptions::kv_bfloat16)
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -58,9 +61,9 @@ double read_gbytes_per_s() {
 // The product's rate at m rows of a k -> n layer: ATen's (BLAS, W repacked
 // per call) or, with `packed`, on W packed once (model/packed_linear.hpp),
 // so that each path's roofline takes the rate its own layers run at.
-double gemm_gflops(int m, int k, int n, bool packed) {
+double gemm_gflops(int m, int k, int n, bool packed, torch::ScalarType type) {
   const torch::Tensor a = torch::randn({m, k}), w = torch::randn({n, k});
-  const auto layer = packed ? std::make_unique<PackedLinear>(w, torch::Tensor()) : nullptr;
+  const auto layer = packed ? std::make_unique<PackedLinear>(w, torch::Tensor(), type) : nullptr;
   const auto run = [&] { return layer ? layer->forward(a) : torch::mm(a, w.t()); };
   run();
   int reps = 0;
@@ -78,8 +81,9 @@ double gemm_gflops(int m, int k, int n, bool packed) {
 struct RawStep {
   double ms, prefill_ms;
 };
-RawStep raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool packed, bool kv_bfloat16) {
-  PackedWeightsScope scope(*model->transformer, packed);
+RawStep raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool packed, bool kv_bfloat16,
+                    torch::ScalarType type) {
+  PackedWeightsScope scope(*model->transformer, packed, type);
   const int64_t b = prefix.size(0);
   const torch::Tensor tok = torch::full({b}, 10, torch::kLong), role = torch::full({b}, 7, torch::kLong);
   KVCache cache;
@@ -122,10 +126,10 @@ std::pair<double, double> sampling_us(int64_t rows, int64_t vocab) {
 struct DecoderProducts {
   std::vector<std::shared_ptr<const PackedLinear>> linears;
   std::vector<torch::Tensor> inputs;
-  DecoderProducts(MeshLM& model, int64_t rows) {
+  DecoderProducts(MeshLM& model, int64_t rows, torch::ScalarType type) {
     for (const auto& m : model->transformer->model->decoder->modules(false))
       if (const auto* l = m->as<torch::nn::LinearImpl>()) {
-        linears.push_back(std::make_shared<const PackedLinear>(l->weight, l->bias));
+        linears.push_back(std::make_shared<const PackedLinear>(l->weight, l->bias, type));
         inputs.push_back(torch::randn({rows, l->weight.size(1)}));
       }
   }
@@ -140,8 +144,8 @@ struct DecoderProducts {
 // memory: the decoder's products (DecoderProducts) and the decode
 // attention over `keys` cached positions of every layer, in float32 or
 // bfloat16. Returns ms per step: {products, attention}.
-std::pair<double, double> step_parts_ms(MeshLM& model, int64_t b, int64_t keys, bool kv_bfloat16) {
-  const DecoderProducts products(model, b);
+std::pair<double, double> step_parts_ms(MeshLM& model, int64_t b, int64_t keys, bool kv_bfloat16, torch::ScalarType weights) {
+  const DecoderProducts products(model, b, weights);
   const ModelConfig& c = model->config();
   const int64_t heads = c.decoder.heads, d = c.decoder.hidden / heads;
   std::vector<torch::Tensor> ks, vs;
@@ -165,11 +169,18 @@ std::pair<double, double> step_parts_ms(MeshLM& model, int64_t b, int64_t keys, 
 
 // The prefill's products alone: DecoderProducts on `rows` rows (batch x
 // prefix positions). Returns ms, a median of 3.
-double prefill_products_ms(MeshLM& model, int64_t rows) {
-  const DecoderProducts products(model, rows);
+double prefill_products_ms(MeshLM& model, int64_t rows, torch::ScalarType type) {
+  const DecoderProducts products(model, rows, type);
   std::vector<double> times;
   for (int r = 0; r < 3; ++r) times.push_back(products.run_ms());
   return median(times);
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
+  return out;
 }
 
 std::vector<int> parse_list(const std::string& s) {
@@ -196,10 +207,14 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--weights") == 0) weights = argv[i + 1];
     else if (std::strcmp(argv[i], "--kv") == 0) kv = argv[i + 1];
   }
-  if (weights != "both" && weights != "aten" && weights != "packed") {
-    std::fprintf(stderr, "bench_generation: --weights both, aten or packed, got '%s'\n", weights.c_str());
-    return 2;
-  }
+  const std::vector<std::string> weight_paths =
+      weights == "both" ? std::vector<std::string>{"aten", "packed"} : split_list(weights);
+  const auto wants = [&](const char* w) { return std::find(weight_paths.begin(), weight_paths.end(), w) != weight_paths.end(); };
+  for (const std::string& w : weight_paths)
+    if (w != "aten" && w != "packed" && w != "bf16") {
+      std::fprintf(stderr, "bench_generation: --weights both, aten, packed, bf16 or a list of them, got '%s'\n", weights.c_str());
+      return 2;
+    }
   if (kv != "both" && kv != "float32" && kv != "bfloat16") {
     std::fprintf(stderr, "bench_generation: --kv both, float32 or bfloat16, got '%s'\n", kv.c_str());
     return 2;
@@ -237,6 +252,11 @@ int main(int argc, char** argv) {
     const std::string k = probe.kernel(16);
     return k.empty() ? std::string("none (torch::linear)") : k;
   }().c_str());
+  const bool bf16_weights = wants("bf16") && packed_bfloat16_available();
+  if (wants("bf16"))
+    std::printf("bfloat16 weights (--bf16): %s\n", bf16_weights ? [&] {
+      return PackedLinear(model->transformer->lm_head->weight, torch::Tensor(), torch::kBFloat16).kernel(16);
+    }().c_str() : "no bfloat16 units or kernel on this CPU: not measured");
   for (int b : batches) {
     const auto [batched, per_row] = sampling_us(b, model->vocab_size());
     std::printf("sampling %d rows: %.1f us a step (one multinomial per row: %.1f us)\n", b, batched, per_row);
@@ -246,15 +266,21 @@ int main(int argc, char** argv) {
     PackedWeightsScope scope(*model->transformer, true);
     std::printf("packing every decoder weight (%s): %.1f ms\n", when, seconds_since(t0) * 1e3);
   }
-  // Paths 0..3: bit 0 packed weights, bit 1 a bfloat16 KV cache.
+  // Paths 0..7: bit 0 packed weights, bit 1 a bfloat16 KV cache, bit 2
+  // bfloat16 weights (--bf16: packed, with a bfloat16 cache).
+  constexpr int kPaths = 8;
   auto path_on = [&](int path) {
     const bool packed = path & 1, narrow = path & 2;
-    return (weights == "both" || packed == (weights == "packed")) && (kv == "both" || narrow == (kv == "bfloat16"));
+    if (path & 4) return bf16_weights && packed && narrow;
+    return wants(packed ? "packed" : "aten") && (kv == "both" || narrow == (kv == "bfloat16"));
   };
-  auto path_name = [](int path) { return std::string(path & 1 ? "packed" : "aten") + (path & 2 ? "+kv16" : ""); };
+  auto path_name = [](int path) {
+    return path & 4 ? std::string("bf16") : std::string(path & 1 ? "packed" : "aten") + (path & 2 ? "+kv16" : "");
+  };
+  auto path_type = [](int path) { return path & 4 ? torch::kBFloat16 : torch::kFloat32; };
   std::printf("%6s %12s %12s %9s %12s %12s %12s %12s %10s %8s\n", "batch", "path", "tokens/s", "x batch1", "ms/step",
               "model ms", "roofline ms", "GEMM GF/s", "bytes/step", "of peak");
-  double base[4] = {0, 0, 0, 0};
+  double base[kPaths] = {};
   for (int b : batches) {
     const torch::Tensor clouds = torch::rand({b, 256, 6}) - 0.5;
     model->encode_prefix(clouds);  // warm
@@ -263,64 +289,71 @@ int main(int argc, char** argv) {
     std::printf("%6d %12s encoding %d clouds of 256 points: %.1f ms\n", b, "", b, seconds_since(encode_start) * 1e3);
     SamplingOptions opt;
     opt.max_tokens = tokens;
-    std::vector<double> rates[4], raw[4], prefill[4];  // per path, alternating round by round
+    std::vector<double> rates[kPaths], raw[kPaths], prefill[kPaths];  // per path, alternating round by round
     for (int r = 0; r < rounds; ++r) {
-      for (int path = 0; path < 4; ++path) {
+      for (int path = 0; path < kPaths; ++path) {
         if (!path_on(path)) continue;
         opt.seed = static_cast<uint64_t>(r);
         opt.packed_weights = path & 1;
         opt.kv_bfloat16 = path & 2;
+        opt.bfloat16 = path & 4;
         const auto t0 = Clock::now();
         const std::vector<Generated> out = generate(model, *tokenizer, prefix_t, opt);
         const double s = seconds_since(t0);
         long n = 0;
         for (const Generated& g : out) n += g.steps;
         rates[path].push_back(n / s);
-        const RawStep step = raw_step_ms(model, prefix_t, tokens, path & 1, path & 2);
+        const RawStep step = raw_step_ms(model, prefix_t, tokens, path & 1, path & 2, path_type(path));
         raw[path].push_back(step.ms);
         prefill[path].push_back(step.prefill_ms);
       }
     }
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
-    double gemm_rate[2] = {0, 0};  // ATen's, packed: the same for either cache
-    for (int path = 0; path < 4; ++path) {
+    // Bytes of the weights a step reads: every one but the embeddings' unused rows, once.
+    const auto step_weight_bytes = [&](int path) { return static_cast<double>(weight_bytes - embedding * 4) * (path & 4 ? 0.5 : 1); };
+    double gemm_rate[3] = {0, 0, 0};  // ATen's, packed float32, packed bfloat16: the same for either cache
+    for (int path = 0; path < kPaths; ++path) {
       if (!path_on(path)) continue;
-      // Per step: every weight but the embeddings' unused rows once, each
-      // row's keys and values of every layer (4 or 2 bytes each).
+      // Per step: the weights, each row's keys and values of every layer (4 or 2 bytes each).
       const double kv_bytes = b * mean_length * d * (path & 2 ? 2 : 4) * 2 * layers;
-      const double bytes = static_cast<double>(weight_bytes - embedding * 4) + kv_bytes;
-      double& gemm = gemm_rate[path & 1];
-      if (gemm == 0) gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn, path & 1);
+      const double bytes = step_weight_bytes(path) + kv_bytes;
+      double& gemm = gemm_rate[path & 4 ? 2 : path & 1];
+      if (gemm == 0) gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn, path & 1, path_type(path));
       const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
       const double rate = median(rates[path]);
       if (base[path] == 0) base[path] = rate;
-      // The decoder step's arithmetic per second against the float32 FMA peak.
+      // The decoder step's arithmetic per second against the FMA peak of its products' type.
       const double step_gflops = flops / (median(raw[path]) * 1e-3) / 1e9;
+      const double path_peak = path & 4 ? peak.bfloat16_all_cores : peak.float32_all_cores;
       std::printf("%6d %12s %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM %7.1f%%\n", b, path_name(path).c_str(), rate,
                   rate / base[path], b / rate * 1e3, median(raw[path]), roofline_ms, gemm, bytes / 1e6,
-                  peak.float32_all_cores > 0 ? 100 * step_gflops / peak.float32_all_cores : 0.0);
+                  path_peak > 0 ? 100 * step_gflops / path_peak : 0.0);
     }
     // The packed paths' steps split into their parts.
-    for (int path : {1, 3}) {
+    bool prefill_printed[2] = {false, false};  // per weights type, once per batch
+    for (int path : {1, 3, 7}) {
       if (!path_on(path)) continue;
       const bool narrow = path & 2;
-      if (path == 1 || !path_on(1)) {  // once per batch
-        const double ms = prefill_products_ms(model, b * c.prefix_length());
-        std::printf("%6d %12s prefill's products alone %.1f ms, %.1f GFLOP/s (the prefill: %.1f ms)\n", b, "", ms,
+      bool& printed = prefill_printed[path & 4 ? 1 : 0];
+      if (!printed) {
+        printed = true;
+        const double ms = prefill_products_ms(model, b * c.prefix_length(), path_type(path));
+        std::printf("%6d %12s prefill's products alone (%s weights) %.1f ms, %.1f GFLOP/s (the prefill: %.1f ms)\n", b, "",
+                    path & 4 ? "bfloat16" : "float32", ms,
                     2.0 * static_cast<double>(params - embedding) * b * c.prefix_length() / (ms * 1e6),
                     median(prefill[path]) * tokens);
       }
-      const auto [products, attention_ms] = step_parts_ms(model, b, static_cast<int64_t>(mean_length), narrow);
+      const auto [products, attention_ms] = step_parts_ms(model, b, static_cast<int64_t>(mean_length), narrow, path_type(path));
       const double kv_bytes = b * mean_length * d * (narrow ? 2 : 4) * 2 * layers;
       std::printf("%6d %12s model ms = prefill %.2f + products alone %.2f (%.1f GB/s of weights) + attention alone %.2f "
                   "(%.1f GB/s of %s cache) + the rest %.2f\n",
-                  b, path_name(path).c_str(), median(prefill[path]), products, (weight_bytes - embedding * 4) / (products * 1e6),
+                  b, path_name(path).c_str(), median(prefill[path]), products, step_weight_bytes(path) / (products * 1e6),
                   attention_ms, kv_bytes / (attention_ms * 1e6), narrow ? "bfloat16" : "float32",
                   median(raw[path]) - median(prefill[path]) - products - attention_ms);
     }
     // Each pair of paths that differ in one choice, as a median of the rounds' ratios.
-    for (int from = 0; from < 4; ++from) {
-      for (int bit : {1, 2}) {
+    for (int from = 0; from < kPaths; ++from) {
+      for (int bit : {1, 2, 4}) {
         const int to = from | bit;
         if (to == from || !path_on(from) || !path_on(to)) continue;
         std::vector<double> ratios;
@@ -332,6 +365,6 @@ int main(int argc, char** argv) {
   }
   std::printf("(medians of %d runs per batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
               "alone; roofline = max(bytes / bandwidth, FLOPs / the row's own GEMM rate at that batch: ATen's, or "
-              "the packed layer's); of peak: the model step's FLOPs per second against the float32 FMA peak on all cores)\n", rounds);
+              "the packed layer's); of peak: the model step's FLOPs per second against the FMA peak on all cores of its products' type)\n", rounds);
   return 0;
 }

@@ -194,6 +194,7 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
   j["faces_scale"] = o.faces_scale;
   j["seed"] = o.sampling.seed;
   j["kv_cache"] = o.sampling.bfloat16 || o.sampling.kv_bfloat16 ? "bfloat16" : "float32";
+  j["products"] = products_path(o.sampling);
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& r : s.rows)
     if (!r.decoded) failures.push_back({{"uid", r.uid}, {"status", r.status}, {"error", r.decode_error}});

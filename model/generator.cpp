@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "model/autocast.hpp"
+#include "model/packed_linear.hpp"
 
 namespace meshlm {
 
@@ -113,12 +114,26 @@ torch::Tensor sample_rows(const torch::Tensor& probs, const std::vector<torch::G
   return probs.div(draws).argmax(-1);
 }
 
+bool packed_bfloat16(const SamplingOptions& options) {
+  return options.bfloat16 && options.packed_weights && packed_bfloat16_available();
+}
+
+std::string products_path(const SamplingOptions& options) {
+  if (!options.bfloat16) return options.packed_weights ? "float32 packed" : "float32 aten";
+  return packed_bfloat16(options) ? "bfloat16 packed" : "bfloat16 autocast";
+}
+
 std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const torch::Tensor& prefix,
                                 const SamplingOptions& options) {
   torch::NoGradGuard no_grad;
-  AutocastScope autocast(options.bfloat16);
-  // Packing pays once per generation; bfloat16 products stay ATen's.
-  PackedWeightsScope packed(*model->transformer, options.packed_weights && !options.bfloat16);
+  // Packed bfloat16 weights halve the bytes a step reads and double the
+  // products a cycle against float32 (docs/evaluation.md), where autocast's
+  // ATen products convert the weights at every call; packing pays once per
+  // generation.
+  const bool bfloat16_weights = packed_bfloat16(options);
+  AutocastScope autocast(options.bfloat16 && !bfloat16_weights);
+  PackedWeightsScope packed(*model->transformer, options.packed_weights && (!options.bfloat16 || bfloat16_weights),
+                            bfloat16_weights ? torch::kBFloat16 : torch::kFloat32);
   const int64_t batch = prefix.size(0);
   const int vocab = model->vocab_size();
   MESHLM_CHECK(tokenizer.alphabet_size() + kTokenShift == vocab,
@@ -145,7 +160,7 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
   std::vector<int64_t> active(batch);  // original row of each row still generating
   for (int64_t b = 0; b < batch; ++b) active[b] = b;
 
-  DecoderState state(model, prefix, options.use_cache, options.kv_bfloat16);
+  DecoderState state(model, prefix, options.use_cache, options.kv_bfloat16 || bfloat16_weights);
   torch::Tensor logits = state.advance(torch::full({batch}, kBos, torch::kLong), torch::full({batch}, kBos, torch::kLong));
   std::vector<char> allowed;
   for (int step = 0; step < limit && !active.empty(); ++step) {

@@ -13,9 +13,11 @@ namespace meshlm {
 struct MeshGenerator::State {
   MeshLM model{nullptr};
   std::unique_ptr<Tokenizer> tokenizer;
-  // The loaded weights never change: packed at the first float32
-  // generation, for every later one (declared after the model: dropped first).
+  // The loaded weights never change: packed at the first generation that
+  // asks for them, for every later one of the same products (declared after
+  // the model: dropped first).
   std::unique_ptr<PackedWeightsScope> packed;
+  torch::ScalarType packed_type = torch::kFloat32;
   std::mutex packing;  // generate_batch may run on several threads at once
 };
 
@@ -55,10 +57,14 @@ std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vecto
     // Concurrent calls share the options (generate_candidates' batches), so
     // only the first packs; none drops what another is using.
     std::lock_guard<std::mutex> lock(state_->packing);
-    if (!options.packed_weights || options.bfloat16) {
+    const bool bfloat16_weights = packed_bfloat16(options);
+    const torch::ScalarType type = bfloat16_weights ? torch::kBFloat16 : torch::kFloat32;
+    if (!options.packed_weights || (options.bfloat16 && !bfloat16_weights)) {
       state_->packed.reset();  // ATen's products asked for
-    } else if (!state_->packed) {
-      state_->packed = std::make_unique<PackedWeightsScope>(*state_->model->transformer, true);
+    } else if (!state_->packed || state_->packed_type != type) {
+      state_->packed.reset();
+      state_->packed = std::make_unique<PackedWeightsScope>(*state_->model->transformer, true, type);
+      state_->packed_type = type;
     }
   }
   // Each prefix encoded on its own: the same numbers as one at a time, and

@@ -67,14 +67,16 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
 }
 
 namespace {
-std::shared_ptr<const PackedLinear> packed_if(bool on, const nn::Linear& layer) { return on ? pack_linear(layer) : nullptr; }
+std::shared_ptr<const PackedLinear> packed_if(bool on, torch::ScalarType type, const nn::Linear& layer) {
+  return on ? pack_linear(layer, type) : nullptr;
+}
 }  // namespace
 
-void OptAttentionImpl::set_packed(bool on) {
-  packed_q_ = packed_if(on, q_proj);
-  packed_k_ = packed_if(on, k_proj);
-  packed_v_ = packed_if(on, v_proj);
-  packed_out_ = packed_if(on, out_proj);
+void OptAttentionImpl::set_packed(bool on, torch::ScalarType type) {
+  packed_q_ = packed_if(on, type, q_proj);
+  packed_k_ = packed_if(on, type, k_proj);
+  packed_v_ = packed_if(on, type, v_proj);
+  packed_out_ = packed_if(on, type, out_proj);
 }
 
 OptLayerImpl::OptLayerImpl(const DecoderConfig& c) : pre_ln_(c.pre_layer_norm), dropout_(c.dropout) {
@@ -98,14 +100,14 @@ torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_ma
   return x;
 }
 
-void OptLayerImpl::set_packed(bool on) {
-  self_attn->set_packed(on);
-  packed_fc1_ = packed_if(on, fc1);
-  packed_fc2_ = packed_if(on, fc2);
+void OptLayerImpl::set_packed(bool on, torch::ScalarType type) {
+  self_attn->set_packed(on, type);
+  packed_fc1_ = packed_if(on, type, fc1);
+  packed_fc2_ = packed_if(on, type, fc2);
 }
 
-void OptDecoderImpl::set_packed(bool on) {
-  for (std::size_t i = 0; i < layers->size(); ++i) layers[i]->as<OptLayer>()->set_packed(on);
+void OptDecoderImpl::set_packed(bool on, torch::ScalarType type) {
+  for (std::size_t i = 0; i < layers->size(); ++i) layers[i]->as<OptLayer>()->set_packed(on, type);
 }
 
 OptDecoderImpl::OptDecoderImpl(const DecoderConfig& c, int vocab_size, int num_roles, int max_positions)

@@ -57,8 +57,9 @@ class OptAttentionImpl : public torch::nn::Module {
   // x: (B, T, hidden). With a cache, appends this step's keys and values.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_mask, LayerCache* cache,
                         const torch::Tensor& sample_ids = {});
-  // Packed snapshots of the projections, used without gradients (set_packed(false) drops them).
-  void set_packed(bool on);
+  // Packed snapshots of the projections (weights as `type`), used without
+  // gradients (set_packed(false) drops them).
+  void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
 
  private:
   int heads_;
@@ -74,7 +75,7 @@ class OptLayerImpl : public torch::nn::Module {
   OptLayerImpl(const DecoderConfig& c);
   torch::Tensor forward(torch::Tensor x, const torch::Tensor& key_mask, LayerCache* cache,
                         const torch::Tensor& sample_ids = {});
-  void set_packed(bool on);
+  void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
 
  private:
   bool pre_ln_;
@@ -103,7 +104,7 @@ class OptDecoderImpl : public torch::nn::Module {
                         const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids = {});
 
   int hidden() const { return hidden_; }
-  void set_packed(bool on);
+  void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
 
  private:
   int hidden_;
@@ -133,37 +134,48 @@ struct OptCausalLMImpl : torch::nn::Module {
   torch::nn::Linear lm_head;
   // Logits of hidden states h (..., hidden), through the packed head when set.
   torch::Tensor logits(const torch::Tensor& h) { return run_linear(lm_head, packed_lm_head_, h); }
-  // Every linear of the decoder and the head packed (on) or not (off).
-  void set_packed(bool on) {
-    model->decoder->set_packed(on);
-    packed_lm_head_ = on ? pack_linear(lm_head) : nullptr;
+  // Every linear of the decoder and the head packed (on), their weights as
+  // `type`, or not (off).
+  void set_packed(bool on, torch::ScalarType type = torch::kFloat32) {
+    model->decoder->set_packed(on, type);
+    packed_lm_head_ = on ? pack_linear(lm_head, type) : nullptr;
     packed_ = on;
+    packed_type_ = type;
   }
   bool packed() const { return packed_; }
+  torch::ScalarType packed_type() const { return packed_type_; }
 
  private:
   std::shared_ptr<const PackedLinear> packed_lm_head_;
   bool packed_ = false;
+  torch::ScalarType packed_type_ = torch::kFloat32;
 };
 TORCH_MODULE(OptCausalLM);
 
 // While it lives, the decoder's linears run on packed copies of the
-// weights, taken here and dropped on the way out, so the weights may change
-// after it but not during it. Inside a scope already open (a loaded model's,
-// model/mesh_generation.cpp) another one changes nothing: packed once per load.
+// weights (as `type`), taken here and dropped on the way out, so the weights
+// may change after it but not during it. Inside a scope already open with
+// the same type (a loaded model's, model/mesh_generation.cpp) another one
+// changes nothing: packed once per load; with another type it packs them
+// as its own and, on the way out, as they were.
 class PackedWeightsScope {
  public:
-  PackedWeightsScope(OptCausalLMImpl& model, bool enabled) : model_(enabled && !model.packed() ? &model : nullptr) {
-    if (model_) model_->set_packed(true);
+  PackedWeightsScope(OptCausalLMImpl& model, bool enabled, torch::ScalarType type = torch::kFloat32)
+      : model_(enabled && !(model.packed() && model.packed_type() == type) ? &model : nullptr),
+        was_packed_(model.packed()),
+        previous_type_(model.packed_type()) {
+    if (model_) model_->set_packed(true, type);
   }
   ~PackedWeightsScope() {
-    if (model_) model_->set_packed(false);
+    if (model_) model_->set_packed(was_packed_, previous_type_);
   }
   PackedWeightsScope(const PackedWeightsScope&) = delete;
   PackedWeightsScope& operator=(const PackedWeightsScope&) = delete;
 
  private:
   OptCausalLMImpl* model_;
+  bool was_packed_;
+  torch::ScalarType previous_type_;
 };
 
 }  // namespace meshlm

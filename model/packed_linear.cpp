@@ -8,6 +8,7 @@
 #include <ATen/autocast_mode.h>
 #include <oneapi/dnnl/dnnl.hpp>
 
+#include "core/cpu_features.hpp"
 #include "core/error.hpp"
 #include "model/onednn_engine.hpp"
 #include "model/step_packed_linear.hpp"
@@ -30,6 +31,7 @@ constexpr int64_t kLayoutRows = 16;
 
 struct PackedLinear::Impl {
   int64_t in = 0, out = 0;
+  torch::ScalarType type = torch::kFloat32;  // of the packed weights and of the kernel's input
   torch::Tensor weight, bias;  // the layer's, for the fallback and the bias
   memory::desc packed_desc;
   memory packed;  // W^T (in, out) in the kernel's layout
@@ -58,8 +60,10 @@ struct PackedLinear::Impl {
     stream.wait();
   }
 
+  dt kernel_type() const { return type == torch::kBFloat16 ? dt::bf16 : dt::f32; }
+
   dnnl::matmul::primitive_desc describe(int64_t rows, const memory::desc& weights) const {
-    const memory::desc src({rows, in}, dt::f32, tag::ab), dst({rows, out}, dt::f32, tag::ab);
+    const memory::desc src({rows, in}, kernel_type(), tag::ab), dst({rows, out}, dt::f32, tag::ab);
     const dnnl::matmul::desc d = bias.defined() ? dnnl::matmul::desc(src, weights, memory::desc({1, out}, dt::f32, tag::ab), dst)
                                                 : dnnl::matmul::desc(src, weights, dst);
     return dnnl::matmul::primitive_desc(d, onednn_cpu_engine());
@@ -88,10 +92,14 @@ struct PackedLinear::Impl {
   }
 };
 
-PackedLinear::PackedLinear(const torch::Tensor& weight, const torch::Tensor& bias) : impl_(std::make_unique<Impl>()) {
+PackedLinear::PackedLinear(const torch::Tensor& weight, const torch::Tensor& bias, torch::ScalarType type)
+    : impl_(std::make_unique<Impl>()) {
   MESHLM_CHECK(weight.dim() == 2 && weight.scalar_type() == torch::kFloat32, "PackedLinear: float32 (out, in) weights, got "
                                                                                 << weight.sizes() << " " << weight.scalar_type());
+  MESHLM_CHECK(type == torch::kFloat32 || type == torch::kBFloat16,
+               "PackedLinear: weights packed as float32 or bfloat16, not " << type);
   Impl& m = *impl_;
+  m.type = type;
   m.out = weight.size(0);
   m.in = weight.size(1);
   // The fallback and the bias read the layer's own tensors (no copy of the
@@ -100,7 +108,7 @@ PackedLinear::PackedLinear(const torch::Tensor& weight, const torch::Tensor& bia
   m.weight = weight.detach();
   if (bias.defined()) m.bias = bias.detach().contiguous();
   try {
-    const dnnl::matmul::primitive_desc pd = m.describe(kLayoutRows, memory::desc({m.in, m.out}, dt::f32, tag::any));
+    const dnnl::matmul::primitive_desc pd = m.describe(kLayoutRows, memory::desc({m.in, m.out}, m.kernel_type(), tag::any));
     if (!is_brgemm(pd.impl_info_str())) return;  // torch::linear throughout
     m.packed_desc = pd.weights_desc();
     m.packed = memory(m.packed_desc, onednn_cpu_engine());
@@ -116,15 +124,20 @@ PackedLinear::~PackedLinear() = default;
 torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
   const Impl& m = *impl_;
   MESHLM_CHECK(x.size(-1) == m.in, "PackedLinear: input of " << x.size(-1) << " features, the layer takes " << m.in);
-  if (x.scalar_type() != torch::kFloat32) return torch::linear(x, m.weight, m.bias);
+  const bool bf16 = m.type == torch::kBFloat16;
+  if (x.scalar_type() != torch::kFloat32 && !bf16) return torch::linear(x, m.weight, m.bias);
   const int64_t rows = x.numel() / m.in;
   const Impl::Kernel k = m.kernel_for(rows);
-  if (!k.packed) return torch::linear(x, m.weight, m.bias);
-  const torch::Tensor src = x.contiguous();
+  if (!k.packed || x.scalar_type() != torch::kFloat32) {
+    if (!bf16) return torch::linear(x, m.weight, m.bias);
+    const auto b16 = [](const torch::Tensor& t) { return t.defined() ? t.to(torch::kBFloat16) : t; };
+    return torch::linear(b16(x), b16(m.weight), b16(m.bias)).to(torch::kFloat32);
+  }
+  const torch::Tensor src = bf16 ? x.to(torch::kBFloat16).contiguous() : x.contiguous();
   std::vector<int64_t> shape = x.sizes().vec();
   shape.back() = m.out;
   torch::Tensor dst = torch::empty(shape, x.options());
-  memory src_memory({{rows, m.in}, dt::f32, tag::ab}, onednn_cpu_engine(), src.data_ptr<float>());
+  memory src_memory({{rows, m.in}, m.kernel_type(), tag::ab}, onednn_cpu_engine(), src.data_ptr());
   memory dst_memory({{rows, m.out}, dt::f32, tag::ab}, onednn_cpu_engine(), dst.data_ptr<float>());
   std::unordered_map<int, memory> args = {{DNNL_ARG_SRC, src_memory}, {DNNL_ARG_WEIGHTS, m.packed}, {DNNL_ARG_DST, dst_memory}};
   if (m.bias.defined()) args.emplace(DNNL_ARG_BIAS, m.bias_memory);
@@ -136,13 +149,16 @@ torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
 
 std::string PackedLinear::kernel(int64_t rows) const { return impl_->kernel_for(rows).impl; }
 
+torch::ScalarType PackedLinear::type() const { return impl_->type; }
+
 void PackedLinear::repack() {
   if (impl_->packed_desc) impl_->reorder();
 }
 
-std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer) {
-  if (!packed_linear_available() || layer->weight.scalar_type() != torch::kFloat32) return nullptr;
-  return std::make_shared<const PackedLinear>(layer->weight, layer->bias);
+std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer, torch::ScalarType type) {
+  const bool available = type == torch::kBFloat16 ? packed_bfloat16_available() : packed_linear_available();
+  if (!available || layer->weight.scalar_type() != torch::kFloat32) return nullptr;
+  return std::make_shared<const PackedLinear>(layer->weight, layer->bias, type);
 }
 
 torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<const PackedLinear>& packed,
@@ -182,6 +198,17 @@ torch::Tensor brgemm_mm(const torch::Tensor& a, const torch::Tensor& b) {
 bool packed_linear_available() {
   static const bool available = [] {
     const PackedLinear probe(torch::zeros({64, 64}), torch::Tensor());
+    return !probe.kernel(kLayoutRows).empty();
+  }();
+  return available;
+}
+
+bool packed_bfloat16_available() {
+  // oneDNN may also offer bfloat16 brgemm by emulation on plain AVX-512,
+  // slower than float32: only the CPU's own units count.
+  static const bool available = [] {
+    if (!cpu_features().native_bf16()) return false;
+    const PackedLinear probe(torch::zeros({64, 64}), torch::Tensor(), torch::kBFloat16);
     return !probe.kernel(kLayoutRows).empty();
   }();
   return available;

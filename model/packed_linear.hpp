@@ -16,16 +16,21 @@ namespace meshlm {
 
 class PackedLinear {
  public:
-  // Float32 weights (out, in), packed here, and bias (out) or undefined.
-  PackedLinear(const torch::Tensor& weight, const torch::Tensor& bias);
+  // Float32 weights (out, in), packed here as `type` (float32, or bfloat16
+  // for CPUs with bfloat16 units: half the bytes, twice the products a
+  // cycle), and bias (out) or undefined.
+  PackedLinear(const torch::Tensor& weight, const torch::Tensor& bias, torch::ScalarType type = torch::kFloat32);
   ~PackedLinear();
   PackedLinear(const PackedLinear&) = delete;
   PackedLinear& operator=(const PackedLinear&) = delete;
 
-  // x (..., in), float32, no autograd. Rows of a count whose kernel would
-  // not read the packed layout (oneDNN's gemm or reference code) go through
-  // torch::linear, as does every call on a CPU without such a kernel.
+  // x (..., in), float32, no autograd; the result float32. Bfloat16 weights
+  // take x rounded to bfloat16 and sum in float32. Rows of a count whose
+  // kernel would not read the packed layout (oneDNN's gemm or reference
+  // code) go through torch::linear (in bfloat16 for bfloat16 weights), as
+  // does every call on a CPU without such a kernel.
   torch::Tensor forward(const torch::Tensor& x) const;
+  torch::ScalarType type() const;
   // The oneDNN implementation chosen for `rows` rows ("" when torch::linear is used).
   std::string kernel(int64_t rows) const;
   // The weights changed in place: reorder them into the packed copy again,
@@ -37,8 +42,9 @@ class PackedLinear {
   std::unique_ptr<Impl> impl_;
 };
 
-// A snapshot of `layer` packed (nullptr when packing would not help here).
-std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer);
+// A snapshot of `layer` packed as `type` (nullptr when packing would not
+// help here, or no kernel reads bfloat16 weights on this CPU).
+std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer, torch::ScalarType type = torch::kFloat32);
 
 // `layer`'s product in float32 without autocast: through `packed` when it
 // is set and nothing records gradients, through the step's packed weights
@@ -61,5 +67,8 @@ torch::Tensor brgemm_mm(const torch::Tensor& a, const torch::Tensor& b);
 // Whether this build and CPU have a kernel that reads packed weights
 // (oneDNN's brgemm matmul: AVX-512 or AMX) at a decode step's shape.
 bool packed_linear_available();
+// The same for bfloat16 weights, on the CPU's own bfloat16 units
+// (AVX512_BF16 or AMX; CpuFeatures::native_bf16).
+bool packed_bfloat16_available();
 
 }  // namespace meshlm

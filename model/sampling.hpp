@@ -16,9 +16,12 @@ struct SamplingOptions {
   bool use_cache = true;
   int max_tokens = 0;   // mesh tokens after bos; 0: what the positions allow
   std::uint64_t seed = 0;
-  bool bfloat16 = false;  // autocast: bfloat16 products and KV cache
-  // float32: the decoder's weights packed once for the kernel (oneDNN
-  // matmul, model/packed_linear.hpp) instead of by BLAS at every product.
+  // Bfloat16 products and KV cache: on the decoder's weights packed once as
+  // bfloat16 where the CPU has bfloat16 units (every other operation
+  // float32), else by autocast (products_path in model/generator.hpp).
+  bool bfloat16 = false;
+  // The decoder's weights packed once for the kernel (oneDNN matmul,
+  // model/packed_linear.hpp) instead of by BLAS at every product.
   bool packed_weights = true;
   // float32: the KV cache stored in bfloat16 (keys and values rounded to
   // 8 mantissa bits): half the bytes a decode step reads from it, which at
@@ -33,6 +36,13 @@ struct SamplingOptions {
   // Row b of a batch samples with row_seeds[b] when given, else seed + b.
   std::vector<std::uint64_t> row_seeds;
 };
+
+// Whether `options` run the decoder's products on bfloat16 weights packed
+// once: bfloat16 with packed weights on a CPU with bfloat16 units. Else
+// bfloat16 is autocast, whose bfloat16 products ATen runs (model/generator.cpp).
+bool packed_bfloat16(const SamplingOptions& options);
+// "float32 packed", "float32 aten", "bfloat16 packed" or "bfloat16 autocast".
+std::string products_path(const SamplingOptions& options);
 
 enum class GenerationStatus {
   kEos,           // ended with eos where the grammar allows it

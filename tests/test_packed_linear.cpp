@@ -227,3 +227,112 @@ TEST_CASE("step-packed linear: packed once per optimizer step, repacked after it
   const torch::Tensor y = run_linear(layer, nullptr, x.clone().requires_grad_(true));
   CHECK(y.grad_fn()->name().find("StepPacked") == std::string::npos);
 }
+
+TEST_CASE("packed weights: a scope of the other type packs as its own and leaves them as they were; --bf16's products named",
+          "[packed][generation]") {
+  torch::manual_seed(5);
+  MeshLM model(test::tiny_model_config("amt", 16, 60));
+  OptCausalLMImpl& lm = *model->transformer;
+  {
+    PackedWeightsScope outer(lm, true);
+    CHECK(lm.packed());
+    CHECK(lm.packed_type() == torch::kFloat32);
+    {
+      PackedWeightsScope inner(lm, true, torch::kBFloat16);
+      CHECK(lm.packed_type() == torch::kBFloat16);
+    }
+    CHECK(lm.packed());
+    CHECK(lm.packed_type() == torch::kFloat32);
+  }
+  CHECK_FALSE(lm.packed());
+  SamplingOptions opt;
+  CHECK(products_path(opt) == "float32 packed");
+  opt.bfloat16 = true;
+  CHECK(packed_bfloat16(opt) == packed_bfloat16_available());
+  CHECK(products_path(opt) == (packed_bfloat16_available() ? "bfloat16 packed" : "bfloat16 autocast"));
+  opt.packed_weights = false;
+  CHECK(products_path(opt) == "bfloat16 autocast");
+  opt.bfloat16 = false;
+  CHECK(products_path(opt) == "float32 aten");
+}
+
+// Bfloat16 weights packed once (--bf16 on a CPU with bfloat16 units).
+// Hidden ([.brgemm-bf16]): ctest runs these through tests/run_or_skip.sh,
+// which skips them on a CPU without AVX512_BF16, where --bf16 is autocast.
+TEST_CASE("bfloat16 packed linear: equals a float64 product of the rounded input and weights, not float32's",
+          "[.brgemm-bf16][packed]") {
+  REQUIRE(packed_bfloat16_available());
+  torch::manual_seed(3);
+  torch::NoGradGuard no_grad;
+  const auto round = [](const torch::Tensor& t) { return t.to(torch::kBFloat16).to(torch::kFloat64); };
+  for (const bool with_bias : {true, false}) {
+    for (const auto& [in, out] : std::vector<std::pair<int64_t, int64_t>>{{64, 64}, {256, 1024}, {768, 3072}, {96, 37}}) {
+      const torch::Tensor w = torch::randn({out, in}) / std::sqrt(static_cast<double>(in));
+      const torch::Tensor b = with_bias ? torch::randn({out}) : torch::Tensor();
+      const PackedLinear packed(w, b, torch::kBFloat16);
+      CHECK(packed.type() == torch::kBFloat16);
+      for (const int64_t rows : {1, 3, 16, 33, 512}) {
+        INFO("in " << in << " out " << out << " rows " << rows << " bias " << with_bias << " kernel '" << packed.kernel(rows) << "'");
+        CHECK(packed.kernel(rows).find("brg") != std::string::npos);
+        const torch::Tensor x = torch::randn({rows, 1, in});
+        // The bias is added in float32, unrounded.
+        const torch::Tensor want = torch::linear(round(x), round(w), with_bias ? b.to(torch::kFloat64) : torch::Tensor());
+        const torch::Tensor got = packed.forward(x);
+        REQUIRE(got.scalar_type() == torch::kFloat32);
+        REQUIRE(got.sizes() == want.sizes());
+        CHECK((got.to(torch::kFloat64) - want).abs().max().item<double>() < 1e-4);
+        const torch::Tensor full = torch::linear(x.to(torch::kFloat64), w.to(torch::kFloat64), with_bias ? b.to(torch::kFloat64) : torch::Tensor());
+        CHECK((got.to(torch::kFloat64) - full).abs().max().item<double>() > 1e-3);  // the rounding shows
+      }
+    }
+  }
+}
+
+TEST_CASE("bfloat16 packed weights: --bf16 generation on them, near float32's logits, reproducible, dropped after",
+          "[.brgemm-bf16][generation]") {
+  REQUIRE(packed_bfloat16_available());
+  torch::manual_seed(8);
+  ModelConfig c = test::tiny_model_config("amt", 16, 60);
+  MeshLM model(c);
+  model->eval();
+  const auto tokenizer = make_tokenizer("amt", c.tokenizer_options());
+  torch::NoGradGuard no_grad;
+  const torch::Tensor prefix = model->encode_prefix(torch::rand({3, 16, 6}));
+  const torch::Tensor h = torch::randn({3, c.decoder.hidden});
+  const torch::Tensor full = model->transformer->logits(h);
+  {
+    PackedWeightsScope scope(*model->transformer, true, torch::kBFloat16);
+    const torch::Tensor narrow = model->transformer->logits(h);
+    CHECK(narrow.scalar_type() == torch::kFloat32);
+    const double gap = (narrow - full).abs().max().item<double>(), scale = full.abs().max().item<double>();
+    INFO("largest logit difference " << gap << " of logits up to " << scale);
+    CHECK(gap > 0);
+    CHECK(gap < 0.05 * scale);
+  }
+  SamplingOptions opt;
+  opt.max_tokens = 60;
+  opt.seed = 2;
+  opt.bfloat16 = true;
+  REQUIRE(products_path(opt) == "bfloat16 packed");
+  const auto first = generate(model, *tokenizer, prefix, opt);
+  CHECK_FALSE(model->transformer->packed());
+  const auto again = generate(model, *tokenizer, prefix, opt);
+  for (std::size_t b = 0; b < first.size(); ++b) CHECK(first[b].tokens == again[b].tokens);
+
+  // A loaded model packs as each generation asks: float32, then bfloat16, then float32 again.
+  test::TempDir dir;
+  save_model(*model, dir.path("m.safetensors"));
+  MeshGenerator generator(dir.path("m.safetensors"));
+  const std::vector<PointCloud> inputs = {PointCloud::Random(64, 6)};
+  opt.bfloat16 = false;
+  const auto wide = generator.generate_batch(inputs, {-1}, opt);
+  CHECK(generator.model()->transformer->packed_type() == torch::kFloat32);
+  opt.bfloat16 = true;
+  const auto bf16 = generator.generate_batch(inputs, {-1}, opt);
+  CHECK(generator.model()->transformer->packed());
+  CHECK(generator.model()->transformer->packed_type() == torch::kBFloat16);
+  CHECK(generator.generate_batch(inputs, {-1}, opt)[0].generated.tokens == bf16[0].generated.tokens);
+  opt.bfloat16 = false;
+  CHECK(generator.generate_batch(inputs, {-1}, opt)[0].generated.tokens == wide[0].generated.tokens);
+  CHECK(generator.model()->transformer->packed_type() == torch::kFloat32);
+}
