@@ -227,8 +227,6 @@ int main(int argc, char** argv) {
   MeshLM model(c);
   model->eval();
   const auto tokenizer = make_tokenizer(c.tokenizer, c.tokenizer_options());
-  // No eos: every row decodes `tokens` tokens, so a batch is b x tokens.
-  model->transformer->lm_head->weight[kEos].fill_(-1e3);
 
   const double bandwidth = read_gbytes_per_s();
   int64_t weight_bytes = 0, params = 0;
@@ -288,7 +286,8 @@ int main(int argc, char** argv) {
     const torch::Tensor prefix_t = model->encode_prefix(clouds);
     std::printf("%6d %12s encoding %d clouds of 256 points: %.1f ms\n", b, "", b, seconds_since(encode_start) * 1e3);
     SamplingOptions opt;
-    opt.max_tokens = tokens;
+    // No eos: every row decodes `tokens` tokens, so a batch is b x tokens.
+    opt.max_tokens = opt.min_tokens = tokens;
     std::vector<double> rates[kPaths], raw[kPaths], prefill[kPaths];  // per path, alternating round by round
     for (int r = 0; r < rounds; ++r) {
       for (int path = 0; path < kPaths; ++path) {

@@ -168,6 +168,8 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
     torch::Tensor mask = torch::zeros({rows, vocab}, torch::kBool);
     auto m = mask.accessor<bool, 2>();
     for (int64_t a = 0; a < rows; ++a) fill_mask(m[a], grammar[active[a]].get(), options.use_grammar, vocab, &allowed);
+    if (step < options.min_tokens)
+      for (int64_t a = 0; a < rows; ++a) m[a][kEos] = false;
     torch::Tensor scores = logits.to(torch::kFloat32).masked_fill(mask.logical_not(), -std::numeric_limits<float>::infinity());
     torch::Tensor next;
     if (options.greedy) {

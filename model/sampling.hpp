@@ -15,6 +15,7 @@ struct SamplingOptions {
   bool use_grammar = true;
   bool use_cache = true;
   int max_tokens = 0;   // mesh tokens after bos; 0: what the positions allow
+  int min_tokens = 0;   // eos forbidden before this many (a benchmark's fixed length)
   std::uint64_t seed = 0;
   // Bfloat16 products and KV cache: on the decoder's weights packed once as
   // bfloat16 where the CPU has bfloat16 units (every other operation

@@ -256,3 +256,26 @@ TEST_CASE("a bfloat16 KV cache stores rounded keys and values, and generation wi
   const std::vector<Generated> again = generate(s.model, *s.tokenizer, s.prefix, opt);
   for (int64_t r = 0; r < kRows; ++r) CHECK(first[r].tokens == again[r].tokens);
 }
+
+TEST_CASE("batched generation: min_tokens forbids eos before that many tokens, and only then", "[generation]") {
+  Setup s = ragged_setup(31, false);
+  {
+    // Every logit 0: greedy takes the lowest allowed index, eos wherever the grammar allows it.
+    torch::NoGradGuard no_grad;
+    s.model->transformer->lm_head->weight.zero_();
+  }
+  SamplingOptions opt;
+  opt.greedy = true;
+  opt.max_tokens = 100;
+  const std::vector<Generated> early = generate(s.model, *s.tokenizer, s.prefix, opt);
+  opt.min_tokens = 40;
+  const std::vector<Generated> held = generate(s.model, *s.tokenizer, s.prefix, opt);
+  for (int64_t r = 0; r < kRows; ++r) {
+    INFO("row " << r << ": " << early[r].tokens.size() << " tokens without, " << held[r].tokens.size() << " with min_tokens 40");
+    CHECK(early[r].status == GenerationStatus::kEos);
+    CHECK(early[r].tokens.size() < 40);
+    CHECK(held[r].status == GenerationStatus::kEos);
+    CHECK(held[r].tokens.size() >= 40);
+    CHECK(held[r].tokens.size() < 60);  // and it ends at the first end allowed after them
+  }
+}
