@@ -118,3 +118,5 @@ add_test(NAME scripts:convert-shapevae-bit-for-bit-in-both-layouts
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_convert_shapevae.py $<TARGET_FILE:meshlm>)
 add_test(NAME scripts:per-shape-summary-known-answers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_per_shape_summary.py)
+add_test(NAME scripts:same-generations-known-answers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_same_generations.py)
