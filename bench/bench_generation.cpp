@@ -11,10 +11,11 @@
 // packed once (model/packed_linear.hpp), and with the KV cache in float32 or
 // bfloat16 as asked, alternating round by round, and prints the ratios.
 // `--weights bf16` adds generate's --bf16 on a CPU with bfloat16 units:
-// weights packed once as bfloat16, the cache in bfloat16 ("bf16").
+// weights packed once as bfloat16, the cache in bfloat16 ("bf16");
+// `--weights autocast` its path elsewhere, ATen's products under autocast.
 //
 //   build/bench/bench_generation [--model tiny|opt-125m] [--tokens N] [--batches 1,4,16] [--rounds R]
-//                                [--weights both|aten|packed|bf16|packed,bf16]   (one path alone: for a profiler)
+//                                [--weights both|aten|packed|bf16|autocast or a list: packed,bf16]   (one path alone: for a profiler)
 //                                [--kv float32|bfloat16|both]   (the KV cache's storage, SamplingOptions::kv_bfloat16)
 #include <torch/torch.h>
 
@@ -35,6 +36,7 @@
 #include "core/heap_policy.hpp"
 #include "core/statistics.hpp"
 #include "model/attention.hpp"
+#include "model/autocast.hpp"
 #include "model/generator.hpp"
 #include "model/packed_linear.hpp"
 
@@ -82,8 +84,9 @@ struct RawStep {
   double ms, prefill_ms;
 };
 RawStep raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool packed, bool kv_bfloat16,
-                    torch::ScalarType type) {
+                    torch::ScalarType type, bool autocast) {
   PackedWeightsScope scope(*model->transformer, packed, type);
+  AutocastScope bfloat16(autocast);
   const int64_t b = prefix.size(0);
   const torch::Tensor tok = torch::full({b}, 10, torch::kLong), role = torch::full({b}, 7, torch::kLong);
   KVCache cache;
@@ -211,8 +214,9 @@ int main(int argc, char** argv) {
       weights == "both" ? std::vector<std::string>{"aten", "packed"} : split_list(weights);
   const auto wants = [&](const char* w) { return std::find(weight_paths.begin(), weight_paths.end(), w) != weight_paths.end(); };
   for (const std::string& w : weight_paths)
-    if (w != "aten" && w != "packed" && w != "bf16") {
-      std::fprintf(stderr, "bench_generation: --weights both, aten, packed, bf16 or a list of them, got '%s'\n", weights.c_str());
+    if (w != "aten" && w != "packed" && w != "bf16" && w != "autocast") {
+      std::fprintf(stderr, "bench_generation: --weights both, aten, packed, bf16, autocast or a list of them, got '%s'\n",
+                   weights.c_str());
       return 2;
     }
   if (kv != "both" && kv != "float32" && kv != "bfloat16") {
@@ -265,15 +269,17 @@ int main(int argc, char** argv) {
     std::printf("packing every decoder weight (%s): %.1f ms\n", when, seconds_since(t0) * 1e3);
   }
   // Paths 0..7: bit 0 packed weights, bit 1 a bfloat16 KV cache, bit 2
-  // bfloat16 weights (--bf16: packed, with a bfloat16 cache).
+  // --bf16: with bit 0 bfloat16 weights packed, without it autocast (both
+  // with a bfloat16 cache).
   constexpr int kPaths = 8;
   auto path_on = [&](int path) {
     const bool packed = path & 1, narrow = path & 2;
-    if (path & 4) return bf16_weights && packed && narrow;
+    if (path & 4) return narrow && (packed ? bf16_weights : wants("autocast"));
     return wants(packed ? "packed" : "aten") && (kv == "both" || narrow == (kv == "bfloat16"));
   };
   auto path_name = [](int path) {
-    return path & 4 ? std::string("bf16") : std::string(path & 1 ? "packed" : "aten") + (path & 2 ? "+kv16" : "");
+    if (path & 4) return std::string(path & 1 ? "bf16" : "autocast");
+    return std::string(path & 1 ? "packed" : "aten") + (path & 2 ? "+kv16" : "");
   };
   auto path_type = [](int path) { return path & 4 ? torch::kBFloat16 : torch::kFloat32; };
   std::printf("%6s %12s %12s %9s %12s %12s %12s %12s %10s %8s\n", "batch", "path", "tokens/s", "x batch1", "ms/step",
@@ -295,28 +301,28 @@ int main(int argc, char** argv) {
         opt.seed = static_cast<uint64_t>(r);
         opt.packed_weights = path & 1;
         opt.kv_bfloat16 = path & 2;
-        opt.bfloat16 = path & 4;
+        opt.bfloat16 = path & 4;  // without bit 0: autocast
         const auto t0 = Clock::now();
         const std::vector<Generated> out = generate(model, *tokenizer, prefix_t, opt);
         const double s = seconds_since(t0);
         long n = 0;
         for (const Generated& g : out) n += g.steps;
         rates[path].push_back(n / s);
-        const RawStep step = raw_step_ms(model, prefix_t, tokens, path & 1, path & 2, path_type(path));
+        const RawStep step = raw_step_ms(model, prefix_t, tokens, path & 1, path & 2, path_type(path), path == 6);
         raw[path].push_back(step.ms);
         prefill[path].push_back(step.prefill_ms);
       }
     }
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
     // Bytes of the weights a step reads: every one but the embeddings' unused rows, once.
-    const auto step_weight_bytes = [&](int path) { return static_cast<double>(weight_bytes - embedding * 4) * (path & 4 ? 0.5 : 1); };
-    double gemm_rate[3] = {0, 0, 0};  // ATen's, packed float32, packed bfloat16: the same for either cache
+    const auto step_weight_bytes = [&](int path) { return static_cast<double>(weight_bytes - embedding * 4) * (path == 7 ? 0.5 : 1); };
+    double gemm_rate[3] = {0, 0, 0};  // ATen's float32, packed float32, packed bfloat16: the same for either cache
     for (int path = 0; path < kPaths; ++path) {
       if (!path_on(path)) continue;
       // Per step: the weights, each row's keys and values of every layer (4 or 2 bytes each).
       const double kv_bytes = b * mean_length * d * (path & 2 ? 2 : 4) * 2 * layers;
       const double bytes = step_weight_bytes(path) + kv_bytes;
-      double& gemm = gemm_rate[path & 4 ? 2 : path & 1];
+      double& gemm = gemm_rate[path == 7 ? 2 : path & 1];  // autocast's roofline at ATen's float32 rate
       if (gemm == 0) gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn, path & 1, path_type(path));
       const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
       const double rate = median(rates[path]);
