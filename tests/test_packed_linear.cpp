@@ -228,7 +228,7 @@ TEST_CASE("step-packed linear: packed once per optimizer step, repacked after it
   CHECK(y.grad_fn()->name().find("StepPacked") == std::string::npos);
 }
 
-TEST_CASE("packed weights: a scope of the other type packs as its own and leaves them as they were; --bf16's products named",
+TEST_CASE("packed weights: a scope of the other type packs as its own and leaves them as they were, and --bf16's products are named",
           "[packed][generation]") {
   torch::manual_seed(5);
   MeshLM model(test::tiny_model_config("amt", 16, 60));
