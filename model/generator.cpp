@@ -1,5 +1,6 @@
 #include "model/generator.hpp"
 
+#include <cstring>
 #include <limits>
 #include <memory>
 
@@ -56,6 +57,24 @@ torch::Tensor recompute_last(MeshLM& model, const torch::Tensor& prefix, const t
   return model->transformer->logits(h.index({torch::indexing::Slice(), -1}));
 }
 
+// The rows of `prefix` (B, P, H) that are the first of their values, and for
+// each row the position among those of the one it equals. A shape's
+// candidates (model/candidates.hpp) share one prefix.
+std::pair<torch::Tensor, torch::Tensor> distinct_rows(const torch::Tensor& prefix) {
+  const torch::Tensor flat = prefix.reshape({prefix.size(0), -1}).contiguous();
+  const int64_t rows = flat.size(0);
+  const std::size_t bytes = static_cast<std::size_t>(flat.size(1)) * flat.element_size();
+  const auto* data = static_cast<const char*>(flat.data_ptr());
+  std::vector<int64_t> firsts, copy_of(rows);
+  for (int64_t b = 0; b < rows; ++b) {
+    std::size_t k = 0;
+    while (k < firsts.size() && std::memcmp(data + b * bytes, data + firsts[k] * bytes, bytes) != 0) ++k;
+    if (k == firsts.size()) firsts.push_back(b);
+    copy_of[b] = static_cast<int64_t>(k);
+  }
+  return {torch::tensor(firsts, torch::kLong), torch::tensor(copy_of, torch::kLong)};
+}
+
 // The decoder's state for the rows still generating: with the cache, its
 // keys and values; without, the tokens so far. keep() drops finished rows,
 // so that they cost nothing in later steps.
@@ -64,7 +83,17 @@ class DecoderState {
   DecoderState(MeshLM& model, const torch::Tensor& prefix, bool use_cache, bool bfloat16_cache)
       : model_(model), prefix_(prefix), use_cache_(use_cache) {
     cache_.bfloat16 = bfloat16_cache;
-    if (use_cache_) model_->start(prefix_, &cache_);  // its logits predict bos, which is forced
+    if (!use_cache_) return;
+    // The prefill once per distinct prefix, its cache rows then copied: at
+    // batch 16 it is a quarter of opt-125m's step (docs/evaluation.md). Its
+    // logits predict bos, which is forced.
+    const auto [firsts, copy_of] = distinct_rows(prefix_);
+    if (firsts.size(0) == prefix_.size(0)) {
+      model_->start(prefix_, &cache_);
+      return;
+    }
+    model_->start(prefix_.index_select(0, firsts), &cache_);
+    cache_.keep_rows(copy_of);
   }
   // Logits (A, vocab) after feeding one token per active row.
   torch::Tensor advance(const torch::Tensor& tokens, const torch::Tensor& roles) {

@@ -68,17 +68,25 @@ std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vecto
     }
   }
   // Each prefix encoded on its own: the same numbers as one at a time, and
-  // clouds of different sizes need no padding.
-  std::vector<torch::Tensor> prefixes;
+  // clouds of different sizes need no padding. An input equal to an earlier
+  // one (a shape's candidates) takes that one's encoding.
+  std::vector<torch::Tensor> prefixes, encoded;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const PointCloud& cloud = inputs[i];
-    const torch::Tensor input =
-        torch::from_blob(const_cast<float*>(cloud.data()), {1, cloud.rows(), 6}, torch::kFloat32).clone();
-    torch::Tensor face_ids;
-    if (config().face_count_condition)
-      face_ids = faces[i] > 0 ? state_->model->face_count_ids({faces[i]}, false)
-                              : torch::full({1}, config().max_faces, torch::kLong);
-    torch::Tensor prefix = state_->model->encode_prefix(input, face_ids);
+    std::size_t same = 0;
+    while (same < i && !(faces[same] == faces[i] && inputs[same].rows() == cloud.rows() && inputs[same] == cloud)) ++same;
+    if (same < i) {
+      encoded.push_back(encoded[same]);
+    } else {
+      const torch::Tensor input =
+          torch::from_blob(const_cast<float*>(cloud.data()), {1, cloud.rows(), 6}, torch::kFloat32).clone();
+      torch::Tensor face_ids;
+      if (config().face_count_condition)
+        face_ids = faces[i] > 0 ? state_->model->face_count_ids({faces[i]}, false)
+                                : torch::full({1}, config().max_faces, torch::kLong);
+      encoded.push_back(state_->model->encode_prefix(input, face_ids));
+    }
+    torch::Tensor prefix = encoded.back();
     if (!references.empty()) {
       Encoded reference;
       try {

@@ -279,3 +279,27 @@ TEST_CASE("batched generation: min_tokens forbids eos before that many tokens, a
     CHECK(held[r].tokens.size() < 60);  // and it ends at the first end allowed after them
   }
 }
+
+TEST_CASE("batched generation: rows sharing a prefix (a shape's candidates) decode as each would alone", "[generation]") {
+  Setup s = ragged_setup(37, false);
+  torch::NoGradGuard no_grad;
+  // Rows 0, 1 and 3 share row 0's prefix; row 2 has its own.
+  const torch::Tensor prefix = s.prefix.index_select(0, torch::tensor({0, 0, 1, 0}, torch::kLong)).contiguous();
+  for (const bool kv16 : {false, true}) {
+    SamplingOptions opt;
+    opt.max_tokens = 60;
+    opt.kv_bfloat16 = kv16;
+    opt.row_seeds = {5, 6, 7, 8};
+    const std::vector<Generated> together = generate(s.model, *s.tokenizer, prefix, opt);
+    for (int64_t r = 0; r < 4; ++r) {
+      SamplingOptions alone = opt;
+      alone.row_seeds = {opt.row_seeds[static_cast<std::size_t>(r)]};
+      const std::vector<Generated> one = generate(s.model, *s.tokenizer, prefix.narrow(0, r, 1), alone);
+      INFO("row " << r << " bfloat16 cache " << kv16);
+      CHECK(together[r].tokens == one[0].tokens);
+      CHECK(together[r].steps == one[0].steps);
+    }
+    // Different seeds on one prefix still draw different samples.
+    CHECK(together[0].tokens != together[1].tokens);
+  }
+}
