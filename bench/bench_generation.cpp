@@ -17,6 +17,7 @@
 //   build/bench/bench_generation [--model tiny|opt-125m] [--tokens N] [--batches 1,4,16] [--rounds R]
 //                                [--weights both|aten|packed|bf16|autocast or a list: packed,bf16]   (one path alone: for a profiler)
 //                                [--kv float32|bfloat16|both]   (the KV cache's storage, SamplingOptions::kv_bfloat16)
+//                                [--same-cloud 1]   (every row one cloud, as a shape's candidates: one prefill)
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -84,7 +85,7 @@ struct RawStep {
   double ms, prefill_ms;
 };
 RawStep raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool packed, bool kv_bfloat16,
-                    torch::ScalarType type, bool autocast) {
+                    torch::ScalarType type, bool autocast, bool same_cloud) {
   PackedWeightsScope scope(*model->transformer, packed, type);
   AutocastScope bfloat16(autocast);
   const int64_t b = prefix.size(0);
@@ -92,7 +93,12 @@ RawStep raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool
   KVCache cache;
   cache.bfloat16 = kv_bfloat16;
   const auto t0 = Clock::now();
-  model->start(prefix, &cache);
+  if (same_cloud) {  // as generate: one prefill, its cache rows copied
+    model->start(prefix.narrow(0, 0, 1), &cache);
+    cache.keep_rows(torch::zeros({b}, torch::kLong));
+  } else {
+    model->start(prefix, &cache);
+  }
   const double prefill = seconds_since(t0);
   for (int i = 0; i < tokens; ++i) model->step(tok, role, &cache);
   return {seconds_since(t0) / tokens * 1e3, prefill / tokens * 1e3};
@@ -199,7 +205,7 @@ int main(int argc, char** argv) {
   std::printf("heap: %s\n", meshlm::keep_freed_memory_in_heap() ? "freed memory kept (core/heap_policy.hpp, as meshlm runs)"
                                                                  : "glibc's settings (the environment's)");
   std::string name = "tiny", weights = "both", kv = "float32";
-  int tokens = 1024, rounds = 3, threads = static_cast<int>(std::thread::hardware_concurrency());
+  int tokens = 1024, rounds = 3, threads = static_cast<int>(std::thread::hardware_concurrency()), same_cloud = 0;
   std::vector<int> batches = {1, 4, 16};
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--model") == 0) name = argv[i + 1];
@@ -209,6 +215,7 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
     else if (std::strcmp(argv[i], "--weights") == 0) weights = argv[i + 1];
     else if (std::strcmp(argv[i], "--kv") == 0) kv = argv[i + 1];
+    else if (std::strcmp(argv[i], "--same-cloud") == 0) same_cloud = std::atoi(argv[i + 1]);
   }
   const std::vector<std::string> weight_paths =
       weights == "both" ? std::vector<std::string>{"aten", "packed"} : split_list(weights);
@@ -246,6 +253,7 @@ int main(int argc, char** argv) {
               "%d threads, OPENBLAS_CORETYPE=%s\n",
               name.c_str(), static_cast<long long>(params), weight_bytes / 1e6, tokens, c.prefix_length(),
               torch::get_num_threads(), std::getenv("OPENBLAS_CORETYPE") ? std::getenv("OPENBLAS_CORETYPE") : "(unset)");
+  if (same_cloud) std::printf("every row of a batch one cloud (--same-cloud): one prefill per batch, as a shape's candidates\n");
   const bench::MachinePeak peak = bench::measure_machine_peak(torch::get_num_threads());
   std::printf("%s", bench::describe(peak).c_str());
   std::printf("read bandwidth %.1f GB/s (sum of 256 MB)\n", bandwidth);
@@ -286,7 +294,8 @@ int main(int argc, char** argv) {
               "model ms", "roofline ms", "GEMM GF/s", "bytes/step", "of peak");
   double base[kPaths] = {};
   for (int b : batches) {
-    const torch::Tensor clouds = torch::rand({b, 256, 6}) - 0.5;
+    const torch::Tensor clouds = same_cloud ? (torch::rand({1, 256, 6}) - 0.5).expand({b, 256, 6}).contiguous()
+                                            : torch::rand({b, 256, 6}) - 0.5;
     model->encode_prefix(clouds);  // warm
     const auto encode_start = Clock::now();
     const torch::Tensor prefix_t = model->encode_prefix(clouds);
@@ -308,7 +317,7 @@ int main(int argc, char** argv) {
         long n = 0;
         for (const Generated& g : out) n += g.steps;
         rates[path].push_back(n / s);
-        const RawStep step = raw_step_ms(model, prefix_t, tokens, path & 1, path & 2, path_type(path), path == 6);
+        const RawStep step = raw_step_ms(model, prefix_t, tokens, path & 1, path & 2, path_type(path), path == 6, same_cloud);
         raw[path].push_back(step.ms);
         prefill[path].push_back(step.prefill_ms);
       }
@@ -342,10 +351,11 @@ int main(int argc, char** argv) {
       bool& printed = prefill_printed[path & 4 ? 1 : 0];
       if (!printed) {
         printed = true;
-        const double ms = prefill_products_ms(model, b * c.prefix_length(), path_type(path));
+        const int64_t prefill_rows = same_cloud ? 1 : b;
+        const double ms = prefill_products_ms(model, prefill_rows * c.prefix_length(), path_type(path));
         std::printf("%6d %12s prefill's products alone (%s weights) %.1f ms, %.1f GFLOP/s (the prefill: %.1f ms)\n", b, "",
                     path & 4 ? "bfloat16" : "float32", ms,
-                    2.0 * static_cast<double>(params - embedding) * b * c.prefix_length() / (ms * 1e6),
+                    2.0 * static_cast<double>(params - embedding) * prefill_rows * c.prefix_length() / (ms * 1e6),
                     median(prefill[path]) * tokens);
       }
       const auto [products, attention_ms] = step_parts_ms(model, b, static_cast<int64_t>(mean_length), narrow, path_type(path));
