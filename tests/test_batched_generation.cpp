@@ -11,6 +11,7 @@
 #include <set>
 
 #include "model/generator.hpp"
+#include "tests/close_logits.hpp"
 #include "tests/generation_setup.hpp"
 #include "tests/tiny_model_config.hpp"
 
@@ -243,10 +244,7 @@ TEST_CASE("a bfloat16 KV cache stores rounded keys and values, and generation wi
     a = s.model->step(tokens, roles, &wide);
     b = s.model->step(tokens, roles, &narrow);
   }
-  const double spread = (a - b).abs().max().item<double>(), scale = a.abs().max().item<double>();
-  INFO("largest logit difference " << spread << " of logits up to " << scale);
-  CHECK(spread > 0);
-  CHECK(spread < 0.05 * scale);
+  test::check_near_not_equal(b, a, 0.05);
 
   SamplingOptions opt;
   opt.seed = 4;

@@ -8,6 +8,7 @@
 #include "model/model_file.hpp"
 #include "model/packed_linear.hpp"
 #include "model/step_packed_linear.hpp"
+#include "tests/close_logits.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/tiny_model_config.hpp"
 
@@ -304,10 +305,7 @@ TEST_CASE("bfloat16 packed weights: --bf16 generation on them, near float32's lo
     PackedWeightsScope scope(*model->transformer, true, torch::kBFloat16);
     const torch::Tensor narrow = model->transformer->logits(h);
     CHECK(narrow.scalar_type() == torch::kFloat32);
-    const double gap = (narrow - full).abs().max().item<double>(), scale = full.abs().max().item<double>();
-    INFO("largest logit difference " << gap << " of logits up to " << scale);
-    CHECK(gap > 0);
-    CHECK(gap < 0.05 * scale);
+    test::check_near_not_equal(narrow, full, 0.05);
   }
   SamplingOptions opt;
   opt.max_tokens = 60;
