@@ -125,10 +125,9 @@ torch::Tensor PackedLinear::forward(const torch::Tensor& x) const {
   const Impl& m = *impl_;
   MESHLM_CHECK(x.size(-1) == m.in, "PackedLinear: input of " << x.size(-1) << " features, the layer takes " << m.in);
   const bool bf16 = m.type == torch::kBFloat16;
-  if (x.scalar_type() != torch::kFloat32 && !bf16) return torch::linear(x, m.weight, m.bias);
   const int64_t rows = x.numel() / m.in;
-  const Impl::Kernel k = m.kernel_for(rows);
-  if (!k.packed || x.scalar_type() != torch::kFloat32) {
+  const Impl::Kernel k = x.scalar_type() == torch::kFloat32 ? m.kernel_for(rows) : Impl::Kernel{};
+  if (!k.packed) {
     if (!bf16) return torch::linear(x, m.weight, m.bias);
     const auto b16 = [](const torch::Tensor& t) { return t.defined() ? t.to(torch::kBFloat16) : t; };
     return torch::linear(b16(x), b16(m.weight), b16(m.bias)).to(torch::kFloat32);
