@@ -325,12 +325,12 @@ int main(int argc, char** argv) {
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
     // Bytes of the weights a step reads: every one but the embeddings' unused rows, once.
     const auto step_weight_bytes = [&](int path) { return static_cast<double>(weight_bytes - embedding * 4) * (path == 7 ? 0.5 : 1); };
+    // Each row's keys and values of every layer, 4 or 2 bytes each.
+    const auto step_kv_bytes = [&](int path) { return b * mean_length * d * (path & 2 ? 2 : 4) * 2 * layers; };
     double gemm_rate[3] = {0, 0, 0};  // ATen's float32, packed float32, packed bfloat16: the same for either cache
     for (int path = 0; path < kPaths; ++path) {
       if (!path_on(path)) continue;
-      // Per step: the weights, each row's keys and values of every layer (4 or 2 bytes each).
-      const double kv_bytes = b * mean_length * d * (path & 2 ? 2 : 4) * 2 * layers;
-      const double bytes = step_weight_bytes(path) + kv_bytes;
+      const double bytes = step_weight_bytes(path) + step_kv_bytes(path);
       double& gemm = gemm_rate[path == 7 ? 2 : path & 1];  // autocast's roofline at ATen's float32 rate
       if (gemm == 0) gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn, path & 1, path_type(path));
       const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
@@ -359,11 +359,10 @@ int main(int argc, char** argv) {
                     median(prefill[path]) * tokens);
       }
       const auto [products, attention_ms] = step_parts_ms(model, b, static_cast<int64_t>(mean_length), narrow, path_type(path));
-      const double kv_bytes = b * mean_length * d * (narrow ? 2 : 4) * 2 * layers;
       std::printf("%6d %12s model ms = prefill %.2f + products alone %.2f (%.1f GB/s of weights) + attention alone %.2f "
                   "(%.1f GB/s of %s cache) + the rest %.2f\n",
                   b, path_name(path).c_str(), median(prefill[path]), products, step_weight_bytes(path) / (products * 1e6),
-                  attention_ms, kv_bytes / (attention_ms * 1e6), narrow ? "bfloat16" : "float32",
+                  attention_ms, step_kv_bytes(path) / (attention_ms * 1e6), narrow ? "bfloat16" : "float32",
                   median(raw[path]) - median(prefill[path]) - products - attention_ms);
     }
     // Each pair of paths that differ in one choice, as a median of the rounds' ratios.
