@@ -6,6 +6,7 @@ add_library(meshlm_model
   fused_attention.cpp
   decode_attention.cpp
   attention_rows.cpp
+  attend_avx512.cpp
   opt_decoder.cpp
   point_encoder.cpp
   mesh_lm.cpp
@@ -42,5 +43,5 @@ target_precompile_headers(meshlm_model PRIVATE <torch/torch.h>)
 # no torch header, so no precompiled header either.
 set_source_files_properties(attention_rows.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-trapping-math"
                             SKIP_PRECOMPILE_HEADERS ON)
-# tile_product.cpp: oneDNN only, no torch header.
-set_source_files_properties(tile_product.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# tile_product.cpp: oneDNN only, no torch header; attend_avx512.cpp: intrinsics only.
+set_source_files_properties(tile_product.cpp attend_avx512.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

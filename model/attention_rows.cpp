@@ -98,7 +98,7 @@ void attend_one_query(const float* q, const float* k, int64_t ks, const float* v
 }
 
 MESHLM_VECTOR_CLONES
-void attend_one_query_bf16(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
+void attend_one_query(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
                            int64_t d, float* scores, float* out) {
   attend_one_query_rows(q, k, ks, v, vs, t, d, scores, out);
 }

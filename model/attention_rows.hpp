@@ -30,7 +30,7 @@ void attend_one_query(const float* q, const float* k, int64_t ks, const float* v
 
 // The same over a bfloat16 cache (keys and values as bfloat16 bits),
 // widened to float as they are read; q, scores and out stay float.
-void attend_one_query_bf16(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
+void attend_one_query(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
                            int64_t d, float* scores, float* out);
 
 // bfloat16 bits <-> float, rounding to nearest even on the way back.

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "model/attend_avx512.hpp"
 #include "model/attention_rows.hpp"
 
 namespace meshlm {
@@ -30,6 +31,14 @@ torch::Tensor decode_attention(const torch::Tensor& q_in, const torch::Tensor& k
   const char* kd = static_cast<const char*>(k.data_ptr());
   const char* vd = static_cast<const char*>(v.data_ptr());
   const int64_t size = static_cast<int64_t>(k.element_size());
+  const bool avx512 = rows::avx512_attention_applies(d);
+  // One (batch, head) on a cache of element type T (float or bfloat16 bits).
+  auto attend = [&](int64_t idx, const auto* kr, const auto* vr, float* scores) {
+    if (avx512)
+      rows::attend_one_query_avx512(qd + idx * d, kr, k.stride(2), vr, v.stride(2), t, d, scores, od + idx * d);
+    else
+      rows::attend_one_query(qd + idx * d, kr, k.stride(2), vr, v.stride(2), t, d, scores, od + idx * d);
+  };
   at::parallel_for(0, b * h, 1, [&](int64_t begin, int64_t end) {
     std::vector<float> scores(t);
     for (int64_t idx = begin; idx < end; ++idx) {
@@ -37,11 +46,9 @@ torch::Tensor decode_attention(const torch::Tensor& q_in, const torch::Tensor& k
       const char* kr = kd + (bi * k.stride(0) + hi * k.stride(1)) * size;
       const char* vr = vd + (bi * v.stride(0) + hi * v.stride(1)) * size;
       if (wide)
-        rows::attend_one_query(qd + idx * d, reinterpret_cast<const float*>(kr), k.stride(2),
-                               reinterpret_cast<const float*>(vr), v.stride(2), t, d, scores.data(), od + idx * d);
+        attend(idx, reinterpret_cast<const float*>(kr), reinterpret_cast<const float*>(vr), scores.data());
       else
-        rows::attend_one_query_bf16(qd + idx * d, reinterpret_cast<const uint16_t*>(kr), k.stride(2),
-                                    reinterpret_cast<const uint16_t*>(vr), v.stride(2), t, d, scores.data(), od + idx * d);
+        attend(idx, reinterpret_cast<const uint16_t*>(kr), reinterpret_cast<const uint16_t*>(vr), scores.data());
     }
   });
   return out;

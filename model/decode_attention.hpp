@@ -2,7 +2,8 @@
 // step of generation. The fused kernel's tiles are two BLAS calls per 128
 // keys, each paying ATen's dispatch and BLAS's packing for a single row; at
 // batch 16 that cost the tiny model's step 10x its memory traffic. Here the
-// loops over keys and values run directly on the (strided) cache.
+// loops over keys and values run directly on the (strided) cache, on
+// AVX-512 intrinsics where the CPU has them (attend_avx512.hpp).
 #pragma once
 
 #include <torch/torch.h>

@@ -84,6 +84,10 @@ catch_discover_tests(meshlm_model_tests)
 add_test(NAME avx512-brgemm:step-packed-linear-gradients,packed-once-per-step,attention-tile-products
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh cpu:avx512bw $<TARGET_FILE:meshlm_model_tests> [brgemm])
 set_tests_properties(avx512-brgemm:step-packed-linear-gradients,packed-once-per-step,attention-tile-products PROPERTIES SKIP_RETURN_CODE 77)
+# The decode attention's AVX-512 kernel (model/attend_avx512.hpp).
+add_test(NAME avx512f:decode-attention-kernel
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh cpu:avx512f $<TARGET_FILE:meshlm_model_tests> [avx512f])
+set_tests_properties(avx512f:decode-attention-kernel PROPERTIES SKIP_RETURN_CODE 77)
 # oneDNN's bfloat16 brgemm on the CPU's own bfloat16 units (AVX512_BF16, which AMX CPUs have too).
 add_test(NAME avx512-bf16:packed-bfloat16-linear,bf16-generation-on-packed-weights
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh cpu:avx512_bf16 $<TARGET_FILE:meshlm_model_tests> [brgemm-bf16])

@@ -167,6 +167,22 @@ TEST_CASE("decode attention over a bfloat16 cache equals float64 attention over 
   CHECK_FALSE(decode_attention_applies(q, k.to(torch::kBFloat16), k));  // keys and values of one type
 }
 
+#include "model/attend_avx512.hpp"
+
+// The AVX-512 kernel (model/attend_avx512.hpp) is what the two tests above
+// run on a CPU that has it; hidden ([.avx512f]) so that ctest, through
+// tests/run_or_skip.sh, says "skipped" where the CPU has not, instead of
+// passing on the other kernel.
+TEST_CASE("decode attention on AVX-512: every head width it takes, either cache, against float64", "[.avx512f][attention]") {
+  torch::manual_seed(6);
+  for (int64_t d : {16, 32, 48, 64, 80, 96, 112, 128}) REQUIRE(rows::avx512_attention_applies(d));
+  for (int64_t d : {8, 12, 24, 144}) CHECK_FALSE(rows::avx512_attention_applies(d));
+  // Key counts around its blocks of four keys, two values and 32 rows prefetched ahead.
+  for (int64_t t : {1, 2, 5, 31, 33, 257})
+    for (int64_t d : {16, 48, 128})
+      for (const auto type : {torch::kFloat32, torch::kBFloat16}) check_decode_on_cache(t, d, type);
+}
+
 // oneDNN's brgemm for the float32 tiles (model/tile_product.hpp). Hidden
 // ([.brgemm]): ctest runs it through tests/run_or_skip.sh, which skips it on
 // a CPU without AVX-512, where every tile goes through ATen.
