@@ -94,10 +94,10 @@ RawStep raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool
   cache.bfloat16 = kv_bfloat16;
   const auto t0 = Clock::now();
   if (same_cloud) {  // as generate: one prefill, its cache rows copied
-    model->start(prefix.narrow(0, 0, 1), &cache);
+    model->prefill(prefix.narrow(0, 0, 1), &cache);
     cache.keep_rows(torch::zeros({b}, torch::kLong));
   } else {
-    model->start(prefix, &cache);
+    model->prefill(prefix, &cache);
   }
   const double prefill = seconds_since(t0);
   for (int i = 0; i < tokens; ++i) model->step(tok, role, &cache);

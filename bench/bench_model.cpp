@@ -79,7 +79,7 @@ DecodeResult bench_decode(const ModelConfig& c, int tokens) {
   const torch::Tensor tok = torch::full({1}, 10, torch::kLong), role = torch::full({1}, 7, torch::kLong);
   KVCache cache;
   auto t0 = Clock::now();
-  model->start(prefix, &cache);
+  model->prefill(prefix, &cache);
   for (int i = 0; i < tokens; ++i) model->step(tok, role, &cache);
   const double cached = tokens / seconds_since(t0);
   // Without a cache step i recomputes prefix + i tokens. Time that at a few

@@ -89,10 +89,10 @@ class DecoderState {
     // logits predict bos, which is forced.
     const auto [firsts, copy_of] = distinct_rows(prefix_);
     if (firsts.size(0) == prefix_.size(0)) {
-      model_->start(prefix_, &cache_);
+      model_->prefill(prefix_, &cache_);
       return;
     }
-    model_->start(prefix_.index_select(0, firsts), &cache_);
+    model_->prefill(prefix_.index_select(0, firsts), &cache_);
     cache_.keep_rows(copy_of);
   }
   // Logits (A, vocab) after feeding one token per active row.

@@ -193,12 +193,24 @@ LossOutput MeshLMImpl::forward_packed(const torch::Tensor& points, const PackedT
   return token_loss(logits, packed.tokens, packed.tokens.numel());
 }
 
-torch::Tensor MeshLMImpl::start(const torch::Tensor& prefix, KVCache* cache) {
+namespace {
+// The prefix's segment (0) and positions (0..P-1), and the cache's shift.
+std::pair<torch::Tensor, torch::Tensor> prefix_positions(const torch::Tensor& prefix, const ModelConfig& config,
+                                                         KVCache* cache) {
   const int64_t b = prefix.size(0), p = prefix.size(1);
-  const torch::Tensor segment = torch::zeros({b, p}, torch::kLong);
-  const torch::Tensor positions = torch::arange(p, torch::kLong).unsqueeze(0).expand({b, p});
-  cache->position_shift = p - config_.target_start(p);
+  cache->position_shift = p - config.target_start(p);
+  return {torch::zeros({b, p}, torch::kLong), torch::arange(p, torch::kLong).unsqueeze(0).expand({b, p})};
+}
+}  // namespace
+
+torch::Tensor MeshLMImpl::start(const torch::Tensor& prefix, KVCache* cache) {
+  const auto [segment, positions] = prefix_positions(prefix, config_, cache);
   return decoder_logits(prefix, segment, positions, {}, cache).index({Slice(), -1});
+}
+
+void MeshLMImpl::prefill(const torch::Tensor& prefix, KVCache* cache) {
+  const auto [segment, positions] = prefix_positions(prefix, config_, cache);
+  transformer->model->decoder->prefill(prefix, segment, positions, cache);
 }
 
 torch::Tensor MeshLMImpl::step(const torch::Tensor& tokens, const torch::Tensor& roles, KVCache* cache) {

@@ -77,6 +77,9 @@ class MeshLMImpl : public torch::nn::Module {
   // Runs the prefix through the decoder, filling `cache`; returns the logits
   // of the last prefix position (B, vocab).
   torch::Tensor start(const torch::Tensor& prefix, KVCache* cache);
+  // The same cache, without the logits (generation feeds bos next and reads
+  // the logits after it): OptDecoder::prefill.
+  void prefill(const torch::Tensor& prefix, KVCache* cache);
   // One step: tokens and roles (B) at the next position; returns (B, vocab).
   torch::Tensor step(const torch::Tensor& tokens, const torch::Tensor& roles, KVCache* cache);
 

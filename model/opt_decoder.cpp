@@ -19,6 +19,13 @@ OptAttentionImpl::OptAttentionImpl(int hidden, int heads, double dropout, bool f
 }
 
 std::pair<torch::Tensor, torch::Tensor> LayerCache::append(const torch::Tensor& k, const torch::Tensor& v) {
+  store(k, v);
+  torch::Tensor keys = keys_.narrow(2, 0, length_), values = values_.narrow(2, 0, length_);
+  if (k.size(2) > 1 && keys.scalar_type() != k.scalar_type()) return {keys.to(k.scalar_type()), values.to(v.scalar_type())};
+  return {keys, values};
+}
+
+void LayerCache::store(const torch::Tensor& k, const torch::Tensor& v) {
   const int64_t t = k.size(2), needed = length_ + t;
   if (!keys_.defined() || needed > keys_.size(2)) {
     const int64_t capacity = std::max<int64_t>({needed, 2 * (keys_.defined() ? keys_.size(2) : 0), 64});
@@ -35,9 +42,6 @@ std::pair<torch::Tensor, torch::Tensor> LayerCache::append(const torch::Tensor& 
   keys_.narrow(2, length_, t).copy_(k);
   values_.narrow(2, length_, t).copy_(v);
   length_ = needed;
-  torch::Tensor keys = keys_.narrow(2, 0, length_), values = values_.narrow(2, 0, length_);
-  if (t > 1 && keys.scalar_type() != k.scalar_type()) return {keys.to(k.scalar_type()), values.to(v.scalar_type())};
-  return {keys, values};
 }
 
 void LayerCache::keep_rows(const torch::Tensor& rows) {
@@ -64,6 +68,12 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
   opt.fused = fused_;
   torch::Tensor out = attention(q, k, v, opt).transpose(1, 2).reshape({b, t, hidden});
   return run_linear(out_proj, packed_out_, out);
+}
+
+void OptAttentionImpl::store_keys(const torch::Tensor& x, LayerCache* cache) {
+  const int64_t b = x.size(0), t = x.size(1), d = x.size(2) / heads_;
+  auto split = [&](const torch::Tensor& y) { return y.view({b, t, heads_, d}).transpose(1, 2); };
+  cache->store(split(run_linear(k_proj, packed_k_, x)), split(run_linear(v_proj, packed_v_, x)));
 }
 
 namespace {
@@ -100,6 +110,10 @@ torch::Tensor OptLayerImpl::forward(torch::Tensor x, const torch::Tensor& key_ma
   return x;
 }
 
+void OptLayerImpl::store_keys(const torch::Tensor& x, LayerCache* cache) {
+  self_attn->store_keys(pre_ln_ ? self_attn_layer_norm(x) : x, cache);
+}
+
 void OptLayerImpl::set_packed(bool on, torch::ScalarType type) {
   self_attn->set_packed(on, type);
   packed_fc1_ = packed_if(on, type, fc1);
@@ -126,17 +140,29 @@ torch::Tensor OptDecoderImpl::embed(const torch::Tensor& tokens, const torch::Te
   return embed_tokens(tokens) + token_embed_positions(roles);
 }
 
-torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
-                                      const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids) {
-  x = x + cond_embed(segment) + embed_positions(positions + 2);
+torch::Tensor OptDecoderImpl::with_embeddings(const torch::Tensor& x, const torch::Tensor& segment,
+                                              const torch::Tensor& positions, KVCache* cache) {
   if (cache && cache->layers.empty()) {
     cache->layers.resize(layers->size());
     for (LayerCache& l : cache->layers) l.set_bfloat16(cache->bfloat16);
   }
+  return x + cond_embed(segment) + embed_positions(positions + 2);
+}
+
+torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
+                                      const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids) {
+  x = with_embeddings(x, segment, positions, cache);
   for (std::size_t i = 0; i < layers->size(); ++i)
     x = layers[i]->as<OptLayer>()->forward(x, key_mask, cache ? &cache->layers[i] : nullptr, sample_ids);
   if (pre_ln_) x = final_layer_norm(x);
   return x;
+}
+
+void OptDecoderImpl::prefill(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions, KVCache* cache) {
+  x = with_embeddings(x, segment, positions, cache);
+  const std::size_t last = layers->size() - 1;
+  for (std::size_t i = 0; i < last; ++i) x = layers[i]->as<OptLayer>()->forward(x, {}, &cache->layers[i]);
+  layers[last]->as<OptLayer>()->store_keys(x, &cache->layers[last]);
 }
 
 }  // namespace meshlm

@@ -24,6 +24,8 @@ class LayerCache {
   // position so far, in the storage's type for one position (the decode
   // step reads them there) and in k's type for several.
   std::pair<torch::Tensor, torch::Tensor> append(const torch::Tensor& k, const torch::Tensor& v);
+  // Appends without returning anything (a prefill's last layer).
+  void store(const torch::Tensor& k, const torch::Tensor& v);
   // Before the first append: store in bfloat16.
   void set_bfloat16(bool on) { bfloat16_ = on; }
   // Keeps only the batch rows `rows` (int64 indices), in that order.
@@ -57,6 +59,8 @@ class OptAttentionImpl : public torch::nn::Module {
   // x: (B, T, hidden). With a cache, appends this step's keys and values.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_mask, LayerCache* cache,
                         const torch::Tensor& sample_ids = {});
+  // Only the keys and values of x, stored in the cache.
+  void store_keys(const torch::Tensor& x, LayerCache* cache);
   // Packed snapshots of the projections (weights as `type`), used without
   // gradients (set_packed(false) drops them).
   void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
@@ -75,6 +79,8 @@ class OptLayerImpl : public torch::nn::Module {
   OptLayerImpl(const DecoderConfig& c);
   torch::Tensor forward(torch::Tensor x, const torch::Tensor& key_mask, LayerCache* cache,
                         const torch::Tensor& sample_ids = {});
+  // What forward stores in the cache, and nothing else.
+  void store_keys(const torch::Tensor& x, LayerCache* cache);
   void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
 
  private:
@@ -102,11 +108,19 @@ class OptDecoderImpl : public torch::nn::Module {
   // each), undefined otherwise.
   torch::Tensor forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
                         const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids = {});
+  // Fills `cache` as forward would and returns nothing: the last layer
+  // computes only its keys and values, skipping its query, output and MLP
+  // products (7% of opt-125m's prefill) and the final layer norm.
+  void prefill(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions, KVCache* cache);
 
   int hidden() const { return hidden_; }
   void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
 
  private:
+  // x plus its segment and position embeddings; sizes an empty cache.
+  torch::Tensor with_embeddings(const torch::Tensor& x, const torch::Tensor& segment, const torch::Tensor& positions,
+                                KVCache* cache);
+
   int hidden_;
   bool pre_ln_;
   double dropout_;

@@ -74,5 +74,17 @@ TEST_CASE("KV-cache decoding gives the logits of full recomputation", "[model][g
       INFO("step " << j);
       CHECK(relative_error(step_logits, full.index({0, j + 1}).unsqueeze(0)) < 1e-5);
     }
+    // prefill (what generation runs) fills the cache start fills, skipping
+    // the last layer's work past its keys and values: the next steps agree bit for bit.
+    KVCache started, prefilled;
+    model->start(model->encode_prefix(points), &started);
+    model->prefill(model->encode_prefix(points), &prefilled);
+    CHECK(prefilled.length() == started.length());
+    CHECK(prefilled.position_shift == started.position_shift);
+    for (int64_t j = 0; j < 3; ++j) {
+      const torch::Tensor token = batch.tokens.index({torch::indexing::Slice(), j});
+      const torch::Tensor role = batch.roles.index({torch::indexing::Slice(), j});
+      CHECK(torch::equal(model->step(token, role, &prefilled), model->step(token, role, &started)));
+    }
   }
 }
