@@ -8,7 +8,8 @@
 // FMA peak (bench/machine_peak.hpp) heads the output, and each step's
 // model arithmetic is printed as a share of it. Each batch runs with ATen's
 // float32 products (BLAS packs the weights at every call) and with weights
-// packed once (model/packed_linear.hpp), and with the KV cache in float32 or
+// packed once (model/packed_linear.hpp; packed before the clock starts, as
+// eval's MeshGenerator packs them once per load), and with the KV cache in float32 or
 // bfloat16 as asked, alternating round by round, and prints the ratios.
 // `--weights bf16` adds generate's --bf16 on a CPU with bfloat16 units:
 // weights packed once as bfloat16, the cache in bfloat16 ("bf16");
@@ -311,6 +312,8 @@ int main(int argc, char** argv) {
         opt.packed_weights = path & 1;
         opt.kv_bfloat16 = path & 2;
         opt.bfloat16 = path & 4;  // without bit 0: autocast
+        // Packed as a loaded model is: generate's own scope then packs nothing.
+        const PackedWeightsScope loaded(*model->transformer, path & 1, path_type(path));
         const auto t0 = Clock::now();
         const std::vector<Generated> out = generate(model, *tokenizer, prefix_t, opt);
         const double s = seconds_since(t0);
