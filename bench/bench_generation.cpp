@@ -94,9 +94,9 @@ RawStep raw_step_ms(MeshLM& model, const torch::Tensor& prefix, int tokens, bool
   KVCache cache;
   cache.bfloat16 = kv_bfloat16;
   const auto t0 = Clock::now();
-  if (same_cloud) {  // as generate: one prefill, its cache rows copied
+  if (same_cloud) {  // as generate: one prefill, kept once for every row
     model->prefill(prefix.narrow(0, 0, 1), &cache);
-    cache.keep_rows(torch::zeros({b}, torch::kLong));
+    cache.share_rows(torch::zeros({b}, torch::kLong));
   } else {
     model->prefill(prefix, &cache);
   }

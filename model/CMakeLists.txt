@@ -7,6 +7,7 @@ add_library(meshlm_model
   decode_attention.cpp
   attention_rows.cpp
   attend_avx512.cpp
+  kv_cache.cpp
   opt_decoder.cpp
   point_encoder.cpp
   mesh_lm.cpp

@@ -47,63 +47,74 @@ MESHLM_AVX512 inline __m128 sum_lanes4(__m512 a0, __m512 a1, __m512 a2, __m512 a
 
 // N vectors of 16 channels per row.
 template <int N, typename T>
-MESHLM_AVX512 void attend(const float* q, const T* k, int64_t ks, const T* v, int64_t vs, int64_t t, float* scores,
-                          float* out) {
+MESHLM_AVX512 void attend(const float* q, const CachedRun<T>* runs, int n, float* scores, float* out) {
   __m512 qv[N];
   for (int c = 0; c < N; ++c) qv[c] = _mm512_loadu_ps(q + 16 * c);
-  // Past the last key the prefetch moves on to the first values.
-  auto ahead = [&](int64_t row) { return row < t ? k + row * ks : v + (row - t) * vs; };
-  int64_t j = 0;
-  for (; j + 4 <= t; j += 4) {
-    const T* k0 = k + j * ks;
-    for (int64_t r = 0; r < 4; ++r) prefetch_row(ahead(j + kPrefetchRows + r), N);
-    __m512 a[4];
-    for (int r = 0; r < 4; ++r) a[r] = _mm512_setzero_ps();
-    for (int c = 0; c < N; ++c)
-      for (int r = 0; r < 4; ++r) a[r] = _mm512_fmadd_ps(qv[c], load16(k0 + r * ks + 16 * c), a[r]);
-    _mm_storeu_ps(scores + j, sum_lanes4(a[0], a[1], a[2], a[3]));
+  float* s = scores;
+  for (int i = 0; i < n; ++i) {
+    const T *k = runs[i].k, *v = runs[i].v;
+    const int64_t ks = runs[i].ks, vs = runs[i].vs, t = runs[i].t;
+    // Past the last key the prefetch moves on to the first values.
+    auto ahead = [&](int64_t row) { return row < t ? k + row * ks : v + (row - t) * vs; };
+    int64_t j = 0;
+    for (; j + 4 <= t; j += 4) {
+      const T* k0 = k + j * ks;
+      for (int64_t r = 0; r < 4; ++r) prefetch_row(ahead(j + kPrefetchRows + r), N);
+      __m512 a[4];
+      for (int r = 0; r < 4; ++r) a[r] = _mm512_setzero_ps();
+      for (int c = 0; c < N; ++c)
+        for (int r = 0; r < 4; ++r) a[r] = _mm512_fmadd_ps(qv[c], load16(k0 + r * ks + 16 * c), a[r]);
+      _mm_storeu_ps(s + j, sum_lanes4(a[0], a[1], a[2], a[3]));
+    }
+    for (; j < t; ++j) {
+      __m512 a = _mm512_setzero_ps();
+      for (int c = 0; c < N; ++c) a = _mm512_fmadd_ps(qv[c], load16(k + j * ks + 16 * c), a);
+      s[j] = _mm512_reduce_add_ps(a);
+    }
+    s += t;
   }
-  for (; j < t; ++j) {
-    __m512 a = _mm512_setzero_ps();
-    for (int c = 0; c < N; ++c) a = _mm512_fmadd_ps(qv[c], load16(k + j * ks + 16 * c), a);
-    scores[j] = _mm512_reduce_add_ps(a);
-  }
-  const float sum = exp_shifted(scores, t, 0, t, visible_max(scores, 0, t, nullptr), nullptr);
+  const int64_t total = run_length(runs, n);
+  const float sum = exp_shifted(scores, total, 0, total, visible_max(scores, 0, total, nullptr), nullptr);
   // Two keys per pass into two sets of sums: twice the FMA chains in flight.
   __m512 o0[N], o1[N];
   for (int c = 0; c < N; ++c) o0[c] = o1[c] = _mm512_setzero_ps();
-  j = 0;
-  for (; j + 2 <= t; j += 2) {
-    for (int64_t r = 0; r < 2; ++r)
-      if (j + kPrefetchRows + r < t) prefetch_row(v + (j + kPrefetchRows + r) * vs, N);
-    const __m512 p0 = _mm512_set1_ps(scores[j]), p1 = _mm512_set1_ps(scores[j + 1]);
-    const T* v0 = v + j * vs;
-    for (int c = 0; c < N; ++c) {
-      o0[c] = _mm512_fmadd_ps(p0, load16(v0 + 16 * c), o0[c]);
-      o1[c] = _mm512_fmadd_ps(p1, load16(v0 + vs + 16 * c), o1[c]);
+  const float* p = scores;
+  for (int i = 0; i < n; ++i) {
+    const T* v = runs[i].v;
+    const int64_t vs = runs[i].vs, t = runs[i].t;
+    int64_t j = 0;
+    for (; j + 2 <= t; j += 2) {
+      for (int64_t r = 0; r < 2; ++r)
+        if (j + kPrefetchRows + r < t) prefetch_row(v + (j + kPrefetchRows + r) * vs, N);
+      const __m512 p0 = _mm512_set1_ps(p[j]), p1 = _mm512_set1_ps(p[j + 1]);
+      const T* v0 = v + j * vs;
+      for (int c = 0; c < N; ++c) {
+        o0[c] = _mm512_fmadd_ps(p0, load16(v0 + 16 * c), o0[c]);
+        o1[c] = _mm512_fmadd_ps(p1, load16(v0 + vs + 16 * c), o1[c]);
+      }
     }
-  }
-  if (j < t) {
-    const __m512 p = _mm512_set1_ps(scores[j]);
-    for (int c = 0; c < N; ++c) o0[c] = _mm512_fmadd_ps(p, load16(v + j * vs + 16 * c), o0[c]);
+    if (j < t) {
+      const __m512 pj = _mm512_set1_ps(p[j]);
+      for (int c = 0; c < N; ++c) o0[c] = _mm512_fmadd_ps(pj, load16(v + j * vs + 16 * c), o0[c]);
+    }
+    p += t;
   }
   const __m512 inv = _mm512_set1_ps(1.0f / sum);
   for (int c = 0; c < N; ++c) _mm512_storeu_ps(out + 16 * c, _mm512_mul_ps(_mm512_add_ps(o0[c], o1[c]), inv));
 }
 
 template <typename T>
-void attend_width(const float* q, const T* k, int64_t ks, const T* v, int64_t vs, int64_t t, int64_t d, float* scores,
-                  float* out) {
+void attend_width(const float* q, const CachedRun<T>* runs, int n, int64_t d, float* scores, float* out) {
   MESHLM_CHECK(avx512_attention_applies(d), "attend_one_query_avx512: head width " << d << " not taken on this CPU");
   switch (d / 16) {
-    case 1: return attend<1>(q, k, ks, v, vs, t, scores, out);
-    case 2: return attend<2>(q, k, ks, v, vs, t, scores, out);
-    case 3: return attend<3>(q, k, ks, v, vs, t, scores, out);
-    case 4: return attend<4>(q, k, ks, v, vs, t, scores, out);
-    case 5: return attend<5>(q, k, ks, v, vs, t, scores, out);
-    case 6: return attend<6>(q, k, ks, v, vs, t, scores, out);
-    case 7: return attend<7>(q, k, ks, v, vs, t, scores, out);
-    default: return attend<8>(q, k, ks, v, vs, t, scores, out);
+    case 1: return attend<1>(q, runs, n, scores, out);
+    case 2: return attend<2>(q, runs, n, scores, out);
+    case 3: return attend<3>(q, runs, n, scores, out);
+    case 4: return attend<4>(q, runs, n, scores, out);
+    case 5: return attend<5>(q, runs, n, scores, out);
+    case 6: return attend<6>(q, runs, n, scores, out);
+    case 7: return attend<7>(q, runs, n, scores, out);
+    default: return attend<8>(q, runs, n, scores, out);
   }
 }
 
@@ -113,14 +124,14 @@ bool avx512_attention_applies(int64_t d) {
   return cpu_features().avx512f && d % 16 == 0 && d >= 16 && d <= 128;
 }
 
-void attend_one_query_avx512(const float* q, const float* k, int64_t ks, const float* v, int64_t vs, int64_t t,
-                             int64_t d, float* scores, float* out) {
-  attend_width(q, k, ks, v, vs, t, d, scores, out);
+void attend_one_query_avx512(const float* q, const CachedRun<float>* runs, int n, int64_t d, float* scores,
+                             float* out) {
+  attend_width(q, runs, n, d, scores, out);
 }
 
-void attend_one_query_avx512(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
-                             int64_t d, float* scores, float* out) {
-  attend_width(q, k, ks, v, vs, t, d, scores, out);
+void attend_one_query_avx512(const float* q, const CachedRun<uint16_t>* runs, int n, int64_t d, float* scores,
+                             float* out) {
+  attend_width(q, runs, n, d, scores, out);
 }
 
 }  // namespace meshlm::rows

@@ -10,17 +10,18 @@
 
 #include <cstdint>
 
+#include "model/attention_rows.hpp"
+
 namespace meshlm::rows {
 
 // Whether this CPU has AVX-512 and the kernel takes head width `d`.
 bool avx512_attention_applies(int64_t d);
 
-// out = softmax(K q) V over t keys and values (rows `ks` and `vs`
-// elements apart), `scores` (t floats) as scratch; float32 or bfloat16
-// (bits) cache, widened to float as read. Only where avx512_attention_applies(d).
-void attend_one_query_avx512(const float* q, const float* k, int64_t ks, const float* v, int64_t vs, int64_t t,
-                             int64_t d, float* scores, float* out);
-void attend_one_query_avx512(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
-                             int64_t d, float* scores, float* out);
+// attend_one_query (attention_rows.hpp) on these instructions: the same
+// runs, scratch and output. Only where avx512_attention_applies(d).
+void attend_one_query_avx512(const float* q, const CachedRun<float>* runs, int n, int64_t d, float* scores,
+                             float* out);
+void attend_one_query_avx512(const float* q, const CachedRun<uint16_t>* runs, int n, int64_t d, float* scores,
+                             float* out);
 
 }  // namespace meshlm::rows

@@ -41,48 +41,61 @@ __attribute__((always_inline)) inline float widen(uint16_t bits) {
 }
 
 template <typename T>
-__attribute__((always_inline)) inline void attend_one_query_rows(const float* q, const T* k, int64_t ks, const T* v,
-                                                                 int64_t vs, int64_t t, int64_t d, float* scores,
-                                                                 float* out) {
+__attribute__((always_inline)) inline void attend_one_query_runs(const float* q, const CachedRun<T>* runs, int n,
+                                                                 int64_t d, float* scores, float* out) {
   // Four keys per pass over q, and four values per pass over out: each load
   // of q or of out serves four rows of the cache, which is read once.
-  int64_t j = 0;
-  for (; j + 4 <= t; j += 4) {
-    const T *k0 = k + j * ks, *k1 = k0 + ks, *k2 = k1 + ks, *k3 = k2 + ks;
-    float s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  float* s = scores;
+  for (int i = 0; i < n; ++i) {
+    const T* k = runs[i].k;
+    const int64_t ks = runs[i].ks, t = runs[i].t;
+    int64_t j = 0;
+    for (; j + 4 <= t; j += 4) {
+      const T *k0 = k + j * ks, *k1 = k0 + ks, *k2 = k1 + ks, *k3 = k2 + ks;
+      float s0 = 0, s1 = 0, s2 = 0, s3 = 0;
 #pragma omp simd reduction(+ : s0, s1, s2, s3)
-    for (int64_t c = 0; c < d; ++c) {
-      s0 += q[c] * widen(k0[c]);
-      s1 += q[c] * widen(k1[c]);
-      s2 += q[c] * widen(k2[c]);
-      s3 += q[c] * widen(k3[c]);
+      for (int64_t c = 0; c < d; ++c) {
+        s0 += q[c] * widen(k0[c]);
+        s1 += q[c] * widen(k1[c]);
+        s2 += q[c] * widen(k2[c]);
+        s3 += q[c] * widen(k3[c]);
+      }
+      s[j] = s0;
+      s[j + 1] = s1;
+      s[j + 2] = s2;
+      s[j + 3] = s3;
     }
-    scores[j] = s0;
-    scores[j + 1] = s1;
-    scores[j + 2] = s2;
-    scores[j + 3] = s3;
+    for (; j < t; ++j) {
+      const T* kj = k + j * ks;
+      float sum = 0;
+#pragma omp simd reduction(+ : sum)
+      for (int64_t c = 0; c < d; ++c) sum += q[c] * widen(kj[c]);
+      s[j] = sum;
+    }
+    s += t;
   }
-  for (; j < t; ++j) {
-    const T* kj = k + j * ks;
-    float s = 0;
-#pragma omp simd reduction(+ : s)
-    for (int64_t c = 0; c < d; ++c) s += q[c] * widen(kj[c]);
-    scores[j] = s;
-  }
-  const float sum = exp_shifted(scores, t, 0, t, visible_max(scores, 0, t, nullptr), nullptr);
+  const int64_t total = run_length(runs, n);
+  const float sum = exp_shifted(scores, total, 0, total, visible_max(scores, 0, total, nullptr), nullptr);
   for (int64_t c = 0; c < d; ++c) out[c] = 0;
-  j = 0;
-  for (; j + 4 <= t; j += 4) {
-    const T *v0 = v + j * vs, *v1 = v0 + vs, *v2 = v1 + vs, *v3 = v2 + vs;
-    const float p0 = scores[j], p1 = scores[j + 1], p2 = scores[j + 2], p3 = scores[j + 3];
+  const float* p = scores;
+  for (int i = 0; i < n; ++i) {
+    const T* v = runs[i].v;
+    const int64_t vs = runs[i].vs, t = runs[i].t;
+    int64_t j = 0;
+    for (; j + 4 <= t; j += 4) {
+      const T *v0 = v + j * vs, *v1 = v0 + vs, *v2 = v1 + vs, *v3 = v2 + vs;
+      const float p0 = p[j], p1 = p[j + 1], p2 = p[j + 2], p3 = p[j + 3];
 #pragma omp simd
-    for (int64_t c = 0; c < d; ++c) out[c] += p0 * widen(v0[c]) + p1 * widen(v1[c]) + p2 * widen(v2[c]) + p3 * widen(v3[c]);
-  }
-  for (; j < t; ++j) {
-    const T* vj = v + j * vs;
-    const float p = scores[j];
+      for (int64_t c = 0; c < d; ++c)
+        out[c] += p0 * widen(v0[c]) + p1 * widen(v1[c]) + p2 * widen(v2[c]) + p3 * widen(v3[c]);
+    }
+    for (; j < t; ++j) {
+      const T* vj = v + j * vs;
+      const float pj = p[j];
 #pragma omp simd
-    for (int64_t c = 0; c < d; ++c) out[c] += p * widen(vj[c]);
+      for (int64_t c = 0; c < d; ++c) out[c] += pj * widen(vj[c]);
+    }
+    p += t;
   }
   const float inv = 1.0f / sum;
 #pragma omp simd
@@ -92,15 +105,13 @@ __attribute__((always_inline)) inline void attend_one_query_rows(const float* q,
 }  // namespace
 
 MESHLM_VECTOR_CLONES
-void attend_one_query(const float* q, const float* k, int64_t ks, const float* v, int64_t vs, int64_t t, int64_t d,
-                      float* scores, float* out) {
-  attend_one_query_rows(q, k, ks, v, vs, t, d, scores, out);
+void attend_one_query(const float* q, const CachedRun<float>* runs, int n, int64_t d, float* scores, float* out) {
+  attend_one_query_runs(q, runs, n, d, scores, out);
 }
 
 MESHLM_VECTOR_CLONES
-void attend_one_query(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
-                           int64_t d, float* scores, float* out) {
-  attend_one_query_rows(q, k, ks, v, vs, t, d, scores, out);
+void attend_one_query(const float* q, const CachedRun<uint16_t>* runs, int n, int64_t d, float* scores, float* out) {
+  attend_one_query_runs(q, runs, n, d, scores, out);
 }
 
 MESHLM_VECTOR_CLONES

@@ -21,17 +21,33 @@ float exp_shifted(float* s, int64_t n, int64_t lo, int64_t hi, float m, const bo
 // ds[c] <- p[c] * (ds[c] - delta).
 void softmax_grad(float* p, float* ds, int64_t n, int64_t lo, int64_t hi, float lse, float delta, const bool* keys);
 
-// One query's attention over t keys and values (rows of d floats, `ks` and
-// `vs` floats apart): out = softmax(K q) V, with `scores` (t floats) as
+// A run of cached positions for one (batch, head): t keys and values, rows
+// `ks` and `vs` elements apart. A decode step reads one run, or two where
+// rows share a prefix (the prefix's, stored once, then the row's own).
+template <typename T>
+struct CachedRun {
+  const T* k;
+  int64_t ks;
+  const T* v;
+  int64_t vs;
+  int64_t t;
+};
+
+// Total positions of `n` runs.
+template <typename T>
+int64_t run_length(const CachedRun<T>* runs, int n) {
+  int64_t t = 0;
+  for (int i = 0; i < n; ++i) t += runs[i].t;
+  return t;
+}
+
+// One query's attention over the keys and values of `n` runs taken as one
+// sequence: out = softmax(K q) V, with `scores` (their total length) as
 // scratch. One call per (batch, head) of a decode step
 // (decode_attention.hpp), not one per key as before (1.05x at batch 16).
-void attend_one_query(const float* q, const float* k, int64_t ks, const float* v, int64_t vs, int64_t t, int64_t d,
-                      float* scores, float* out);
-
-// The same over a bfloat16 cache (keys and values as bfloat16 bits),
-// widened to float as they are read; q, scores and out stay float.
-void attend_one_query(const float* q, const uint16_t* k, int64_t ks, const uint16_t* v, int64_t vs, int64_t t,
-                           int64_t d, float* scores, float* out);
+// The cache is float32, or bfloat16 bits widened to float as they are read.
+void attend_one_query(const float* q, const CachedRun<float>* runs, int n, int64_t d, float* scores, float* out);
+void attend_one_query(const float* q, const CachedRun<uint16_t>* runs, int n, int64_t d, float* scores, float* out);
 
 // bfloat16 bits <-> float, rounding to nearest even on the way back.
 void bf16_to_float(const uint16_t* in, float* out, int64_t n);

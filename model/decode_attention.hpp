@@ -20,4 +20,11 @@ bool decode_attention_applies(const torch::Tensor& q, const torch::Tensor& k, co
 // contiguous (views of a larger cache are fine). Returns (B, H, 1, D).
 torch::Tensor decode_attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v);
 
+// The same where rows share a prefix (KV cache share_rows): row b attends
+// to prefix_of[b]'s keys and values (P, H, S, D), then to its own (B, H, T,
+// D), as one sequence. Rows of one prefix run together, head by head, so
+// that it is read from memory once for all of them.
+torch::Tensor decode_attention_shared(const torch::Tensor& q, const torch::Tensor& prefix_k, const torch::Tensor& prefix_v,
+                                      const torch::Tensor& prefix_of, const torch::Tensor& k, const torch::Tensor& v);
+
 }  // namespace meshlm

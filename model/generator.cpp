@@ -84,16 +84,17 @@ class DecoderState {
       : model_(model), prefix_(prefix), use_cache_(use_cache) {
     cache_.bfloat16 = bfloat16_cache;
     if (!use_cache_) return;
-    // The prefill once per distinct prefix, its cache rows then copied: at
-    // batch 16 it is a quarter of opt-125m's step (docs/evaluation.md). Its
-    // logits predict bos, which is forced.
+    // The prefill once per distinct prefix (at batch 16 it is a quarter of
+    // opt-125m's step, docs/evaluation.md), and its cache kept once for the
+    // rows that share it, which the decode step then reads once. Its
+    // logits would predict bos, which is forced.
     const auto [firsts, copy_of] = distinct_rows(prefix_);
     if (firsts.size(0) == prefix_.size(0)) {
       model_->prefill(prefix_, &cache_);
       return;
     }
     model_->prefill(prefix_.index_select(0, firsts), &cache_);
-    cache_.keep_rows(copy_of);
+    cache_.share_rows(copy_of);
   }
   // Logits (A, vocab) after feeding one token per active row.
   torch::Tensor advance(const torch::Tensor& tokens, const torch::Tensor& roles) {

@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "model/attention.hpp"
+#include "model/decode_attention.hpp"
 
 namespace meshlm {
 
@@ -18,38 +19,6 @@ OptAttentionImpl::OptAttentionImpl(int hidden, int heads, double dropout, bool f
   out_proj = register_module("out_proj", nn::Linear(hidden, hidden));
 }
 
-std::pair<torch::Tensor, torch::Tensor> LayerCache::append(const torch::Tensor& k, const torch::Tensor& v) {
-  store(k, v);
-  torch::Tensor keys = keys_.narrow(2, 0, length_), values = values_.narrow(2, 0, length_);
-  if (k.size(2) > 1 && keys.scalar_type() != k.scalar_type()) return {keys.to(k.scalar_type()), values.to(v.scalar_type())};
-  return {keys, values};
-}
-
-void LayerCache::store(const torch::Tensor& k, const torch::Tensor& v) {
-  const int64_t t = k.size(2), needed = length_ + t;
-  if (!keys_.defined() || needed > keys_.size(2)) {
-    const int64_t capacity = std::max<int64_t>({needed, 2 * (keys_.defined() ? keys_.size(2) : 0), 64});
-    const torch::TensorOptions stored = bfloat16_ ? k.options().dtype(torch::kBFloat16) : k.options();
-    torch::Tensor keys = torch::empty({k.size(0), k.size(1), capacity, k.size(3)}, stored);
-    torch::Tensor values = torch::empty({v.size(0), v.size(1), capacity, v.size(3)}, stored);
-    if (length_ > 0) {
-      keys.narrow(2, 0, length_).copy_(keys_.narrow(2, 0, length_));
-      values.narrow(2, 0, length_).copy_(values_.narrow(2, 0, length_));
-    }
-    keys_ = keys;
-    values_ = values;
-  }
-  keys_.narrow(2, length_, t).copy_(k);
-  values_.narrow(2, length_, t).copy_(v);
-  length_ = needed;
-}
-
-void LayerCache::keep_rows(const torch::Tensor& rows) {
-  if (!keys_.defined()) return;
-  keys_ = keys_.index_select(0, rows);
-  values_ = values_.index_select(0, rows);
-}
-
 torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& key_mask, LayerCache* cache,
                                         const torch::Tensor& sample_ids) {
   const int64_t b = x.size(0), t = x.size(1), hidden = x.size(2), d = hidden / heads_;
@@ -58,7 +27,19 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
   torch::Tensor q = split(run_linear(q_proj, packed_q_, x) * (1.0 / std::sqrt(static_cast<double>(d))));
   torch::Tensor k = split(run_linear(k_proj, packed_k_, x));
   torch::Tensor v = split(run_linear(v_proj, packed_v_, x));
-  if (cache) std::tie(k, v) = cache->append(k, v);
+  if (cache && cache->shares_rows() && t == 1) {
+    cache->store(k, v);
+    // A decode step of rows sharing a prefix reads it once for all of them.
+    const torch::Tensor own_k = cache->own_keys(), own_v = cache->own_values();
+    if (decode_attention_applies(q, own_k, own_v)) {
+      const torch::Tensor out =
+          decode_attention_shared(q, cache->shared_keys(), cache->shared_values(), cache->shared_of(), own_k, own_v);
+      return run_linear(out_proj, packed_out_, out.transpose(1, 2).reshape({b, t, hidden}));
+    }
+    std::tie(k, v) = cache->positions();
+  } else if (cache) {
+    std::tie(k, v) = cache->append(k, v);
+  }
   AttentionOptions opt;
   opt.causal = true;
   opt.key_mask = key_mask;

@@ -7,51 +7,11 @@
 
 #include <vector>
 
+#include "model/kv_cache.hpp"
 #include "model/model_config.hpp"
 #include "model/packed_linear.hpp"
 
 namespace meshlm {
-
-// Keys and values of one layer for the positions seen so far, in storage
-// that grows by doubling: a step writes its position in place instead of
-// concatenating (which copied the whole cache at every token).
-// With bfloat16 storage (KVCache::bfloat16) a float32 model's keys and
-// values are rounded as they are stored: a decode step at batch 16 reads
-// its cache more than its weights, and this halves those bytes.
-class LayerCache {
- public:
-  // Appends k and v (B, H, T, D); returns views (B, H, length, D) of every
-  // position so far, in the storage's type for one position (the decode
-  // step reads them there) and in k's type for several.
-  std::pair<torch::Tensor, torch::Tensor> append(const torch::Tensor& k, const torch::Tensor& v);
-  // Appends without returning anything (a prefill's last layer).
-  void store(const torch::Tensor& k, const torch::Tensor& v);
-  // Before the first append: store in bfloat16.
-  void set_bfloat16(bool on) { bfloat16_ = on; }
-  // Keeps only the batch rows `rows` (int64 indices), in that order.
-  void keep_rows(const torch::Tensor& rows);
-  int64_t length() const { return length_; }
-
- private:
-  torch::Tensor keys_, values_;  // (B, H, capacity, D)
-  int64_t length_ = 0;
-  bool bfloat16_ = false;
-};
-
-// Every layer's cache; all rows of a batch share one length (generation
-// starts them together and drops finished ones).
-struct KVCache {
-  std::vector<LayerCache> layers;
-  // Store keys and values in bfloat16 whatever the model computes in.
-  bool bfloat16 = false;
-  // Cached rows before the first position id of the decoded tokens minus
-  // that id: 0, or an aligned reference's length (model.reference_aligned).
-  int64_t position_shift = 0;
-  int64_t length() const { return layers.empty() ? 0 : layers[0].length(); }
-  void keep_rows(const torch::Tensor& rows) {
-    for (LayerCache& l : layers) l.keep_rows(rows);
-  }
-};
 
 class OptAttentionImpl : public torch::nn::Module {
  public:

@@ -216,6 +216,48 @@ TEST_CASE("the KV cache grows in place and keeps the rows asked for", "[generati
   CHECK(torch::equal(v.narrow(2, 105, 1), torch::ones({2, 2, 1, 4})));
 }
 
+TEST_CASE("a KV cache shared by rows keeps their prefix once and gives each row what a copy would", "[generation][batch]") {
+  torch::manual_seed(8);
+  const torch::Tensor copy_of = torch::tensor({1, 0, 1, 1}, torch::kLong);
+  LayerCache copied, shared;
+  const torch::Tensor k0 = torch::randn({2, 3, 7, 4}), v0 = torch::randn({2, 3, 7, 4});
+  copied.append(k0, v0);
+  shared.append(k0, v0);
+  copied.keep_rows(copy_of);
+  shared.share_rows(copy_of);
+  REQUIRE(shared.shares_rows());
+  CHECK(shared.length() == 7);
+  CHECK(shared.shared_keys().size(0) == 2);  // stored once, not once per row
+  CHECK(!shared.own_keys().defined());
+  auto same = [&] {
+    const auto [ck, cv] = copied.positions();
+    const auto [sk, sv] = shared.positions();
+    CHECK(torch::equal(ck, sk));
+    CHECK(torch::equal(cv, sv));
+    CHECK(shared.length() == copied.length());
+  };
+  same();
+  for (int i = 0; i < 3; ++i) {
+    const torch::Tensor k = torch::randn({4, 3, 1, 4}), v = torch::randn({4, 3, 1, 4});
+    copied.append(k, v);
+    shared.store(k, v);
+    same();
+  }
+  CHECK(shared.own_keys().size(2) == 3);
+  // Rows that end are dropped from both; several positions at once take the gathered copy.
+  copied.keep_rows(torch::tensor({3, 0}, torch::kLong));
+  shared.keep_rows(torch::tensor({3, 0}, torch::kLong));
+  same();
+  const torch::Tensor k2 = torch::randn({2, 3, 2, 4}), v2 = torch::randn({2, 3, 2, 4});
+  const auto [ck, cv] = copied.append(k2, v2);
+  const auto [sk, sv] = shared.append(k2, v2);
+  CHECK(torch::equal(ck, sk));
+  CHECK(torch::equal(cv, sv));
+  CHECK_THROWS_WITH(shared.share_rows(copy_of), Catch::Contains("already share"));
+  LayerCache empty;
+  CHECK_THROWS_WITH(empty.share_rows(copy_of), Catch::Contains("nothing stored"));
+}
+
 TEST_CASE("a bfloat16 KV cache stores rounded keys and values, and generation with it reproduces", "[generation][batch]") {
   LayerCache cache;
   cache.set_bfloat16(true);

@@ -167,6 +167,45 @@ TEST_CASE("decode attention over a bfloat16 cache equals float64 attention over 
   CHECK_FALSE(decode_attention_applies(q, k.to(torch::kBFloat16), k));  // keys and values of one type
 }
 
+namespace {
+
+// Rows 0..4 on prefixes 1, 0, 1, 2, 1 (of 3), each then with its own
+// positions: decode_attention_shared against float64 attention over each
+// row's gathered copy, for either cache type, short and long runs.
+void check_shared_prefix(int64_t d) {
+  const torch::Tensor prefix_of = torch::tensor({1, 0, 1, 2, 1}, torch::kLong);
+  for (const auto type : {torch::kFloat32, torch::kBFloat16})
+    for (int64_t s : {1, 37})
+      for (int64_t t : {1, 6}) {
+        INFO("prefix " << s << ", own " << t << ", head width " << d << ", cache " << type);
+        // Storage longer than what is filled, as LayerCache's is.
+        const torch::Tensor pk = torch::randn({3, 4, s + 9, d}).to(type).narrow(2, 0, s);
+        const torch::Tensor pv = torch::randn({3, 4, s + 9, d}).to(type).narrow(2, 0, s);
+        const torch::Tensor k = torch::randn({5, 4, t + 9, d}).to(type).narrow(2, 0, t);
+        const torch::Tensor v = torch::randn({5, 4, t + 9, d}).to(type).narrow(2, 0, t);
+        const torch::Tensor q = torch::randn({5, 4, 1, d}) * 2.0;
+        torch::NoGradGuard no_grad;
+        const torch::Tensor k64 = torch::cat({pk.index_select(0, prefix_of), k}, 2).to(torch::kDouble);
+        const torch::Tensor v64 = torch::cat({pv.index_select(0, prefix_of), v}, 2).to(torch::kDouble);
+        AttentionOptions causal;
+        causal.causal = true;
+        const torch::Tensor want = reference_attention(q.to(torch::kDouble), k64, v64, causal);
+        CHECK(relative_error(decode_attention_shared(q, pk, pv, prefix_of, k, v), want) < 1e-5);
+      }
+}
+
+}  // namespace
+
+TEST_CASE("decode attention over a prefix shared by rows equals float64 attention over each row's copy", "[attention]") {
+  torch::manual_seed(7);
+  for (int64_t d : {12, 64}) check_shared_prefix(d);
+  const torch::Tensor q = torch::randn({2, 1, 1, 16}), k = torch::randn({2, 1, 3, 16});
+  CHECK_THROWS_WITH(decode_attention_shared(q, k, k, torch::tensor({0, 2}, torch::kLong), k, k),
+                    Catch::Contains("row 1 takes prefix 2 of 2"));
+  CHECK_THROWS_WITH(decode_attention_shared(q, k.to(torch::kBFloat16), k.to(torch::kBFloat16), torch::tensor({0, 1}, torch::kLong), k, k),
+                    Catch::Contains("one cache type"));
+}
+
 #include "model/attend_avx512.hpp"
 
 // The AVX-512 kernel (model/attend_avx512.hpp) is what the two tests above
@@ -181,6 +220,7 @@ TEST_CASE("decode attention on AVX-512: every head width it takes, either cache,
   for (int64_t t : {1, 2, 5, 31, 33, 257})
     for (int64_t d : {16, 48, 128})
       for (const auto type : {torch::kFloat32, torch::kBFloat16}) check_decode_on_cache(t, d, type);
+  for (int64_t d : {16, 128}) check_shared_prefix(d);
 }
 
 // oneDNN's brgemm for the float32 tiles (model/tile_product.hpp). Hidden
