@@ -38,6 +38,7 @@
 #include "core/heap_policy.hpp"
 #include "core/statistics.hpp"
 #include "model/attention.hpp"
+#include "model/decode_attention.hpp"
 #include "model/autocast.hpp"
 #include "model/generator.hpp"
 #include "model/packed_linear.hpp"
@@ -152,26 +153,41 @@ struct DecoderProducts {
 
 // The model step's two big parts alone at batch b, each over its own
 // memory: the decoder's products (DecoderProducts) and the decode
-// attention over `keys` cached positions of every layer, in float32 or
-// bfloat16. Returns ms per step: {products, attention}.
-std::pair<double, double> step_parts_ms(MeshLM& model, int64_t b, int64_t keys, bool kv_bfloat16, torch::ScalarType weights) {
+// attention over `prefix` + `own` cached positions of every layer, in
+// float32 or bfloat16; with `shared`, the prefix is one for all rows, kept
+// once (as a shape's candidates keep it). Returns ms per step: {products, attention}.
+std::pair<double, double> step_parts_ms(MeshLM& model, int64_t b, int64_t prefix, int64_t own, bool shared,
+                                        bool kv_bfloat16, torch::ScalarType weights) {
   const DecoderProducts products(model, b, weights);
   const ModelConfig& c = model->config();
   const int64_t heads = c.decoder.heads, d = c.decoder.hidden / heads;
-  std::vector<torch::Tensor> ks, vs;
+  std::vector<torch::Tensor> ks, vs, pks, pvs;
   const auto type = kv_bfloat16 ? torch::kBFloat16 : torch::kFloat32;
   for (int l = 0; l < c.decoder.layers; ++l) {
-    ks.push_back(torch::randn({b, heads, keys, d}).to(type));
-    vs.push_back(torch::randn({b, heads, keys, d}).to(type));
+    const int64_t rows = shared ? 1 : b, first = shared ? prefix : 0;
+    pks.push_back(torch::randn({rows, heads, prefix, d}).to(type));
+    pvs.push_back(torch::randn({rows, heads, prefix, d}).to(type));
+    ks.push_back(torch::randn({b, heads, own + first, d}).to(type).narrow(2, first, own));
+    vs.push_back(torch::randn({b, heads, own + first, d}).to(type).narrow(2, first, own));
+    if (!shared) {  // each row's prefix and own positions as one run
+      ks.back() = torch::cat({pks.back(), ks.back()}, 2);
+      vs.back() = torch::cat({pvs.back(), vs.back()}, 2);
+    }
   }
   const torch::Tensor q = torch::randn({b, heads, 1, d});
+  const torch::Tensor prefix_of = torch::zeros({b}, torch::kLong);
   AttentionOptions causal;
   causal.causal = true;  // one query: it sees every key
   std::vector<double> product_ms, attention_ms;
   for (int r = 0; r < 7; ++r) {
     product_ms.push_back(products.run_ms());
     const auto t0 = Clock::now();
-    for (int l = 0; l < c.decoder.layers; ++l) meshlm::attention(q, ks[l], vs[l], causal);
+    for (int l = 0; l < c.decoder.layers; ++l) {
+      if (shared)
+        decode_attention_shared(q, pks[l], pvs[l], prefix_of, ks[l], vs[l]);
+      else
+        meshlm::attention(q, ks[l], vs[l], causal);
+    }
     attention_ms.push_back(seconds_since(t0) * 1e3);
   }
   return {median(product_ms), median(attention_ms)};
@@ -295,12 +311,16 @@ int main(int argc, char** argv) {
               "model ms", "roofline ms", "GEMM GF/s", "bytes/step", "of peak");
   double base[kPaths] = {};
   for (int b : batches) {
-    const torch::Tensor clouds = same_cloud ? (torch::rand({1, 256, 6}) - 0.5).expand({b, 256, 6}).contiguous()
-                                            : torch::rand({b, 256, 6}) - 0.5;
+    // One cloud: encoded once and its prefix repeated, as MeshGenerator
+    // does for a shape's candidates (a batch of equal clouds does not encode
+    // to equal rows bit for bit, and generate shares only equal rows).
+    const int64_t encoded = same_cloud ? 1 : b;
+    const torch::Tensor clouds = torch::rand({encoded, 256, 6}) - 0.5;
     model->encode_prefix(clouds);  // warm
     const auto encode_start = Clock::now();
-    const torch::Tensor prefix_t = model->encode_prefix(clouds);
-    std::printf("%6d %12s encoding %d clouds of 256 points: %.1f ms\n", b, "", b, seconds_since(encode_start) * 1e3);
+    const torch::Tensor prefix_t = model->encode_prefix(clouds).expand({b, -1, -1}).contiguous();
+    std::printf("%6d %12s encoding %lld clouds of 256 points: %.1f ms\n", b, "", static_cast<long long>(encoded),
+                seconds_since(encode_start) * 1e3);
     SamplingOptions opt;
     // No eos: every row decodes `tokens` tokens, so a batch is b x tokens.
     opt.max_tokens = opt.min_tokens = tokens;
@@ -328,8 +348,10 @@ int main(int argc, char** argv) {
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
     // Bytes of the weights a step reads: every one but the embeddings' unused rows, once.
     const auto step_weight_bytes = [&](int path) { return static_cast<double>(weight_bytes - embedding * 4) * (path == 7 ? 0.5 : 1); };
-    // Each row's keys and values of every layer, 4 or 2 bytes each.
-    const auto step_kv_bytes = [&](int path) { return b * mean_length * d * (path & 2 ? 2 : 4) * 2 * layers; };
+    // Each row's keys and values of every layer, 4 or 2 bytes each; with one
+    // cloud, the prefix's once.
+    const double kv_positions = same_cloud ? prefix + b * tokens / 2.0 : b * mean_length;
+    const auto step_kv_bytes = [&](int path) { return kv_positions * d * (path & 2 ? 2 : 4) * 2 * layers; };
     double gemm_rate[3] = {0, 0, 0};  // ATen's float32, packed float32, packed bfloat16: the same for either cache
     for (int path = 0; path < kPaths; ++path) {
       if (!path_on(path)) continue;
@@ -361,7 +383,7 @@ int main(int argc, char** argv) {
                     2.0 * static_cast<double>(params - embedding) * prefill_rows * c.prefix_length() / (ms * 1e6),
                     median(prefill[path]) * tokens);
       }
-      const auto [products, attention_ms] = step_parts_ms(model, b, static_cast<int64_t>(mean_length), narrow, path_type(path));
+      const auto [products, attention_ms] = step_parts_ms(model, b, static_cast<int64_t>(prefix), tokens / 2, same_cloud, narrow, path_type(path));
       std::printf("%6d %12s model ms = prefill %.2f + products alone %.2f (%.1f GB/s of weights) + attention alone %.2f "
                   "(%.1f GB/s of %s cache) + the rest %.2f\n",
                   b, path_name(path).c_str(), median(prefill[path]), products, step_weight_bytes(path) / (products * 1e6),
