@@ -17,8 +17,8 @@ namespace {
 
 #define MESHLM_AVX512 __attribute__((target("avx512f")))
 
-// Rows ahead that are prefetched: 32 measured 2.0x over none on a bfloat16
-// cache at batch 16 (16: 1.7x, 64: 1.9x), AMD EPYC, 2 threads.
+// Rows ahead that are prefetched: 32 measured 1.60x over none on a bfloat16
+// cache at batch 16, 385 keys (16: 1.37x, 64: 1.51x), AMD EPYC, 2 threads.
 constexpr int64_t kPrefetchRows = 32;
 
 MESHLM_AVX512 inline __m512 load16(const float* p) { return _mm512_loadu_ps(p); }

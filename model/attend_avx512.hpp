@@ -5,7 +5,8 @@
 // read its bfloat16 cache at 14 GB/s of the machine's 40-45. Here each key
 // is one 512-bit FMA per 16 channels, four keys share one lane reduction,
 // and the rows 32 keys ahead are prefetched (the hardware prefetcher alone
-// left half the bandwidth unused). bench/results-attention.txt has figures.
+// left half the bandwidth unused). Figures: docs/evaluation.md, "The decode
+// step's attention on AVX-512, and a shared prefix read once".
 #pragma once
 
 #include <cstdint>
