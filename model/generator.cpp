@@ -1,5 +1,7 @@
 #include "model/generator.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -22,23 +24,6 @@ std::string to_string(GenerationStatus status) {
 }
 
 namespace {
-
-// Keeps the k largest logits and the smallest set whose probability reaches p.
-torch::Tensor filter_logits(torch::Tensor logits, int top_k, double top_p) {
-  const double neg_inf = -std::numeric_limits<double>::infinity();
-  if (top_k > 0 && top_k < logits.size(-1)) {
-    const torch::Tensor kth = std::get<0>(logits.topk(top_k, -1)).index({torch::indexing::Slice(), -1}).unsqueeze(-1);
-    logits = logits.masked_fill(logits < kth, neg_inf);
-  }
-  if (top_p < 1.0) {
-    auto [sorted, order] = logits.sort(-1, /*descending=*/true);
-    const torch::Tensor cumulative = sorted.softmax(-1).cumsum(-1);
-    // Drop a token when the ones before it already reach p (the first stays).
-    torch::Tensor drop = (cumulative - sorted.softmax(-1)) >= top_p;
-    logits = logits.scatter(-1, order, sorted.masked_fill(drop, neg_inf));
-  }
-  return logits;
-}
 
 // Logits of the last position of every row by running everything again (no
 // cache): the baseline the cache is measured against. `tokens`, `roles`:
@@ -136,6 +121,47 @@ void fill_mask(torch::TensorAccessor<bool, 1> m, GrammarState* grammar, bool use
 
 }  // namespace
 
+torch::Tensor sampling_probabilities(const torch::Tensor& logits, double temperature, int top_k, double top_p) {
+  MESHLM_CHECK(logits.dim() == 2 && temperature > 0, "sampling_probabilities: logits " << logits.sizes()
+                                                                                      << ", temperature " << temperature);
+  const torch::Tensor scores = logits.to(torch::kFloat32).contiguous();
+  const int64_t rows = scores.size(0), vocab = scores.size(1);
+  torch::Tensor probs = torch::zeros({rows, vocab});
+  const float* in = scores.data_ptr<float>();
+  float* out = probs.data_ptr<float>();
+  const float inv_temperature = static_cast<float>(1.0 / temperature);
+  std::vector<int64_t> order(vocab);
+  std::vector<float> z(vocab);
+  std::vector<double> e(vocab);
+  for (int64_t a = 0; a < rows; ++a) {
+    for (int64_t t = 0; t < vocab; ++t) z[t] = in[a * vocab + t] * inv_temperature;
+    for (int64_t t = 0; t < vocab; ++t) order[t] = t;
+    std::stable_sort(order.begin(), order.end(), [&](int64_t x, int64_t y) { return z[x] > z[y]; });
+    // Top-k keeps every score at least the k-th largest (its ties too).
+    int64_t kept = vocab;
+    if (top_k > 0 && top_k < vocab)
+      while (kept > top_k && z[order[kept - 1]] < z[order[top_k - 1]]) --kept;
+    while (kept > 0 && z[order[kept - 1]] == -std::numeric_limits<float>::infinity()) --kept;
+    if (kept == 0) continue;  // nothing allowed: a row of zeros draws token 0, which ends it as invalid
+    // Softmax over the kept scores, in double, largest first.
+    auto softmax = [&](int64_t n) {
+      double sum = 0;
+      for (int64_t i = 0; i < n; ++i) sum += e[i] = std::exp(static_cast<double>(z[order[i]]) - z[order[0]]);
+      for (int64_t i = 0; i < n; ++i) e[i] /= sum;
+    };
+    softmax(kept);
+    // Top-p drops a token once the ones before it reach p (the first stays).
+    if (top_p < 1.0) {
+      double before = 0;
+      int64_t n = 0;
+      while (n < kept && before < top_p) before += e[n++];
+      if (n < kept) softmax(kept = n);
+    }
+    for (int64_t i = 0; i < kept; ++i) out[a * vocab + order[i]] = static_cast<float>(e[i]);
+  }
+  return probs;
+}
+
 torch::Tensor sample_rows(const torch::Tensor& probs, const std::vector<torch::Generator*>& generators) {
   MESHLM_CHECK(probs.dim() == 2 && probs.size(0) == static_cast<int64_t>(generators.size()),
                "sample_rows: " << generators.size() << " generators for probabilities of shape " << probs.sizes());
@@ -205,7 +231,7 @@ std::vector<Generated> generate(MeshLM& model, const Tokenizer& tokenizer, const
     if (options.greedy) {
       next = scores.argmax(-1);
     } else {
-      const torch::Tensor probs = filter_logits(scores / options.temperature, options.top_k, options.top_p).softmax(-1);
+      const torch::Tensor probs = sampling_probabilities(scores, options.temperature, options.top_k, options.top_p);
       std::vector<torch::Generator*> row_gens;
       for (int64_t b : active) row_gens.push_back(&gens[b]);
       next = sample_rows(probs, row_gens);

@@ -193,6 +193,56 @@ TEST_CASE("sample_rows draws the token torch::multinomial draws for each row fro
   CHECK_THROWS_WITH(sample_rows(torch::ones({2, 4}), {}), Catch::Contains("0 generators"));
 }
 
+namespace {
+
+// The sampling distribution by ATen's ops, as generate computed it before
+// sampling_probabilities: the reference it is checked against.
+torch::Tensor aten_sampling_probabilities(const torch::Tensor& scores, double temperature, int top_k, double top_p) {
+  const double neg_inf = -std::numeric_limits<double>::infinity();
+  torch::Tensor logits = scores / temperature;
+  if (top_k > 0 && top_k < logits.size(-1)) {
+    const torch::Tensor kth = std::get<0>(logits.topk(top_k, -1)).index({torch::indexing::Slice(), -1}).unsqueeze(-1);
+    logits = logits.masked_fill(logits < kth, neg_inf);
+  }
+  if (top_p < 1.0) {
+    auto [sorted, order] = logits.sort(-1, /*descending=*/true);
+    const torch::Tensor p = sorted.softmax(-1);
+    logits = logits.scatter(-1, order, sorted.masked_fill((p.cumsum(-1) - p) >= top_p, neg_inf));
+  }
+  return logits.softmax(-1);
+}
+
+}  // namespace
+
+TEST_CASE("sampling_probabilities keeps what ATen's top-k, top-p and softmax keep, within 1e-6", "[generation]") {
+  torch::manual_seed(12);
+  struct Setting {
+    double temperature;
+    int top_k;
+    double top_p;
+  };
+  for (const Setting& st : {Setting{1.0, 50, 0.95}, Setting{0.7, 0, 0.9}, Setting{1.3, 10, 1.0}, Setting{1.0, 0, 1.0},
+                            Setting{1.0, 200, 0.5}, Setting{2.0, 3, 0.99}}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      CAPTURE(st.temperature, st.top_k, st.top_p, trial);
+      torch::Tensor logits = torch::randn({6, 131}) * 3.0;
+      logits.masked_fill_(torch::rand({6, 131}) < 0.5, -std::numeric_limits<float>::infinity());
+      logits.select(1, trial).fill_(2.0f);  // every row keeps a token
+      // Ties at the k-th score; not with top-p, where which of tied tokens
+      // reaches p first is the sort's order, unspecified in ATen.
+      if (st.top_p == 1.0) logits[5] = torch::randint(0, 4, {131}).to(torch::kFloat32);
+      const torch::Tensor got = sampling_probabilities(logits, st.temperature, st.top_k, st.top_p);
+      const torch::Tensor want = aten_sampling_probabilities(logits, st.temperature, st.top_k, st.top_p);
+      CHECK((got - want).abs().max().item<double>() < 1e-6);
+      CHECK(torch::equal(got > 0, want > 0));
+      CHECK((got.sum(1) - 1).abs().max().item<double>() < 1e-6);
+    }
+  }
+  // A row that allows nothing is all 0 (its draw, token 0, ends it as invalid).
+  const torch::Tensor none = torch::full({1, 8}, -std::numeric_limits<float>::infinity());
+  CHECK(torch::equal(sampling_probabilities(none, 1.0, 50, 0.95), torch::zeros({1, 8})));
+}
+
 TEST_CASE("the KV cache grows in place and keeps the rows asked for", "[generation][batch]") {
   LayerCache cache;
   const torch::Tensor k0 = torch::randn({3, 2, 5, 4}), v0 = torch::randn({3, 2, 5, 4});
