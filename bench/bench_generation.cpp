@@ -4,7 +4,9 @@
 // roofline of a decode step: the bytes it must read (weights once per step,
 // each row's keys and values) at the memory bandwidth measured in the same
 // run, and its FLOPs at the rate its path's products run at, measured in the
-// same run (ATen's, or the packed layer's); the CPU's
+// same run (ATen's, or the packed layer's), plus the prefill's share of a
+// step as measured (it is compute, and with distinct clouds it grows with
+// the batch); from it, the ceiling of batch b / batch 1; the CPU's
 // FMA peak (bench/machine_peak.hpp) heads the output, and each step's
 // model arithmetic is printed as a share of it. Each batch runs with ATen's
 // float32 products (BLAS packs the weights at every call) and with weights
@@ -358,7 +360,9 @@ int main(int argc, char** argv) {
       const double bytes = step_weight_bytes(path) + step_kv_bytes(path);
       double& gemm = gemm_rate[path == 7 ? 2 : path & 1];  // autocast's roofline at ATen's float32 rate
       if (gemm == 0) gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn, path & 1, path_type(path));
-      const double roofline_ms = std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3;
+      // The prefill is compute at its measured rate: counted as measured.
+      const double roofline_ms =
+          std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3 + median(prefill[path]);
       const double rate = median(rates[path]);
       if (base[path] == 0) base[path] = rate;
       // The decoder step's arithmetic per second against the FMA peak of its products' type.
@@ -367,6 +371,10 @@ int main(int argc, char** argv) {
       std::printf("%6d %12s %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM %7.1f%%\n", b, path_name(path).c_str(), rate,
                   rate / base[path], b / rate * 1e3, median(raw[path]), roofline_ms, gemm, bytes / 1e6,
                   path_peak > 0 ? 100 * step_gflops / path_peak : 0.0);
+      // How far batching can go here: batch 1's measured step against this roofline.
+      if (b > 1 && base[path] != rate)
+        std::printf("%6d %12s ceiling of x batch1: %.2fx (%d x batch 1's %.2f ms a step / this roofline)\n", b, "",
+                    b * (1e3 / base[path]) / roofline_ms, b, 1e3 / base[path]);
     }
     // The packed paths' steps split into their parts.
     bool prefill_printed[2] = {false, false};  // per weights type, once per batch
@@ -404,6 +412,7 @@ int main(int argc, char** argv) {
   }
   std::printf("(medians of %d runs per batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
               "alone; roofline = max(bytes / bandwidth, FLOPs / the row's own GEMM rate at that batch: ATen's, or "
-              "the packed layer's); of peak: the model step's FLOPs per second against the FMA peak on all cores of its products' type)\n", rounds);
+              "the packed layer's) + the prefill per step as measured (compute); ceiling: how far batch b / batch 1 "
+              "can go against that roofline; of peak: the model step's FLOPs per second against the FMA peak on all cores of its products' type)\n", rounds);
   return 0;
 }
