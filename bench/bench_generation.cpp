@@ -166,11 +166,11 @@ std::pair<double, double> step_parts_ms(MeshLM& model, int64_t b, int64_t prefix
   std::vector<torch::Tensor> ks, vs, pks, pvs;
   const auto type = kv_bfloat16 ? torch::kBFloat16 : torch::kFloat32;
   for (int l = 0; l < c.decoder.layers; ++l) {
-    const int64_t rows = shared ? 1 : b, first = shared ? prefix : 0;
+    const int64_t rows = shared ? 1 : b;
     pks.push_back(torch::randn({rows, heads, prefix, d}).to(type));
     pvs.push_back(torch::randn({rows, heads, prefix, d}).to(type));
-    ks.push_back(torch::randn({b, heads, own + first, d}).to(type).narrow(2, first, own));
-    vs.push_back(torch::randn({b, heads, own + first, d}).to(type).narrow(2, first, own));
+    ks.push_back(torch::randn({b, heads, own, d}).to(type));
+    vs.push_back(torch::randn({b, heads, own, d}).to(type));
     if (!shared) {  // each row's prefix and own positions as one run
       ks.back() = torch::cat({pks.back(), ks.back()}, 2);
       vs.back() = torch::cat({pvs.back(), vs.back()}, 2);

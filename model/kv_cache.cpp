@@ -55,7 +55,6 @@ void LayerCache::share_rows(const torch::Tensor& copy_of) {
   shared_keys_ = keys_.narrow(2, 0, length_);
   shared_values_ = values_.narrow(2, 0, length_);
   shared_of_ = copy_of.to(torch::kLong).contiguous();
-  shared_length_ = length_;
   keys_ = values_ = torch::Tensor();
   length_ = 0;
 }

@@ -33,7 +33,7 @@ class LayerCache {
   // indices), kept once however many rows take them; later positions are
   // each row's own. Once per cache, right after the prefill.
   void share_rows(const torch::Tensor& copy_of);
-  int64_t length() const { return shared_length_ + length_; }
+  int64_t length() const { return (shares_rows() ? shared_keys_.size(2) : 0) + length_; }
   // Views (B, H, length, D) of every position so far in the storage's type
   // (with a shared prefix, gathered into each row's copy).
   std::pair<torch::Tensor, torch::Tensor> positions() const;
@@ -51,7 +51,6 @@ class LayerCache {
   torch::Tensor keys_, values_;  // (B, H, capacity, D)
   int64_t length_ = 0;
   torch::Tensor shared_keys_, shared_values_, shared_of_;
-  int64_t shared_length_ = 0;
   bool bfloat16_ = false;
 };
 

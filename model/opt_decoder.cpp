@@ -22,11 +22,10 @@ OptAttentionImpl::OptAttentionImpl(int hidden, int heads, double dropout, bool f
 torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& key_mask, LayerCache* cache,
                                         const torch::Tensor& sample_ids) {
   const int64_t b = x.size(0), t = x.size(1), hidden = x.size(2), d = hidden / heads_;
-  auto split = [&](const torch::Tensor& y) { return y.view({b, t, heads_, d}).transpose(1, 2); };
   // OPT scales the query projection by head_dim^-0.5 before the product.
-  torch::Tensor q = split(run_linear(q_proj, packed_q_, x) * (1.0 / std::sqrt(static_cast<double>(d))));
-  torch::Tensor k = split(run_linear(k_proj, packed_k_, x));
-  torch::Tensor v = split(run_linear(v_proj, packed_v_, x));
+  torch::Tensor q = split_heads(run_linear(q_proj, packed_q_, x) * (1.0 / std::sqrt(static_cast<double>(d))));
+  torch::Tensor k = split_heads(run_linear(k_proj, packed_k_, x));
+  torch::Tensor v = split_heads(run_linear(v_proj, packed_v_, x));
   if (cache && cache->shares_rows() && t == 1) {
     cache->store(k, v);
     // A decode step of rows sharing a prefix reads it once for all of them.
@@ -52,9 +51,11 @@ torch::Tensor OptAttentionImpl::forward(const torch::Tensor& x, const torch::Ten
 }
 
 void OptAttentionImpl::store_keys(const torch::Tensor& x, LayerCache* cache) {
-  const int64_t b = x.size(0), t = x.size(1), d = x.size(2) / heads_;
-  auto split = [&](const torch::Tensor& y) { return y.view({b, t, heads_, d}).transpose(1, 2); };
-  cache->store(split(run_linear(k_proj, packed_k_, x)), split(run_linear(v_proj, packed_v_, x)));
+  cache->store(split_heads(run_linear(k_proj, packed_k_, x)), split_heads(run_linear(v_proj, packed_v_, x)));
+}
+
+torch::Tensor OptAttentionImpl::split_heads(const torch::Tensor& y) const {
+  return y.view({y.size(0), y.size(1), heads_, y.size(2) / heads_}).transpose(1, 2);
 }
 
 namespace {

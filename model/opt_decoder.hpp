@@ -26,6 +26,9 @@ class OptAttentionImpl : public torch::nn::Module {
   void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
 
  private:
+  // (B, T, hidden) -> (B, heads, T, hidden / heads), a view.
+  torch::Tensor split_heads(const torch::Tensor& y) const;
+
   int heads_;
   double dropout_;
   bool fused_;
