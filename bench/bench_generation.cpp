@@ -311,7 +311,17 @@ int main(int argc, char** argv) {
   auto path_type = [](int path) { return path & 4 ? torch::kBFloat16 : torch::kFloat32; };
   std::printf("%6s %12s %12s %9s %12s %12s %12s %12s %10s %8s\n", "batch", "path", "tokens/s", "x batch1", "ms/step",
               "model ms", "roofline ms", "GEMM GF/s", "bytes/step", "of peak");
-  double base[kPaths] = {};
+  // Every batch's prefix first, then the rounds with the batches taking
+  // turns inside each, so that batch b and the first batch are measured
+  // minutes apart at most: this machine's memory bandwidth drifted by a
+  // third from one minute to the next (AMD EPYC, 2026-12-25), and measured
+  // one after the other their ratio moved with it.
+  struct Batch {
+    int b;
+    torch::Tensor prefix;
+    std::vector<double> rates[kPaths], raw[kPaths], prefill[kPaths];  // per round
+  };
+  std::vector<Batch> runs;
   for (int b : batches) {
     // One cloud: encoded once and its prefix repeated, as MeshGenerator
     // does for a shape's candidates (a batch of equal clouds does not encode
@@ -323,11 +333,15 @@ int main(int argc, char** argv) {
     const torch::Tensor prefix_t = model->encode_prefix(clouds).expand({b, -1, -1}).contiguous();
     std::printf("%6d %12s encoding %lld clouds of 256 points: %.1f ms\n", b, "", static_cast<long long>(encoded),
                 seconds_since(encode_start) * 1e3);
-    SamplingOptions opt;
-    // No eos: every row decodes `tokens` tokens, so a batch is b x tokens.
-    opt.max_tokens = opt.min_tokens = tokens;
-    std::vector<double> rates[kPaths], raw[kPaths], prefill[kPaths];  // per path, alternating round by round
-    for (int r = 0; r < rounds; ++r) {
+    runs.push_back({b, prefix_t, {}, {}, {}});
+  }
+  SamplingOptions opt;
+  // No eos: every row decodes `tokens` tokens, so a batch is b x tokens.
+  opt.max_tokens = opt.min_tokens = tokens;
+  std::vector<double> bandwidths = {bandwidth};  // at the start and in each round: the rooflines take their median
+  for (int r = 0; r < rounds; ++r) {
+    bandwidths.push_back(read_gbytes_per_s());
+    for (Batch& run : runs) {
       for (int path = 0; path < kPaths; ++path) {
         if (!path_on(path)) continue;
         opt.seed = static_cast<uint64_t>(r);
@@ -337,16 +351,29 @@ int main(int argc, char** argv) {
         // Packed as a loaded model is: generate's own scope then packs nothing.
         const PackedWeightsScope loaded(*model->transformer, path & 1, path_type(path));
         const auto t0 = Clock::now();
-        const std::vector<Generated> out = generate(model, *tokenizer, prefix_t, opt);
+        const std::vector<Generated> out = generate(model, *tokenizer, run.prefix, opt);
         const double s = seconds_since(t0);
         long n = 0;
         for (const Generated& g : out) n += g.steps;
-        rates[path].push_back(n / s);
-        const RawStep step = raw_step_ms(model, prefix_t, tokens, path & 1, path & 2, path_type(path), path == 6, same_cloud);
-        raw[path].push_back(step.ms);
-        prefill[path].push_back(step.prefill_ms);
+        run.rates[path].push_back(n / s);
+        const RawStep step =
+            raw_step_ms(model, run.prefix, tokens, path & 1, path & 2, path_type(path), path == 6, same_cloud);
+        run.raw[path].push_back(step.ms);
+        run.prefill[path].push_back(step.prefill_ms);
       }
     }
+  }
+  std::printf("read bandwidth at the start and in each round:");
+  for (double g : bandwidths) std::printf(" %.1f", g);
+  const double round_bandwidth = median(bandwidths);
+  std::printf(" GB/s; the rooflines take their median, %.1f\n", round_bandwidth);
+  double base_roofline[kPaths] = {};  // the first batch's, ms a step
+  for (const Batch& run : runs) {
+    const int b = run.b;
+    const auto& rates = run.rates;
+    const auto& raw = run.raw;
+    const auto& prefill = run.prefill;
+    const Batch& first = runs.front();
     const double flops = 2.0 * static_cast<double>(params - embedding) * b + 4.0 * b * mean_length * d * layers;
     // Bytes of the weights a step reads: every one but the embeddings' unused rows, once.
     const auto step_weight_bytes = [&](int path) { return static_cast<double>(weight_bytes - embedding * 4) * (path == 7 ? 0.5 : 1); };
@@ -362,19 +389,27 @@ int main(int argc, char** argv) {
       if (gemm == 0) gemm = gemm_gflops(b, c.decoder.hidden, c.decoder.ffn, path & 1, path_type(path));
       // The prefill is compute at its measured rate: counted as measured.
       const double roofline_ms =
-          std::max(bytes / (bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3 + median(prefill[path]);
+          std::max(bytes / (round_bandwidth * 1e9), flops / (gemm * 1e9)) * 1e3 + median(prefill[path]);
       const double rate = median(rates[path]);
-      if (base[path] == 0) base[path] = rate;
+      std::vector<double> against_first;  // round by round: the batches ran side by side
+      for (int r = 0; r < rounds; ++r) against_first.push_back(rates[path][r] / first.rates[path][r]);
+      if (&run == &first) base_roofline[path] = roofline_ms;
       // The decoder step's arithmetic per second against the FMA peak of its products' type.
       const double step_gflops = flops / (median(raw[path]) * 1e-3) / 1e9;
       const double path_peak = path & 4 ? peak.bfloat16_all_cores : peak.float32_all_cores;
       std::printf("%6d %12s %12.1f %9.2f %12.2f %12.2f %12.2f %12.1f %9.0fM %7.1f%%\n", b, path_name(path).c_str(), rate,
-                  rate / base[path], b / rate * 1e3, median(raw[path]), roofline_ms, gemm, bytes / 1e6,
+                  median(against_first), b / rate * 1e3, median(raw[path]), roofline_ms, gemm, bytes / 1e6,
                   path_peak > 0 ? 100 * step_gflops / path_peak : 0.0);
-      // How far batching can go here: batch 1's measured step against this roofline.
-      if (b > 1 && base[path] != rate)
-        std::printf("%6d %12s ceiling of x batch1: %.2fx (%d x batch 1's %.2f ms a step / this roofline)\n", b, "",
-                    b * (1e3 / base[path]) / roofline_ms, b, 1e3 / base[path]);
+      // How far batching can go here: the first batch's measured step, and
+      // its roofline, against this roofline. Only the first is above the
+      // second where the first batch runs slower than its own roofline.
+      if (&run != &first) {
+        const double first_ms = first.b / median(first.rates[path]) * 1e3;
+        std::printf("%6d %12s ceiling of x batch%d: %.2fx (%d x its measured %.2f ms a step / this roofline), "
+                    "%.2fx (against its roofline, %.2f ms)\n",
+                    b, "", first.b, b * first_ms / first.b / roofline_ms, b / first.b, first_ms,
+                    b * base_roofline[path] / first.b / roofline_ms, base_roofline[path]);
+      }
     }
     // The packed paths' steps split into their parts.
     bool prefill_printed[2] = {false, false};  // per weights type, once per batch
@@ -410,9 +445,10 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("(medians of %d runs per batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
+  std::printf("(medians of %d rounds, each running every batch in turn; x batch1: the median of the rounds' ratios to "
+              "the first batch; ms/step = batch / tokens/s of generate; model ms: the decoder's cached step "
               "alone; roofline = max(bytes / bandwidth, FLOPs / the row's own GEMM rate at that batch: ATen's, or "
               "the packed layer's) + the prefill per step as measured (compute); ceiling: how far batch b / batch 1 "
-              "can go against that roofline; of peak: the model step's FLOPs per second against the FMA peak on all cores of its products' type)\n", rounds);
+              "can go against that roofline, from batch 1 as measured and from batch 1 at its own roofline; of peak: the model step's FLOPs per second against the FMA peak on all cores of its products' type)\n", rounds);
   return 0;
 }
