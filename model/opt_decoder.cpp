@@ -123,17 +123,20 @@ torch::Tensor OptDecoderImpl::embed(const torch::Tensor& tokens, const torch::Te
 }
 
 torch::Tensor OptDecoderImpl::with_embeddings(const torch::Tensor& x, const torch::Tensor& segment,
-                                              const torch::Tensor& positions, KVCache* cache) {
-  if (cache && cache->layers.empty()) {
-    cache->layers.resize(layers->size());
-    for (LayerCache& l : cache->layers) l.set_bfloat16(cache->bfloat16);
-  }
+                                              const torch::Tensor& positions) {
   return x + cond_embed(segment) + embed_positions(positions + 2);
+}
+
+void OptDecoderImpl::size_cache(KVCache* cache) const {
+  if (!cache || !cache->layers.empty()) return;
+  cache->layers.resize(layers->size());
+  for (LayerCache& l : cache->layers) l.set_bfloat16(cache->bfloat16);
 }
 
 torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions,
                                       const torch::Tensor& key_mask, KVCache* cache, const torch::Tensor& sample_ids) {
-  x = with_embeddings(x, segment, positions, cache);
+  size_cache(cache);
+  x = with_embeddings(x, segment, positions);
   for (std::size_t i = 0; i < layers->size(); ++i)
     x = layers[i]->as<OptLayer>()->forward(x, key_mask, cache ? &cache->layers[i] : nullptr, sample_ids);
   if (pre_ln_) x = final_layer_norm(x);
@@ -141,7 +144,8 @@ torch::Tensor OptDecoderImpl::forward(torch::Tensor x, const torch::Tensor& segm
 }
 
 void OptDecoderImpl::prefill(torch::Tensor x, const torch::Tensor& segment, const torch::Tensor& positions, KVCache* cache) {
-  x = with_embeddings(x, segment, positions, cache);
+  size_cache(cache);
+  x = with_embeddings(x, segment, positions);
   const std::size_t last = layers->size() - 1;
   for (std::size_t i = 0; i < last; ++i) x = layers[i]->as<OptLayer>()->forward(x, {}, &cache->layers[i]);
   layers[last]->as<OptLayer>()->store_keys(x, &cache->layers[last]);

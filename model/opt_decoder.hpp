@@ -80,9 +80,10 @@ class OptDecoderImpl : public torch::nn::Module {
   void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
 
  private:
-  // x plus its segment and position embeddings; sizes an empty cache.
-  torch::Tensor with_embeddings(const torch::Tensor& x, const torch::Tensor& segment, const torch::Tensor& positions,
-                                KVCache* cache);
+  // x plus its segment and position embeddings.
+  torch::Tensor with_embeddings(const torch::Tensor& x, const torch::Tensor& segment, const torch::Tensor& positions);
+  // An empty cache gets one LayerCache per layer, in the cache's storage type.
+  void size_cache(KVCache* cache) const;
 
   int hidden_;
   bool pre_ln_;
