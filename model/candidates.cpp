@@ -94,6 +94,7 @@ std::vector<CandidateSet> generate_candidates(MeshGenerator& generator, const st
     }
     results[b] = generator.generate_batch(batch, batch_faces, sampling, batch_references);
   };
+  generator.pack_for(options);  // with every intra-op thread, before the decoding threads split them
   decode_in_parallel(batches, batches_at_once(options), decode);
   for (std::size_t b = 0; b < batches; ++b)
     for (std::size_t j = 0; j < results[b].size(); ++j)

@@ -17,6 +17,7 @@ struct MeshGenerator::State {
   // asks for them, for every later one of the same products (declared after
   // the model: dropped first).
   std::unique_ptr<PackedWeightsScope> packed;
+  std::unique_ptr<PackedEncoderScope> packed_encoder;  // with bfloat16 weights only
   torch::ScalarType packed_type = torch::kFloat32;
   std::mutex packing;  // generate_batch may run on several threads at once
 };
@@ -43,6 +44,28 @@ MeshGenerationResult MeshGenerator::generate_from_encoder_input(const PointCloud
   return generate_batch({normalized}, {faces}, options).front();
 }
 
+void MeshGenerator::pack_for(const SamplingOptions& options) {
+  torch::NoGradGuard no_grad;
+  // Concurrent calls share the options (generate_candidates' batches), so
+  // only the first packs; none drops what another is using.
+  std::lock_guard<std::mutex> lock(state_->packing);
+  const bool bfloat16_weights = packed_bfloat16(options);
+  const torch::ScalarType type = bfloat16_weights ? torch::kBFloat16 : torch::kFloat32;
+  if (!options.packed_weights || (options.bfloat16 && !bfloat16_weights)) {
+    state_->packed.reset();  // ATen's products asked for
+    state_->packed_encoder.reset();
+  } else if (!state_->packed || state_->packed_type != type) {
+    state_->packed.reset();
+    state_->packed_encoder.reset();
+    state_->packed = std::make_unique<PackedWeightsScope>(*state_->model->transformer, true, type);
+    // The encoder's float32 products need no packed copy (rows_linear);
+    // its bfloat16 ones read one, packed once per load like the decoder's.
+    if (bfloat16_weights)
+      state_->packed_encoder = std::make_unique<PackedEncoderScope>(*state_->model->point_encoder->shape(), type);
+    state_->packed_type = type;
+  }
+}
+
 std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vector<PointCloud>& inputs,
                                                                 const std::vector<int>& faces, const SamplingOptions& options,
                                                                 const std::vector<QuantizedMesh>& references) {
@@ -53,20 +76,7 @@ std::vector<MeshGenerationResult> MeshGenerator::generate_batch(const std::vecto
                    << references.size() << " for " << inputs.size() << " inputs");
   if (inputs.empty()) return {};
   torch::NoGradGuard no_grad;
-  {
-    // Concurrent calls share the options (generate_candidates' batches), so
-    // only the first packs; none drops what another is using.
-    std::lock_guard<std::mutex> lock(state_->packing);
-    const bool bfloat16_weights = packed_bfloat16(options);
-    const torch::ScalarType type = bfloat16_weights ? torch::kBFloat16 : torch::kFloat32;
-    if (!options.packed_weights || (options.bfloat16 && !bfloat16_weights)) {
-      state_->packed.reset();  // ATen's products asked for
-    } else if (!state_->packed || state_->packed_type != type) {
-      state_->packed.reset();
-      state_->packed = std::make_unique<PackedWeightsScope>(*state_->model->transformer, true, type);
-      state_->packed_type = type;
-    }
-  }
+  pack_for(options);
   // Each prefix encoded on its own: the same numbers as one at a time, and
   // clouds of different sizes need no padding. An input equal to an earlier
   // one (a shape's candidates) takes that one's encoding.

@@ -53,6 +53,10 @@ class MeshGenerator {
   std::vector<MeshGenerationResult> generate_batch(const std::vector<PointCloud>& encoder_inputs, const std::vector<int>& faces,
                                                    const SamplingOptions& options,
                                                    const std::vector<QuantizedMesh>& references = {});
+  // The weights packed as `options` asks (once per load; generate_batch does
+  // it too), here on the calling thread's intra-op threads: callers that
+  // decode on several threads at once pack first, before each has one.
+  void pack_for(const SamplingOptions& options);
 
  private:
   struct State;

@@ -58,17 +58,11 @@ torch::Tensor OptAttentionImpl::split_heads(const torch::Tensor& y) const {
   return y.view({y.size(0), y.size(1), heads_, y.size(2) / heads_}).transpose(1, 2);
 }
 
-namespace {
-std::shared_ptr<const PackedLinear> packed_if(bool on, torch::ScalarType type, const nn::Linear& layer) {
-  return on ? pack_linear(layer, type) : nullptr;
-}
-}  // namespace
-
 void OptAttentionImpl::set_packed(bool on, torch::ScalarType type) {
-  packed_q_ = packed_if(on, type, q_proj);
-  packed_k_ = packed_if(on, type, k_proj);
-  packed_v_ = packed_if(on, type, v_proj);
-  packed_out_ = packed_if(on, type, out_proj);
+  packed_q_ = pack_linear_if(on, q_proj, type);
+  packed_k_ = pack_linear_if(on, k_proj, type);
+  packed_v_ = pack_linear_if(on, v_proj, type);
+  packed_out_ = pack_linear_if(on, out_proj, type);
 }
 
 OptLayerImpl::OptLayerImpl(const DecoderConfig& c) : pre_ln_(c.pre_layer_norm), dropout_(c.dropout) {
@@ -98,8 +92,8 @@ void OptLayerImpl::store_keys(const torch::Tensor& x, LayerCache* cache) {
 
 void OptLayerImpl::set_packed(bool on, torch::ScalarType type) {
   self_attn->set_packed(on, type);
-  packed_fc1_ = packed_if(on, type, fc1);
-  packed_fc2_ = packed_if(on, type, fc2);
+  packed_fc1_ = pack_linear_if(on, fc1, type);
+  packed_fc2_ = pack_linear_if(on, fc2, type);
 }
 
 void OptDecoderImpl::set_packed(bool on, torch::ScalarType type) {

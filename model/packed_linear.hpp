@@ -45,6 +45,10 @@ class PackedLinear {
 // A snapshot of `layer` packed as `type` (nullptr when packing would not
 // help here, or no kernel reads bfloat16 weights on this CPU).
 std::shared_ptr<const PackedLinear> pack_linear(const torch::nn::Linear& layer, torch::ScalarType type = torch::kFloat32);
+// pack_linear when `on`, else nullptr: a module's set_packed(false) drops its copies.
+inline std::shared_ptr<const PackedLinear> pack_linear_if(bool on, const torch::nn::Linear& layer, torch::ScalarType type) {
+  return on ? pack_linear(layer, type) : nullptr;
+}
 
 // `layer`'s product in float32 without autocast: through `packed` when it
 // is set and nothing records gradients, through the step's packed weights
@@ -54,10 +58,13 @@ torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<c
                          const torch::Tensor& x);
 
 // `layer` for an encoder's many rows (a cloud's points or latents, once per
-// cloud): without autograd, float32, on oneDNN's brgemm against the
-// layer's own weights (nothing to pack: its rows dwarf the weights) where
-// that kernel runs, not on BLAS's AVX2 kernel; under autograd, run_linear.
-torch::Tensor rows_linear(const torch::nn::Linear& layer, const torch::Tensor& x);
+// cloud): without autograd, float32, through `packed` when it is set
+// (bfloat16 weights: PackedEncoderScope), else on oneDNN's brgemm against
+// the layer's own weights (nothing to pack for float32: its rows dwarf the
+// weights) where that kernel runs, not on BLAS's AVX2 kernel; under
+// autograd, run_linear.
+torch::Tensor rows_linear(const torch::nn::Linear& layer, const torch::Tensor& x,
+                          const std::shared_ptr<const PackedLinear>& packed = nullptr);
 
 // a (M, K) times b (K, N), float32, either possibly transposed views, for
 // products of two activations (a weight's gradient, dy^T x): on oneDNN's

@@ -31,9 +31,14 @@ PerceiverSelfAttentionImpl::PerceiverSelfAttentionImpl(int width, int heads, boo
 torch::Tensor PerceiverSelfAttentionImpl::forward(const torch::Tensor& x) {
   const int64_t b = x.size(0), t = x.size(1), width = x.size(2), d = width / heads_;
   // (B, T, H, 3D) split into q, k, v of (B, T, H, D), then heads first.
-  std::vector<torch::Tensor> qkv = rows_linear(c_qkv, x).view({b, t, heads_, 3 * d}).split(d, -1);
+  std::vector<torch::Tensor> qkv = rows_linear(c_qkv, x, packed_qkv_).view({b, t, heads_, 3 * d}).split(d, -1);
   torch::Tensor out = perceiver_attention(qkv[0].transpose(1, 2), qkv[1].transpose(1, 2), qkv[2].transpose(1, 2));
-  return rows_linear(c_proj, out.transpose(1, 2).reshape({b, t, width}));
+  return rows_linear(c_proj, out.transpose(1, 2).reshape({b, t, width}), packed_proj_);
+}
+
+void PerceiverSelfAttentionImpl::set_packed(bool on, torch::ScalarType type) {
+  packed_qkv_ = pack_linear_if(on, c_qkv, type);
+  packed_proj_ = pack_linear_if(on, c_proj, type);
 }
 
 PerceiverCrossAttentionImpl::PerceiverCrossAttentionImpl(int width, int heads, bool qkv_bias) : heads_(heads) {
@@ -44,10 +49,16 @@ PerceiverCrossAttentionImpl::PerceiverCrossAttentionImpl(int width, int heads, b
 
 torch::Tensor PerceiverCrossAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& data) {
   const int64_t b = x.size(0), t = x.size(1), width = x.size(2), d = width / heads_, n = data.size(1);
-  torch::Tensor q = rows_linear(c_q, x).view({b, t, heads_, d}).transpose(1, 2);
-  std::vector<torch::Tensor> kv = rows_linear(c_kv, data).view({b, n, heads_, 2 * d}).split(d, -1);
+  torch::Tensor q = rows_linear(c_q, x, packed_q_).view({b, t, heads_, d}).transpose(1, 2);
+  std::vector<torch::Tensor> kv = rows_linear(c_kv, data, packed_kv_).view({b, n, heads_, 2 * d}).split(d, -1);
   torch::Tensor out = perceiver_attention(q, kv[0].transpose(1, 2), kv[1].transpose(1, 2));
-  return rows_linear(c_proj, out.transpose(1, 2).reshape({b, t, width}));
+  return rows_linear(c_proj, out.transpose(1, 2).reshape({b, t, width}), packed_proj_);
+}
+
+void PerceiverCrossAttentionImpl::set_packed(bool on, torch::ScalarType type) {
+  packed_q_ = pack_linear_if(on, c_q, type);
+  packed_kv_ = pack_linear_if(on, c_kv, type);
+  packed_proj_ = pack_linear_if(on, c_proj, type);
 }
 
 PerceiverMlpImpl::PerceiverMlpImpl(int width) {
@@ -56,7 +67,12 @@ PerceiverMlpImpl::PerceiverMlpImpl(int width) {
 }
 
 torch::Tensor PerceiverMlpImpl::forward(const torch::Tensor& x) {
-  return rows_linear(c_proj, torch::gelu(rows_linear(c_fc, x)));
+  return rows_linear(c_proj, torch::gelu(rows_linear(c_fc, x, packed_fc_)), packed_proj_);
+}
+
+void PerceiverMlpImpl::set_packed(bool on, torch::ScalarType type) {
+  packed_fc_ = pack_linear_if(on, c_fc, type);
+  packed_proj_ = pack_linear_if(on, c_proj, type);
 }
 
 ResidualAttentionBlockImpl::ResidualAttentionBlockImpl(int width, int heads, bool qkv_bias) {
@@ -69,6 +85,11 @@ ResidualAttentionBlockImpl::ResidualAttentionBlockImpl(int width, int heads, boo
 torch::Tensor ResidualAttentionBlockImpl::forward(torch::Tensor x) {
   x = x + attn(ln_1(x));
   return x + mlp(ln_2(x));
+}
+
+void ResidualAttentionBlockImpl::set_packed(bool on, torch::ScalarType type) {
+  attn->set_packed(on, type);
+  mlp->set_packed(on, type);
 }
 
 ResidualCrossAttentionBlockImpl::ResidualCrossAttentionBlockImpl(int width, int heads, bool qkv_bias) {
@@ -84,6 +105,11 @@ torch::Tensor ResidualCrossAttentionBlockImpl::forward(torch::Tensor x, const to
   return x + mlp(ln_3(x));
 }
 
+void ResidualCrossAttentionBlockImpl::set_packed(bool on, torch::ScalarType type) {
+  attn->set_packed(on, type);
+  mlp->set_packed(on, type);
+}
+
 PerceiverTransformerImpl::PerceiverTransformerImpl(int width, int heads, int layers, bool qkv_bias) {
   resblocks = register_module("resblocks", nn::ModuleList());
   for (int i = 0; i < layers; ++i) resblocks->push_back(ResidualAttentionBlock(width, heads, qkv_bias));
@@ -92,6 +118,10 @@ PerceiverTransformerImpl::PerceiverTransformerImpl(int width, int heads, int lay
 torch::Tensor PerceiverTransformerImpl::forward(torch::Tensor x) {
   for (const auto& block : *resblocks) x = block->as<ResidualAttentionBlock>()->forward(x);
   return x;
+}
+
+void PerceiverTransformerImpl::set_packed(bool on, torch::ScalarType type) {
+  for (const auto& block : *resblocks) block->as<ResidualAttentionBlock>()->set_packed(on, type);
 }
 
 CrossAttentionEncoderImpl::CrossAttentionEncoderImpl(const EncoderConfig& c)
@@ -131,7 +161,8 @@ torch::Tensor CrossAttentionEncoderImpl::forward(const torch::Tensor& points) {
   using torch::indexing::Slice;
   const torch::Tensor xyz = points.index({"...", Slice(0, 3)});
   const torch::Tensor normals = points.index({"...", Slice(3, 6)});
-  const torch::Tensor data = rows_linear(input_proj, torch::cat({fourier_features(xyz, num_freqs_, include_pi_), normals}, -1));
+  const torch::Tensor data =
+      rows_linear(input_proj, torch::cat({fourier_features(xyz, num_freqs_, include_pi_), normals}, -1), packed_input_proj_);
   torch::Tensor latents = query.unsqueeze(0).expand({points.size(0), query.size(0), query.size(1)});
   if (point_queries_) {
     const int64_t k = query.size(0) - 1;  // the shape-embedding query stays learned
@@ -143,6 +174,12 @@ torch::Tensor CrossAttentionEncoderImpl::forward(const torch::Tensor& points) {
   }
   latents = self_attn(cross_attn(latents, data));
   return ln_post(latents);
+}
+
+void CrossAttentionEncoderImpl::set_packed(bool on, torch::ScalarType type) {
+  packed_input_proj_ = pack_linear_if(on, input_proj, type);
+  cross_attn->set_packed(on, type);
+  self_attn->set_packed(on, type);
 }
 
 CrossAttentionDecoderImpl::CrossAttentionDecoderImpl(const EncoderConfig& c)
@@ -191,6 +228,13 @@ ShapePerceiverImpl::ShapePerceiverImpl(const EncoderConfig& c) : embed_dim_(c.em
 }
 
 torch::Tensor ShapePerceiverImpl::encode_latents(const torch::Tensor& points) { return encoder(points); }
+
+void ShapePerceiverImpl::set_packed(bool on, torch::ScalarType type) {
+  encoder->set_packed(on, type);
+  transformer->set_packed(on, type);
+  packed_ = on;
+  packed_type_ = type;
+}
 
 ShapePosterior ShapePerceiverImpl::posterior(const torch::Tensor& latents) {
   using torch::indexing::Slice;

@@ -7,7 +7,10 @@
 
 #include <torch/torch.h>
 
+#include <memory>
+
 #include "model/model_config.hpp"
+#include "model/packed_linear.hpp"
 
 namespace meshlm {
 
@@ -18,10 +21,12 @@ class PerceiverSelfAttentionImpl : public torch::nn::Module {
  public:
   PerceiverSelfAttentionImpl(int width, int heads, bool qkv_bias);
   torch::Tensor forward(const torch::Tensor& x);
+  void set_packed(bool on, torch::ScalarType type);
 
  private:
   int heads_;
   torch::nn::Linear c_qkv{nullptr}, c_proj{nullptr};
+  std::shared_ptr<const PackedLinear> packed_qkv_, packed_proj_;
 };
 TORCH_MODULE(PerceiverSelfAttention);
 
@@ -29,10 +34,12 @@ class PerceiverCrossAttentionImpl : public torch::nn::Module {
  public:
   PerceiverCrossAttentionImpl(int width, int heads, bool qkv_bias);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& data);
+  void set_packed(bool on, torch::ScalarType type);
 
  private:
   int heads_;
   torch::nn::Linear c_q{nullptr}, c_kv{nullptr}, c_proj{nullptr};
+  std::shared_ptr<const PackedLinear> packed_q_, packed_kv_, packed_proj_;
 };
 TORCH_MODULE(PerceiverCrossAttention);
 
@@ -41,9 +48,11 @@ class PerceiverMlpImpl : public torch::nn::Module {
  public:
   explicit PerceiverMlpImpl(int width);
   torch::Tensor forward(const torch::Tensor& x);
+  void set_packed(bool on, torch::ScalarType type);
 
  private:
   torch::nn::Linear c_fc{nullptr}, c_proj{nullptr};
+  std::shared_ptr<const PackedLinear> packed_fc_, packed_proj_;
 };
 TORCH_MODULE(PerceiverMlp);
 
@@ -52,6 +61,7 @@ class ResidualAttentionBlockImpl : public torch::nn::Module {
  public:
   ResidualAttentionBlockImpl(int width, int heads, bool qkv_bias);
   torch::Tensor forward(torch::Tensor x);
+  void set_packed(bool on, torch::ScalarType type);
 
  private:
   PerceiverSelfAttention attn{nullptr};
@@ -65,6 +75,7 @@ class PerceiverTransformerImpl : public torch::nn::Module {
  public:
   PerceiverTransformerImpl(int width, int heads, int layers, bool qkv_bias);
   torch::Tensor forward(torch::Tensor x);
+  void set_packed(bool on, torch::ScalarType type);
 
  private:
   torch::nn::ModuleList resblocks;
@@ -76,6 +87,7 @@ class ResidualCrossAttentionBlockImpl : public torch::nn::Module {
  public:
   ResidualCrossAttentionBlockImpl(int width, int heads, bool qkv_bias);
   torch::Tensor forward(torch::Tensor x, const torch::Tensor& data);
+  void set_packed(bool on, torch::ScalarType type);
 
  private:
   PerceiverCrossAttention attn{nullptr};
@@ -99,6 +111,7 @@ class CrossAttentionEncoderImpl : public torch::nn::Module {
   explicit CrossAttentionEncoderImpl(const EncoderConfig& c);
   // points: (B, P, 6) xyz + normal -> (B, 1 + num_latents, width)
   torch::Tensor forward(const torch::Tensor& points);
+  void set_packed(bool on, torch::ScalarType type);
 
  private:
   int num_freqs_;
@@ -106,6 +119,7 @@ class CrossAttentionEncoderImpl : public torch::nn::Module {
   bool point_queries_;
   torch::Tensor query;
   torch::nn::Linear input_proj{nullptr};
+  std::shared_ptr<const PackedLinear> packed_input_proj_;
   ResidualCrossAttentionBlock cross_attn{nullptr};
   PerceiverTransformer self_attn{nullptr};
   torch::nn::LayerNorm ln_post{nullptr};
@@ -154,9 +168,18 @@ class ShapePerceiverImpl : public torch::nn::Module {
   bool has_occupancy_decoder() const { return !geo_decoder.is_empty(); }
   // queries (B, Q, 3) in the encoder's frame, decoded latents -> logits (B, Q).
   torch::Tensor query_occupancy(const torch::Tensor& queries, const torch::Tensor& decoded);
+  // The linears that encode_latents and to_shape_latents run with many rows
+  // (the encoder's and the latent transformer's) on snapshots of their
+  // weights packed as `type` (PackedLinear), without gradients; off drops
+  // them. PackedEncoderScope below holds them for a generator's life.
+  void set_packed(bool on, torch::ScalarType type = torch::kFloat32);
+  bool packed() const { return packed_; }
+  torch::ScalarType packed_type() const { return packed_type_; }
 
  private:
   int embed_dim_;
+  bool packed_ = false;
+  torch::ScalarType packed_type_ = torch::kFloat32;
   CrossAttentionEncoder encoder{nullptr};
   torch::nn::Linear pre_kl{nullptr}, post_kl{nullptr};
   PerceiverTransformer transformer{nullptr};
@@ -178,5 +201,21 @@ struct PointEncoderImpl : torch::nn::Module {
   ShapeModelHolder model;
 };
 TORCH_MODULE(PointEncoder);
+
+// While it lives, the shape encoder's products run on its weights packed as
+// `type`, taken here and dropped on the way out (the weights may not change
+// in between). MeshGenerator holds one under --bf16 on a CPU with bfloat16
+// units: opt-125m's encoder (170M weights) took as long for a cloud as
+// batch 16 took to decode it 256 tokens, in float32 at 86% of the FMA peak.
+class PackedEncoderScope {
+ public:
+  PackedEncoderScope(ShapePerceiverImpl& shape, torch::ScalarType type) : shape_(shape) { shape_.set_packed(true, type); }
+  ~PackedEncoderScope() { shape_.set_packed(false); }
+  PackedEncoderScope(const PackedEncoderScope&) = delete;
+  PackedEncoderScope& operator=(const PackedEncoderScope&) = delete;
+
+ private:
+  ShapePerceiverImpl& shape_;
+};
 
 }  // namespace meshlm

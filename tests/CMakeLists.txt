@@ -89,9 +89,9 @@ add_test(NAME avx512f:decode-attention-kernel
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh cpu:avx512f $<TARGET_FILE:meshlm_model_tests> [avx512f])
 set_tests_properties(avx512f:decode-attention-kernel PROPERTIES SKIP_RETURN_CODE 77)
 # oneDNN's bfloat16 brgemm on the CPU's own bfloat16 units (AVX512_BF16, which AMX CPUs have too).
-add_test(NAME avx512-bf16:packed-bfloat16-linear,bf16-generation-on-packed-weights
+add_test(NAME avx512-bf16:packed-bfloat16-linear,bf16-generation-on-packed-weights,bf16-packed-encoder
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh cpu:avx512_bf16 $<TARGET_FILE:meshlm_model_tests> [brgemm-bf16])
-set_tests_properties(avx512-bf16:packed-bfloat16-linear,bf16-generation-on-packed-weights PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(avx512-bf16:packed-bfloat16-linear,bf16-generation-on-packed-weights,bf16-packed-encoder PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the-other
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_or_skip.sh netns $<TARGET_FILE:meshlm_model_tests> [netns])
 set_tests_properties(netns-two-hosts:data-parallel-losses,dead-or-silent-host-stops-the-other

@@ -325,12 +325,39 @@ TEST_CASE("bfloat16 packed weights: --bf16 generation on them, near float32's lo
   opt.bfloat16 = false;
   const auto wide = generator.generate_batch(inputs, {-1}, opt);
   CHECK(generator.model()->transformer->packed_type() == torch::kFloat32);
+  CHECK_FALSE(generator.model()->point_encoder->shape()->packed());  // float32 encodes on the layers' own weights
   opt.bfloat16 = true;
   const auto bf16 = generator.generate_batch(inputs, {-1}, opt);
   CHECK(generator.model()->transformer->packed());
   CHECK(generator.model()->transformer->packed_type() == torch::kBFloat16);
+  CHECK(generator.model()->point_encoder->shape()->packed());
+  CHECK(generator.model()->point_encoder->shape()->packed_type() == torch::kBFloat16);
   CHECK(generator.generate_batch(inputs, {-1}, opt)[0].generated.tokens == bf16[0].generated.tokens);
   opt.bfloat16 = false;
   CHECK(generator.generate_batch(inputs, {-1}, opt)[0].generated.tokens == wide[0].generated.tokens);
   CHECK(generator.model()->transformer->packed_type() == torch::kFloat32);
+  CHECK_FALSE(generator.model()->point_encoder->shape()->packed());
+}
+
+TEST_CASE("bfloat16 packed encoder: the prefix near float32's, not equal, and float32's bit for bit after the scope",
+          "[.brgemm-bf16][packed]") {
+  REQUIRE(packed_bfloat16_available());
+  torch::manual_seed(9);
+  ModelConfig c = test::tiny_model_config("amt", 16, 60);
+  MeshLM model(c);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor cloud = torch::rand({2, 300, 6}) - 0.5;
+  const torch::Tensor full = model->encode_prefix(cloud);
+  ShapePerceiverImpl& shape = *model->point_encoder->shape();
+  {
+    PackedEncoderScope scope(shape, torch::kBFloat16);
+    CHECK(shape.packed());
+    const torch::Tensor narrow = model->encode_prefix(cloud);
+    CHECK(narrow.scalar_type() == torch::kFloat32);
+    test::check_near_not_equal(narrow, full, 0.05);
+    CHECK(torch::equal(model->encode_prefix(cloud), narrow));  // the same rounding each time
+  }
+  CHECK_FALSE(shape.packed());
+  CHECK(torch::equal(model->encode_prefix(cloud), full));
 }
