@@ -289,13 +289,21 @@ TEST_CASE("bfloat16 packed linear: equals a float64 product of the rounded input
   }
 }
 
+namespace {
+// The bfloat16 tests' model: tiny, seeded, in eval mode.
+MeshLM seeded_tiny_model(uint64_t seed, const ModelConfig& c) {
+  torch::manual_seed(seed);
+  MeshLM model(c);
+  model->eval();
+  return model;
+}
+}  // namespace
+
 TEST_CASE("bfloat16 packed weights: --bf16 generation on them, near float32's logits, reproducible, dropped after",
           "[.brgemm-bf16][generation]") {
   REQUIRE(packed_bfloat16_available());
-  torch::manual_seed(8);
-  ModelConfig c = test::tiny_model_config("amt", 16, 60);
-  MeshLM model(c);
-  model->eval();
+  const ModelConfig c = test::tiny_model_config("amt", 16, 60);
+  MeshLM model = seeded_tiny_model(8, c);
   const auto tokenizer = make_tokenizer("amt", c.tokenizer_options());
   torch::NoGradGuard no_grad;
   const torch::Tensor prefix = model->encode_prefix(torch::rand({3, 16, 6}));
@@ -342,10 +350,7 @@ TEST_CASE("bfloat16 packed weights: --bf16 generation on them, near float32's lo
 TEST_CASE("bfloat16 packed encoder: the prefix near float32's, not equal, and float32's bit for bit after the scope",
           "[.brgemm-bf16][packed]") {
   REQUIRE(packed_bfloat16_available());
-  torch::manual_seed(9);
-  ModelConfig c = test::tiny_model_config("amt", 16, 60);
-  MeshLM model(c);
-  model->eval();
+  MeshLM model = seeded_tiny_model(9, test::tiny_model_config("amt", 16, 60));
   torch::NoGradGuard no_grad;
   const torch::Tensor cloud = torch::rand({2, 300, 6}) - 0.5;
   const torch::Tensor full = model->encode_prefix(cloud);
