@@ -405,9 +405,9 @@ int main(int argc, char** argv) {
       // second where the first batch runs slower than its own roofline.
       if (&run != &first) {
         const double first_ms = first.b / median(first.rates[path]) * 1e3;
-        std::printf("%6d %12s ceiling of x batch%d: %.2fx (%d x its measured %.2f ms a step / this roofline), "
+        std::printf("%6d %12s ceiling of x batch%d: %.2fx (%d / %d x its measured %.2f ms a step / this roofline), "
                     "%.2fx (against its roofline, %.2f ms)\n",
-                    b, "", first.b, b * first_ms / first.b / roofline_ms, b / first.b, first_ms,
+                    b, "", first.b, b * first_ms / first.b / roofline_ms, b, first.b, first_ms,
                     b * base_roofline[path] / first.b / roofline_ms, base_roofline[path]);
       }
     }

@@ -171,8 +171,7 @@ torch::Tensor run_linear(const torch::nn::Linear& layer, const std::shared_ptr<c
 
 torch::Tensor rows_linear(const torch::nn::Linear& layer, const torch::Tensor& x,
                           const std::shared_ptr<const PackedLinear>& packed) {
-  if (torch::GradMode::is_enabled()) return run_linear(layer, nullptr, x);
-  if (packed && !at::autocast::is_cpu_enabled() && x.scalar_type() == torch::kFloat32) return packed->forward(x);
+  if (packed || torch::GradMode::is_enabled()) return run_linear(layer, packed, x);
   if (at::autocast::is_cpu_enabled() || x.scalar_type() != torch::kFloat32 ||
       layer->weight.scalar_type() != torch::kFloat32 || !packed_linear_available())
     return layer.ptr()->forward(x);
