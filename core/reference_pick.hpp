@@ -15,4 +15,12 @@ inline bool is_reference_pick(const std::string& pick) {
   return pick == "nearest" || pick == "random" || pick == "self";
 }
 
+// How eval shows the retrieved mesh and the reference (`eval
+// --retrieval-fit`, a sweep's `eval: retrieval_fit:`): "none", as stored;
+// "stretch", stretched per axis toward the shape's input cloud
+// (eval/stretch_fit.hpp).
+inline constexpr const char* kRetrievalFits = "none or stretch";
+
+inline bool is_retrieval_fit(const std::string& fit) { return fit == "none" || fit == "stretch"; }
+
 }  // namespace meshlm

@@ -28,6 +28,7 @@
 #include "data/tokenizers/tokenizer.hpp"
 #include "eval/report.hpp"
 #include "eval/retrieval.hpp"
+#include "eval/shown_mesh.hpp"
 #include "model/candidates.hpp"
 #include "model/mesh_generation.hpp"
 #include "model/teacher_forcing.hpp"
@@ -238,21 +239,32 @@ EvalOptions resolve_options(const EvalOptions& options) {
   MESHLM_CHECK(!(o.sampling.greedy && o.sampling.candidates > 1),
                "eval: --candidates " << o.sampling.candidates << " with --greedy: greedy decoding draws the same mesh every time");
   MESHLM_CHECK(is_reference_pick(o.reference), "eval: --reference must be " << kReferencePicks << ", got '" << o.reference << "'");
+  MESHLM_CHECK(is_retrieval_fit(o.retrieval_fit), "eval: --retrieval-fit must be " << kRetrievalFits << ", got '" << o.retrieval_fit << "'");
+  MESHLM_CHECK(o.retrieval_fit == "none" || !o.retrieval.empty(),
+               "eval: --retrieval-fit " << o.retrieval_fit << " fits the retrieved mesh: give the training split with --retrieval TRAIN.h5");
+  MESHLM_CHECK(o.retrieval_fit_scale > 0, "eval: --retrieval-fit-scale must be positive (got " << o.retrieval_fit_scale << ")");
   return o;
 }
 
+ShowOptions show_options(const EvalOptions& o, const ModelConfig& config) {
+  ShowOptions show;
+  show.fit = o.retrieval_fit;
+  show.stretch.max_scale = o.retrieval_fit_scale;
+  show.stretch.bins = config.bins;
+  show.stretch.seed = o.sampling.seed;
+  return show;
+}
+
 // The retrieval baseline for one record: the training mesh nearest its
-// cloud, as the model would emit it (quantized, cleaned), against the target.
+// cloud, as the model would emit it (quantized, cleaned, fitted to the cloud
+// with --retrieval-fit), against the target.
 void add_retrieval(SampleResult* row, const DatasetRecord& record, const PointCloud& input, const Mesh& truth,
-                   const RetrievalIndex& index, const ModelConfig& config, const MetricOptions& metric_options,
+                   const RetrievalIndex& index, const ModelConfig& config, const EvalOptions& o, const MetricOptions& metric_options,
                    std::uint64_t score_seed, const std::string& mesh_path) {
   const RetrievalMatch m = index.nearest_cloud(record.points);
-  Mesh retrieved = index.mesh(m.index);
-  try {
-    retrieved = dequantize(quantize_and_clean(retrieved, config.bins, m.uid));
-  } catch (const Error&) {
-    // kept as stored: it still is the lookup's answer
-  }
+  const ShownMesh shown = shown_mesh(index, m.index, record.points, show_options(o, config));
+  const Mesh& retrieved = shown.mesh;
+  if (shown.fitted) row->retrieval_factors = shown.factors;
   row->has_retrieval = true;
   row->retrieved_uid = m.uid;
   row->retrieval_distance = m.distance;
@@ -290,7 +302,7 @@ struct PendingSample {
   GroundTruth gt;
   SampleResult row;
   int faces = -1;
-  long reference = -1;  // model.reference: the training record it edits
+  std::optional<ShownMesh> reference;  // model.reference: the training mesh it edits, as shown
 };
 
 PendingSample prepare_sample(long i, DatasetRecord record, const ModelConfig& config, const Tokenizer& tokenizer,
@@ -336,12 +348,13 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
   row.gt_boundary_edges = boundary_edge_share(gt.mesh.faces);
   row.gt_near_misses = near_miss_share(gt.mesh, config.bins);
   auto t_metric = std::chrono::steady_clock::now();
-  if (p.reference >= 0) {
-    row.reference_uid = retrieval->uid(p.reference);
-    write_obj((fs::path(o.out) / "meshes" / (stem + ".ref.obj")).string(), retrieval->mesh(p.reference));
+  if (p.reference) {
+    row.reference_uid = p.reference->uid;
+    if (p.reference->fitted) row.reference_factors = p.reference->factors;
+    write_obj((fs::path(o.out) / "meshes" / (stem + ".ref.obj")).string(), p.reference->mesh);
   }
   if (retrieval) {
-    add_retrieval(&row, p.record, input, gt.mesh, *retrieval, config, metric_options, score_seed,
+    add_retrieval(&row, p.record, input, gt.mesh, *retrieval, config, o, metric_options, score_seed,
                   (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string());
     *metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   }
@@ -365,9 +378,12 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
       row.nearest_train_cd = copy.distance;
       row.nearest_train_floor = retrieval->copy_floor(copy.index);
     }
-    if (p.reference >= 0) {
-      row.reference_cd = retrieval->mesh_distance(generated, p.reference);
-      row.reference_floor = retrieval->copy_floor(p.reference);
+    if (p.reference && p.reference->fitted) {
+      row.reference_cd = retrieval->surface_distance(generated, p.reference->mesh);
+      row.reference_floor = retrieval->surface_distance(p.reference->mesh, p.reference->mesh);
+    } else if (p.reference) {
+      row.reference_cd = retrieval->mesh_distance(generated, p.reference->index);
+      row.reference_floor = retrieval->copy_floor(p.reference->index);
     }
     *generation = generated;
     write_obj((fs::path(o.out) / "meshes" / (stem + ".gen.obj")).string(), generated);
@@ -412,7 +428,23 @@ void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const 
   MeshLM model(generator.model());
   LoaderConfig lc = config.loader_settings();
   lc.batch_size = 1;
-  if (config.has_reference() && o.reference == "self") {
+  if (config.has_reference() && o.retrieval_fit != "none") {
+    // The references as generation saw them, fitted to each shape's cloud:
+    // written beside the report for the loader to read.
+    const DatasetReader data(o.data);
+    const ShowOptions show = show_options(o, config);
+    std::vector<ShownMesh> shown(static_cast<std::size_t>(data.size()));
+    std::vector<std::string> uids(shown.size());
+    parallel_for(shown.size(), torch::get_num_threads(), [&](std::size_t i) {
+      const DatasetRecord r = data.read(static_cast<long>(i));
+      uids[i] = r.uid;
+      shown[i] = shown_mesh(*retrieval, reference_record(*retrieval, r.uid, r.points, static_cast<long>(i), o), r.points, show);
+    });
+    lc.reference_data = (fs::path(o.out) / "references.h5").string();
+    write_shown_meshes(lc.reference_data, shown, DatasetReader(o.retrieval).layout());
+    for (std::size_t i = 0; i < shown.size(); ++i)
+      lc.reference_table.rows.push_back({uids[i], {fitted_uid(shown[i].uid, static_cast<long>(i))}, {0.0}});
+  } else if (config.has_reference() && o.reference == "self") {
     lc.reference_is_target = true;
   } else if (config.has_reference()) {
     // Each shape's tokens after the reference its generation edited.
@@ -480,6 +512,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   if (summary.has_reference) summary.reference_pick = o.reference;
   summary.has_retrieval = retrieval != nullptr;
   summary.retrieval_data = o.retrieval;
+  summary.retrieval_fit = o.retrieval_fit;
   summary.tokenizer = generator.config().tokenizer;
   summary.checkpoint = model_file;
   summary.data = o.data;
@@ -512,8 +545,12 @@ EvalSummary run_evaluation(const EvalOptions& options) {
       inputs.push_back(encoder_points(p.record.points, o.points));
       faces.push_back(p.faces);
       if (summary.has_reference) {
-        p.reference = reference_record(*retrieval, p.record.uid, p.record.points, i, o);
-        references.push_back(quantize_and_clean(retrieval->mesh(p.reference), config.bins, retrieval->uid(p.reference)));
+        p.reference = shown_mesh(*retrieval, reference_record(*retrieval, p.record.uid, p.record.points, i, o), p.record.points,
+                                 show_options(o, config));
+        MESHLM_CHECK(p.reference->quantized.faces.rows() > 0,
+                     "eval: the reference of '" << p.record.uid << "', training mesh '" << p.reference->uid
+                                                << "', has no face left after cleaning at " << config.bins << " bins");
+        references.push_back(p.reference->quantized);
       }
     }
     SamplingOptions sampling = o.sampling;

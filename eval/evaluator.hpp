@@ -13,6 +13,7 @@
 #include "eval/condition_accuracy.hpp"
 #include "data/mesh/surface_sampling.hpp"
 #include "eval/metrics.hpp"
+#include "eval/stretch_fit.hpp"
 #include "model/sampling.hpp"
 
 namespace meshlm {
@@ -33,6 +34,11 @@ struct EvalOptions {
   // generation's nearest training mesh. "" : neither.
   std::string retrieval;
   int retrieval_points = 1024;  // per cloud / surface compared
+  // "stretch": the retrieved mesh, and a model.reference model's reference,
+  // stretched per axis toward the shape's input cloud (eval/stretch_fit.hpp),
+  // by factors in [1 / (1 + scale), 1 + scale]; "none": as stored.
+  std::string retrieval_fit = "none";
+  double retrieval_fit_scale = StretchFitOptions{}.max_scale;
   // model.reference: which training mesh each shape edits
   // (core/reference_pick.hpp); "nearest" passes a training shape's own uid over.
   std::string reference = "nearest";
@@ -90,6 +96,9 @@ struct SampleResult {
   double retrieval_distance = 0;
   long retrieved_faces = 0;
   MeshMetrics retrieval;
+  // With --retrieval-fit stretch: the factors the retrieved mesh and the
+  // reference were stretched by (NaN: not fitted).
+  Eigen::Vector3d retrieval_factors = Eigen::Vector3d::Constant(kNaN), reference_factors = Eigen::Vector3d::Constant(kNaN);
   std::string nearest_train_uid;
   double nearest_train_cd = kNaN;
   double nearest_train_floor = kNaN;
@@ -132,6 +141,7 @@ struct EvalSummary {
   // generation is no win): the question a user asks of every shape.
   PairedDifference paired_retrieval;
   std::string retrieval_data;
+  std::string retrieval_fit = "none";  // EvalOptions::retrieval_fit
   // The hybrid row (generation or retrieved mesh, by the input cloud) and its
   // per-shape comparison with retrieval; the share of shapes it took the
   // retrieved mesh for.

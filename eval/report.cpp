@@ -43,6 +43,12 @@ nlohmann::json scores_json(const std::vector<double>& scores) {
   return a;
 }
 
+// Stretch factors x y z, space-separated ("": not fitted).
+std::string factors_field(const Eigen::Vector3d& f) {
+  if (!f.allFinite()) return "";
+  return format_fixed(f(0), 4) + " " + format_fixed(f(1), 4) + " " + format_fixed(f(2), 4);
+}
+
 std::string samples_csv(const EvalSummary& s) {
   std::ostringstream out;
   out << "uid,gt_vertices,gt_faces,gt_tokens,s_ratio,num_v,num_f,v_ratio,f_ratio,cd,ecd,nc,floor_cd,floor_ecd,floor_nc,"
@@ -51,7 +57,7 @@ std::string samples_csv(const EvalSummary& s) {
          "nearest_train_uid,nearest_train_cd,nearest_train_floor,cd_precision,cd_completeness,boundary_edges,near_misses,"
          "gt_boundary_edges,gt_near_misses,retrieval_cd_precision,retrieval_cd_completeness,retrieval_boundary_edges,"
          "retrieval_near_misses,chosen_candidate,candidate_scores,oracle_candidate,oracle_cd,retrieval_score,hybrid_retrieved,"
-         "hybrid_cd,reference_uid,reference_cd,reference_floor\n";
+         "hybrid_cd,reference_uid,reference_cd,reference_floor,retrieval_factors,reference_factors\n";
   for (const auto& r : s.rows) {
     out << csv_field(r.uid) << "," << r.gt_vertices << "," << r.gt_faces << "," << r.gt_tokens << "," << format_fixed(r.s_ratio, 4) << ","
         << r.num_v << "," << r.num_f << ","
@@ -79,7 +85,8 @@ std::string samples_csv(const EvalSummary& s) {
         << (r.oracle_candidate >= 0 ? std::to_string(r.oracle_candidate) : "") << "," << finite_or_empty(r.oracle_cd) << ","
         << finite_or_empty(r.retrieval_score) << "," << (r.has_retrieval ? (r.hybrid_retrieved ? "1" : "0") : "") << ","
         << finite_or_empty(r.hybrid_cd) << "," << csv_field(r.reference_uid) << "," << finite_or_empty(r.reference_cd) << ","
-        << finite_or_empty(r.reference_floor) << "\n";
+        << finite_or_empty(r.reference_floor) << "," << factors_field(r.retrieval_factors) << ","
+        << factors_field(r.reference_factors) << "\n";
   }
   return out.str();
 }
@@ -162,8 +169,15 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
                       {"nearest_train_cd", json_number(s.nearest_train_cd)},
                       {"nearest_train_floor", json_number(s.nearest_train_floor)},
                       {"train_data", s.retrieval_data},
+                      {"fit", s.retrieval_fit},
                       {"method", "the training mesh whose stored cloud is nearest the evaluated cloud (Chamfer on " +
-                                     std::to_string(o.retrieval_points) + " points), quantized and cleaned as a generation"}};
+                                     std::to_string(o.retrieval_points) + " points), quantized and cleaned as a generation" +
+                                     (s.retrieval_fit == "stretch"
+                                          ? ", then stretched per axis (factors within 1 / " + format_fixed(1 + o.retrieval_fit_scale, 2) +
+                                                " .. " + format_fixed(1 + o.retrieval_fit_scale, 2) +
+                                                ") to lie nearest the input cloud (never the truth); a model.reference "
+                                                "model is shown its reference stretched the same way"
+                                          : std::string())}};
   if (s.has_reference)
     j["reference"] = {{"pick", s.reference_pick},
                       {"cd", json_number(s.reference_cd)},
@@ -264,7 +278,7 @@ void write_eval_report(const EvalSummary& s, const EvalOptions& o) {
         summary_cell(s, "floor_ecd", s.floor_ecd, 100, 3) + " | " + summary_cell(s, "floor_nc", s.floor_nc, 1, 3) +
         " | | | | | | | |\n";
   if (s.has_retrieval)
-    md += "| retrieval (nearest training cloud) | " + summary_cell(s, "retrieval_cd", s.retrieval_cd, 100, 3) + " | " +
+    md += std::string("| retrieval (nearest training cloud") + (s.retrieval_fit == "stretch" ? ", stretched to the input cloud" : "") + ") | " + summary_cell(s, "retrieval_cd", s.retrieval_cd, 100, 3) + " | " +
           summary_cell(s, "retrieval_ecd", s.retrieval_ecd, 100, 3) + " | " + summary_cell(s, "retrieval_nc", s.retrieval_nc, 1, 3) +
           " | | " + summary_cell(s, "retrieval_num_f", s.retrieval_num_f, 1, 1) + " | | " +
           summary_cell(s, "retrieval_f_ratio", s.retrieval_f_ratio, 1, 3) + " | | | |\n";

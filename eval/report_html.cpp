@@ -32,7 +32,8 @@ std::string metrics_table(const EvalSummary& s) {
     out << "<tr><td>retrieval</td>" << td("retrieval_cd", s.retrieval_cd, 100, 3) << td("retrieval_ecd", s.retrieval_ecd, 100, 3)
         << td("retrieval_nc", s.retrieval_nc, 1, 3) << "<td></td>" << td("retrieval_num_f", s.retrieval_num_f, 1, 1) << "<td></td>"
         << td("retrieval_f_ratio", s.retrieval_f_ratio, 1, 3)
-        << "<td colspan=3>the training mesh whose cloud is nearest the evaluated cloud: the lookup table to beat</td></tr>";
+        << "<td colspan=3>the training mesh whose cloud is nearest the evaluated cloud"
+        << (s.retrieval_fit == "stretch" ? ", stretched per axis to the input cloud" : "") << ": the lookup table to beat</td></tr>";
   if (s.candidates > 1)
     out << "<tr><td>oracle of " << s.candidates << " candidates</td>" << td("oracle_cd", s.oracle_cd, 100, 3)
         << "<td colspan=9>the candidate nearest the ground truth: an upper bound, which needs the truth</td></tr>";

@@ -126,6 +126,12 @@ double RetrievalIndex::mesh_distance(const Mesh& mesh, long index) const {
   return distance(query, PointIndex(query), static_cast<std::size_t>(index), false);
 }
 
+double RetrievalIndex::surface_distance(const Mesh& mesh, const Mesh& other) const {
+  const Points3 query = query_surface(mesh);
+  const Points3 samples = sample_surface(other, options_.points, options_.seed + 8888888).leftCols<3>();
+  return mean_nearest_distance(query, PointIndex(samples)) + mean_nearest_distance(samples, PointIndex(query));
+}
+
 double RetrievalIndex::copy_floor(long index) const { return mesh_distance(mesh(index), index); }
 
 RetrievalMatch RetrievalIndex::nearest_mesh(const Mesh& mesh) const { return nearest(query_surface(mesh), false); }

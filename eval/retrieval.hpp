@@ -57,6 +57,10 @@ class RetrievalIndex {
   // nearest_mesh's distance between `mesh` and training mesh `index` (what a
   // generation is from the reference it edited; copy_floor is a copy's).
   double mesh_distance(const Mesh& mesh, long index) const;
+  // The same between `mesh` and a mesh that is not a training record (a
+  // reference stretched to its shape's cloud); surface_distance(m, m) is
+  // that mesh's copy floor.
+  double surface_distance(const Mesh& mesh, const Mesh& other) const;
   const Mesh& mesh(long index) const;
   const std::string& uid(long index) const;
 

@@ -42,6 +42,10 @@ SweepEval read_eval(ConfigReader r, const SweepEval& defaults) {
                r.where("eval") << ": limit, samples, faces_scale, points, candidates out of range");
   MESHLM_CHECK(is_reference_pick(e.reference),
                r.where("eval") << ": reference must be " << kReferencePicks << ", got '" << e.reference << "'");
+  MESHLM_CHECK(is_retrieval_fit(e.retrieval_fit),
+               r.where("eval") << ": retrieval_fit must be " << kRetrievalFits << ", got '" << e.retrieval_fit << "'");
+  MESHLM_CHECK(e.retrieval_fit == "none" || !e.retrieval.empty(),
+               r.where("eval") << ": retrieval_fit " << e.retrieval_fit << " fits the retrieved mesh: set retrieval too");
   return e;
 }
 
@@ -286,6 +290,7 @@ SweepPlan plan_jobs(const SweepConfig& c, const SweepOptions& o, int threads) {
     if (v.eval.candidates != 1) j.args.insert(j.args.end(), {"--candidates", std::to_string(v.eval.candidates)});
     if (!v.eval.retrieval.empty()) j.args.insert(j.args.end(), {"--retrieval", v.eval.retrieval});
     if (v.eval.reference != "nearest") j.args.insert(j.args.end(), {"--reference", v.eval.reference});
+    if (v.eval.retrieval_fit != "none") j.args.insert(j.args.end(), {"--retrieval-fit", v.eval.retrieval_fit});
     j.log = (out / "variants" / (v.name + ".eval.log")).string();
     jobs.push_back(j);
   }

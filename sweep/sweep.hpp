@@ -46,6 +46,7 @@ struct SweepEval {
   std::string retrieval;
   // model.reference variants: which references eval takes (core/reference_pick.hpp).
   std::string reference = "nearest";
+  std::string retrieval_fit = "none";  // core/reference_pick.hpp (eval --retrieval-fit)
 
   // The `eval:` mapping of a sweep or variant (core/settings_table.hpp).
   template <typename Config, typename F>
@@ -60,6 +61,7 @@ struct SweepEval {
     f("", "points", c.points, "encoder points per sample (0: the run's train.points)");
     f("", "retrieval", c.retrieval, "training split of the retrieval row (train: the run's)");
     f("", "reference", c.reference, "model.reference: nearest, random or self references (eval --reference)");
+    f("", "retrieval_fit", c.retrieval_fit, "none, or stretch: the retrieved mesh and the reference stretched to the input cloud");
   }
 };
 

@@ -27,6 +27,7 @@ add_executable(meshlm_tests
   test_paired_and_connectivity.cpp
   test_heap_policy.cpp
   test_reference_corruption.cpp
+  test_stretch_fit.cpp
 )
 target_link_libraries(meshlm_tests PRIVATE meshlm_core meshlm_prepare meshlm_io meshlm_metrics Catch2::Catch2 nlohmann_json::nlohmann_json
                       ${HDF5_LIBRARIES})

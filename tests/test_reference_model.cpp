@@ -460,6 +460,34 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   CHECK(j["reference"]["pick"] == "nearest");
   CHECK_THAT(slurp(dir.path("eval/report.html")), Catch::Contains("data-mesh='ref0'"));
   CHECK_THAT(slurp(dir.path("eval/samples.csv")), Catch::Contains("reference_uid,reference_cd,reference_floor"));
+  // --retrieval-fit stretch: the retrieval row and the reference are the same pick, stretched to each
+  // shape's cloud; perplexity reads those stretched references from the report folder.
+  o.retrieval_fit = "stretch";
+  o.out = dir.path("eval-fit");
+  const EvalSummary fitted = run_evaluation(o);
+  CHECK(fitted.retrieval_fit == "stretch");
+  CHECK(std::isfinite(fitted.perplexity));
+  CHECK(DatasetReader(dir.path("eval-fit/references.h5")).size() == DatasetReader(held).size());
+  REQUIRE(fitted.rows.size() == nearest.rows.size());
+  for (std::size_t i = 0; i < fitted.rows.size(); ++i) {
+    const SampleResult& r = fitted.rows[i];
+    INFO(r.uid);
+    CHECK(r.retrieved_uid == nearest.rows[i].retrieved_uid);
+    CHECK(r.reference_uid == r.retrieved_uid);
+    CHECK(r.retrieval_factors.allFinite());
+    CHECK(r.reference_factors == r.retrieval_factors);
+    if (r.decoded) CHECK(r.reference_floor > 0);
+  }
+  CHECK(nlohmann::json::parse(slurp(dir.path("eval-fit/summary.json")))["retrieval"]["fit"] == "stretch");
+  CHECK_THAT(slurp(dir.path("eval-fit/samples.csv")), Catch::Contains(",retrieval_factors,reference_factors"));
+  CHECK_THAT(slurp(dir.path("eval-fit/summary.md")), Catch::Contains("stretched to the input cloud"));
+  o.retrieval_fit = "squash";
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--retrieval-fit must be none or stretch"));
+  o.retrieval_fit = "stretch";
+  o.retrieval.clear();
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--retrieval-fit stretch") && Catch::Contains("--retrieval TRAIN.h5"));
+  o.retrieval = train;
+  o.retrieval_fit = "none";
   o.reference = "random";
   o.out = dir.path("eval-random");
   const EvalSummary random = run_evaluation(o);
