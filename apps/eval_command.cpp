@@ -5,6 +5,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/renamed_flags.hpp"
+#include "apps/retrieval_fit_flags.hpp"
 #include "apps/sampling_flags.hpp"
 #include "apps/torch_commands.hpp"
 #include "data/mesh/point_cloud.hpp"
@@ -27,13 +28,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
                   "model.reference: nearest (retrieval's pick), random (a seeded random training mesh) or self (the shape's own "
                   "training record: training shapes only) as each shape's reference")
       ->capture_default_str();
-  sub->add_option("--retrieval-fit", o->retrieval_fit,
-                  "none, or stretch: the retrieved mesh (and a model.reference model's reference) stretched per axis toward "
-                  "the shape's input cloud, never the truth")
-      ->capture_default_str();
-  sub->add_option("--retrieval-fit-scale", o->retrieval_fit_scale,
-                  "with --retrieval-fit stretch: each axis's factor within 1 / (1 + S) .. 1 + S")
-      ->capture_default_str();
+  add_retrieval_fit_flags(sub, &o->retrieval_fit, &o->retrieval_fit_scale);
   sub->add_option("--limit", o->limit, "samples to generate (0: all)")->capture_default_str();
   sub->add_option("--samples", o->samples, "metric samples per mesh (the paper: 10000; 100000 for finer edges)")
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/commands.hpp"
+#include "apps/retrieval_fit_flags.hpp"
 #include "apps/sampling_flags.hpp"
 #include "apps/torch_commands.hpp"
 #include "core/error.hpp"
@@ -19,6 +20,7 @@
 #include "data/mesh/surface_sampling.hpp"
 #include "eval/evaluator.hpp"
 #include "eval/retrieval.hpp"
+#include "eval/shown_mesh.hpp"
 #include "model/candidates.hpp"
 #include "model/mesh_generation.hpp"
 
@@ -28,6 +30,8 @@ namespace {
 struct GenerateOptions {
   std::string checkpoint, model_config, out = "out.obj";
   std::string retrieval;  // a training .h5: its nearest mesh is one more candidate (the hybrid)
+  std::string retrieval_fit = "none";  // core/reference_pick.hpp
+  double retrieval_fit_scale = StretchFitOptions{}.max_scale;
   std::vector<std::string> points, meshes;
   int faces = -1;
   int num_points = 0;  // 0: the run's train.points
@@ -86,18 +90,35 @@ int run_generate(const GenerateOptions& o) {
     ro.seed = o.sampling.seed;
     retrieval = std::make_unique<RetrievalIndex>(o.retrieval, ro);
   }
-  // Each input's nearest training mesh, looked up once: the hybrid's extra
-  // candidate, and for model.reference the mesh the input edits.
-  std::vector<RetrievalMatch> retrieved_match;
+  MESHLM_CHECK(is_retrieval_fit(o.retrieval_fit), "--retrieval-fit must be " << kRetrievalFits << ", got '" << o.retrieval_fit << "'");
+  MESHLM_CHECK(o.retrieval_fit == "none" || retrieval,
+               "--retrieval-fit " << o.retrieval_fit << " fits the retrieved mesh: give the training split with --retrieval TRAIN.h5");
+  ShowOptions show;
+  show.fit = o.retrieval_fit;
+  show.stretch.max_scale = o.retrieval_fit_scale;
+  show.stretch.bins = generator.config().bins;
+  show.stretch.seed = o.sampling.seed;
+  // Each input's nearest training mesh, looked up (and fitted) once: the
+  // hybrid's extra candidate, and for model.reference the mesh the input edits.
+  std::vector<ShownMesh> retrieved;
   if (retrieval)
-    for (const PointCloud& cloud : clouds) retrieved_match.push_back(retrieval->nearest_cloud(cloud_in_mesh_frame(cloud)));
+    for (const PointCloud& cloud : clouds) {
+      const PointCloud in_frame = cloud_in_mesh_frame(cloud);
+      retrieved.push_back(shown_mesh(*retrieval, retrieval->nearest_cloud(in_frame).index, in_frame, show));
+    }
   std::vector<QuantizedMesh> references;
   if (generator.config().has_reference()) {
     MESHLM_CHECK(retrieval, o.checkpoint << " edits a reference (model.reference: nearest): give the training split with --retrieval TRAIN.h5");
     for (std::size_t i = 0; i < clouds.size(); ++i) {
-      const RetrievalMatch& m = retrieved_match[i];
-      references.push_back(quantize_and_clean(retrieval->mesh(m.index), generator.config().bins, m.uid));
-      std::printf("%s: reference: training mesh '%s'\n", inputs[i].c_str(), m.uid.c_str());
+      const ShownMesh& m = retrieved[i];
+      MESHLM_CHECK(m.quantized.faces.rows() > 0, inputs[i] << ": the reference, training mesh '" << m.uid
+                                                              << "', has no face left after cleaning at " << show.stretch.bins << " bins");
+      references.push_back(m.quantized);
+      std::printf("%s: reference: training mesh '%s'%s\n", inputs[i].c_str(), m.uid.c_str(),
+                  m.fitted ? (", stretched by " + format_fixed(m.factors(0), 3) + " " + format_fixed(m.factors(1), 3) + " " +
+                              format_fixed(m.factors(2), 3))
+                                 .c_str()
+                           : "");
     }
   }
   // Input i samples with seed + i (its candidate c with candidate_seed), whatever the batch size.
@@ -118,21 +139,17 @@ int run_generate(const GenerateOptions& o) {
     }
     if (retrieval) {
       // The nearest training mesh, as the model would emit it, scored as one more candidate.
-      const RetrievalMatch& m = retrieved_match[i];
-      Mesh retrieved = retrieval->mesh(m.index);
-      try {
-        retrieved = dequantize(quantize_and_clean(retrieved, generator.config().bins, m.uid));
-      } catch (const Error&) {
-      }
-      const double score = candidate_score(retrieved, clouds[i], o.sampling.seed + i);
+      const ShownMesh& m = retrieved[i];
+      const double score = candidate_score(m.mesh, clouds[i], o.sampling.seed + i);
       const double best = set.chosen >= 0 ? set.scores[static_cast<std::size_t>(set.chosen)] : std::nan("");
-      std::printf("%s: retrieved training mesh '%s', score %s\n", in.c_str(), m.uid.c_str(), format_fixed(score * 100, 3).c_str());
+      std::printf("%s: retrieved training mesh '%s'%s, score %s\n", in.c_str(), m.uid.c_str(), m.fitted ? " (stretched)" : "",
+                  format_fixed(score * 100, 3).c_str());
       if (!(best <= score)) {
-        write_mesh(outputs[i], retrieved);
+        write_mesh(outputs[i], m.mesh);
         std::printf("wrote %s: the retrieved training mesh '%s' (hybrid: it lies nearer the input than every candidate), "
                     "%ld vertices, %ld faces\n",
-                    outputs[i].c_str(), m.uid.c_str(), static_cast<long>(retrieved.vertices.rows()),
-                    static_cast<long>(retrieved.faces.rows()));
+                    outputs[i].c_str(), m.uid.c_str(), static_cast<long>(m.mesh.vertices.rows()),
+                    static_cast<long>(m.mesh.faces.rows()));
         continue;
       }
     }
@@ -178,6 +195,7 @@ std::function<int()> add_generate_command(CLI::App& app) {
   sub->add_option("--retrieval", o->retrieval,
                   "training split (.h5): its mesh nearest the input cloud is one more candidate; written when it scores best "
                   "(and, for a model.reference model, the mesh each input edits)");
+  add_retrieval_fit_flags(sub, &o->retrieval_fit, &o->retrieval_fit_scale);
   add_sampling_flags(sub, &o->sampling, "sampling seed (input i uses seed + i, its candidate c seed + i + c * 2^24)");
   sub->add_flag("!--no-mask", o->sampling.use_grammar, "do not mask tokens the grammar forbids");
   return [o] { return run_generate(*o); };

@@ -515,16 +515,23 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   // generate: the reference is the retrieved training mesh, named; without --retrieval, refused.
   const std::string mesh = dir.path("ref-input.obj");
   write_obj(mesh, DatasetReader(held).read(0).mesh);
-  for (bool with_retrieval : {true, false}) {
+  // With --retrieval-fit stretch the reference is the retrieved mesh stretched to the input, named with its factors.
+  for (const std::string how : {"retrieval", "retrieval-fit", "none"}) {
     std::vector<std::string> args = {MESHLM_BINARY, "generate", "--checkpoint", dir.path("run"), "--mesh", mesh,
                                      "--max-tokens", "40", "--out", dir.path("g.obj")};
-    if (with_retrieval) args.insert(args.end(), {"--retrieval", train});
+    if (how != "none") args.insert(args.end(), {"--retrieval", train});
+    if (how == "retrieval-fit") args.insert(args.end(), {"--retrieval-fit", "stretch"});
     std::vector<ChildProcess> child{spawn_child(args, dir.path("generate.log"))};
     const int code = wait_any(&child).exit_code;
     const std::string log = slurp(dir.path("generate.log"));
     INFO(log);
-    if (with_retrieval) {
-      CHECK_THAT(log, Catch::Contains("reference: training mesh '"));
+    if (how == "retrieval") {
+      CHECK(code == 0);
+      CHECK_THAT(log, Catch::Contains("reference: training mesh '") && !Catch::Contains("stretched"));
+    } else if (how == "retrieval-fit") {
+      CHECK(code == 0);
+      CHECK_THAT(log, Catch::Contains("reference: training mesh '") && Catch::Contains("', stretched by ") &&
+                          Catch::Contains("(stretched), score"));
     } else {
       CHECK(code != 0);
       CHECK_THAT(log, Catch::Contains("--retrieval TRAIN.h5"));
