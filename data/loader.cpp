@@ -36,6 +36,7 @@ void LoaderConfig::validate() const {
                "train.tokens_per_batch works with one process only so far; use train.batch_size with train.pack: true");
   MESHLM_CHECK(reference_corrupt_share >= 0 && reference_corrupt_share <= 1,
                "loader.reference_corrupt_share must be in [0, 1], got " << reference_corrupt_share);
+  MESHLM_CHECK(is_retrieval_fit(reference_fit), "loader.reference_fit must be " << kRetrievalFits << ", got '" << reference_fit << "'");
   const ReferenceCorruption& rc = reference_corruption;
   MESHLM_CHECK(rc.drop_faces >= 0 && rc.drop_faces < 1,
                "loader.reference_corruption.drop_faces must be in [0, 1), got " << rc.drop_faces);

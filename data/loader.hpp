@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/config_reader.hpp"
+#include "core/reference_pick.hpp"
 #include "data/dataset.hpp"
 #include "data/reference_corruption.hpp"
 #include "data/reference_neighbours.hpp"
@@ -64,6 +65,11 @@ struct LoaderConfig {
   std::string reference_data;
   ReferenceNeighbours reference_table;
   double reference_corrupt_share = 0.1;
+  // "stretch": the neighbours are read fitted to each row's own cloud, from
+  // the files `meshlm neighbours --retrieval-fit stretch` writes beside the
+  // split (data/reference_neighbours.hpp), as eval shows them with
+  // --retrieval-fit stretch; "none": as stored. The trainer picks the files.
+  std::string reference_fit = "none";
   ReferenceCorruption reference_corruption;  // how those copies are changed
   bool reference_draw = true;  // one of a row's neighbours drawn per sample; false: the nearest
   // Every reference is the sample's own mesh, unchanged, and no neighbours
@@ -81,6 +87,8 @@ struct LoaderConfig {
     f("", "prefetch", c.prefetch, "batches made ahead");
     f("", "reference_corrupt_share", c.reference_corrupt_share,
       "model.reference: share of samples whose reference is a corrupted copy of the target");
+    f("", "reference_fit", c.reference_fit,
+      "model.reference: none, or stretch: neighbours stretched per axis to each mesh's cloud (meshlm neighbours --retrieval-fit)");
     f("reference_corruption", "drop_faces", c.reference_corruption.drop_faces, "share of the copy's faces dropped");
     f("reference_corruption", "jitter", c.reference_corruption.jitter, "std-dev of each copied vertex coordinate's noise");
     f("reference_corruption", "max_degrees", c.reference_corruption.max_degrees, "largest rotation of the copy about the vertical axis");

@@ -21,9 +21,23 @@ std::vector<std::string> split(const std::string& text, char sep) {
 
 }  // namespace
 
-std::string neighbours_path_for(const std::string& dataset) {
+namespace {
+
+std::string stem_of(const std::string& dataset) {
   const std::string::size_type dot = dataset.rfind(".h5");
-  return (dot == std::string::npos ? dataset : dataset.substr(0, dot)) + ".neighbours.tsv";
+  return dot == std::string::npos ? dataset : dataset.substr(0, dot);
+}
+
+}  // namespace
+
+std::string neighbours_path_for(const std::string& dataset) { return stem_of(dataset) + ".neighbours.tsv"; }
+
+std::string fitted_neighbours_path_for(const std::string& dataset, const std::string& fit) {
+  return stem_of(dataset) + ".neighbours-" + fit + ".tsv";
+}
+
+std::string fitted_references_path_for(const std::string& dataset, const std::string& fit) {
+  return stem_of(dataset) + ".references-" + fit + ".h5";
 }
 
 void ReferenceNeighbours::write(const std::string& path) const {

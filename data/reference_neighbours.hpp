@@ -14,6 +14,13 @@ namespace meshlm {
 // split's name with .neighbours.tsv (TRAIN.h5 -> TRAIN.neighbours.tsv).
 std::string neighbours_path_for(const std::string& dataset);
 
+// With loader.reference_fit (`meshlm neighbours --retrieval-fit FIT`):
+// each row's neighbours fitted to that row's stored cloud, as a dataset of
+// their own (TRAIN.references-FIT.h5) and the table naming them
+// (TRAIN.neighbours-FIT.tsv), both beside the split.
+std::string fitted_neighbours_path_for(const std::string& dataset, const std::string& fit);
+std::string fitted_references_path_for(const std::string& dataset, const std::string& fit);
+
 struct ReferenceNeighbours {
   struct Row {
     std::string uid;

@@ -433,17 +433,21 @@ void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const 
     // written beside the report for the loader to read.
     const DatasetReader data(o.data);
     const ShowOptions show = show_options(o, config);
-    std::vector<ShownMesh> shown(static_cast<std::size_t>(data.size()));
-    std::vector<std::string> uids(shown.size());
-    parallel_for(shown.size(), torch::get_num_threads(), [&](std::size_t i) {
-      const DatasetRecord r = data.read(static_cast<long>(i));
-      uids[i] = r.uid;
-      shown[i] = shown_mesh(*retrieval, reference_record(*retrieval, r.uid, r.points, static_cast<long>(i), o), r.points, show);
-    });
+    // One at a time: HDF5 reads from one thread (a fit takes 0.1 s).
+    std::vector<ShownMesh> shown;
+    std::vector<std::string> uids;
+    for (long i = 0; i < data.size(); ++i) {
+      const DatasetRecord r = data.read(i);
+      uids.push_back(r.uid);
+      shown.push_back(shown_mesh(*retrieval, reference_record(*retrieval, r.uid, r.points, i, o), r.points, show));
+    }
     lc.reference_data = (fs::path(o.out) / "references.h5").string();
-    write_shown_meshes(lc.reference_data, shown, DatasetReader(o.retrieval).layout());
-    for (std::size_t i = 0; i < shown.size(); ++i)
-      lc.reference_table.rows.push_back({uids[i], {fitted_uid(shown[i].uid, static_cast<long>(i))}, {0.0}});
+    std::vector<std::string> fitted_uids;
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+      fitted_uids.push_back(fitted_uid(shown[i].uid, static_cast<long>(i)));
+      lc.reference_table.rows.push_back({uids[i], {fitted_uids.back()}, {0.0}});
+    }
+    write_shown_meshes(lc.reference_data, shown, fitted_uids, DatasetReader(o.retrieval).layout());
   } else if (config.has_reference() && o.reference == "self") {
     lc.reference_is_target = true;
   } else if (config.has_reference()) {

@@ -35,9 +35,18 @@ struct ShowOptions {
 ShownMesh shown_mesh(const RetrievalIndex& index, long record, const PointCloud& cloud, const ShowOptions& options);
 
 // A dataset of shown meshes, so that the loader can read them as references
-// (perplexity with fitted references): record i is `meshes[i]` under the uid
-// fitted_uid(meshes[i].uid, i), its cloud sampled as `layout` says.
-void write_shown_meshes(const std::string& path, const std::vector<ShownMesh>& meshes, const DatasetLayout& layout);
+// (perplexity with fitted references): record i is `meshes[i]` under
+// `uids[i]`, its cloud sampled as `layout` says.
+void write_shown_meshes(const std::string& path, const std::vector<ShownMesh>& meshes, const std::vector<std::string>& uids,
+                        const DatasetLayout& layout);
+// The uid of training mesh `train_uid` fitted for row `shape` of a split.
 std::string fitted_uid(const std::string& train_uid, long shape);
+
+// loader.reference_fit's files (`meshlm neighbours --retrieval-fit`): each
+// row of `table` (a record of `queries_h5`) with its neighbours, training
+// records of `index`, fitted to that record's stored cloud, written to
+// `references_h5`; returns the table that names them there (same distances).
+ReferenceNeighbours write_fitted_neighbours(const ReferenceNeighbours& table, const std::string& queries_h5, const RetrievalIndex& index,
+                                            const ShowOptions& options, const std::string& references_h5, int threads);
 
 }  // namespace meshlm

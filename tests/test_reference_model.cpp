@@ -24,6 +24,7 @@
 #include "eval/run_probe.hpp"
 #include "eval/summary_compare.hpp"
 #include "eval/retrieval.hpp"
+#include "eval/shown_mesh.hpp"
 #include "model/mesh_generation.hpp"
 #include "model/mesh_lm.hpp"
 #include "model/model_file.hpp"
@@ -436,6 +437,26 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   const nlohmann::json probe = nlohmann::json::parse(slurp(dir.path("run/probe/step_4/summary.json")));
   CHECK(probe["reference"]["pick"] == "nearest");
   CHECK(std::filesystem::exists(dir.path("run/probe.jsonl")));
+  // loader.reference_fit: stretch trains on the neighbours fitted to each mesh's cloud, from the files
+  // beside each split; until they exist it is refused, naming the command that makes them.
+  std::vector<std::string> fit_on = on;
+  fit_on.push_back("loader.reference_fit=stretch");
+  CHECK_THROWS_WITH(run_training({config, dir.path("run-fit"), false, fit_on, true, 0}),
+                    Catch::Contains("meshlm neighbours --data " + train) && Catch::Contains("--retrieval-fit stretch"));
+  {
+    ShowOptions show;
+    show.fit = "stretch";
+    const RetrievalIndex index(train, ro);
+    for (const std::string& split : {train, held})
+      write_fitted_neighbours(ReferenceNeighbours::read(neighbours_path_for(split)), split, index, show,
+                              fitted_references_path_for(split, "stretch"), 1)
+          .write(fitted_neighbours_path_for(split, "stretch"));
+  }
+  const TrainSummary fit_run = run_training({config, dir.path("run-fit"), false, fit_on, true, 0});
+  CHECK(fit_run.steps == 4);
+  CHECK(std::isfinite(fit_run.best_val_loss));
+  CHECK_THROWS_WITH(run_training({config, dir.path("run-bad"), false, {"model.reference=nearest", "train.pack=true", "loader.reference_fit=squash"}, true, 0}),
+                    Catch::Contains("loader.reference_fit must be none or stretch"));
 
   EvalOptions o;
   o.checkpoint = dir.path("run");

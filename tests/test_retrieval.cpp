@@ -2,12 +2,15 @@
 // so other point samples) is found by its shape.
 #include <catch2/catch.hpp>
 
+#include <map>
+
 #include "data/dataset.hpp"
 #include "data/io/mesh_io.hpp"
 #include "data/mesh/quantize.hpp"
 #include "data/prepare/prepare.hpp"
 #include "data/reference_neighbours.hpp"
 #include "eval/retrieval.hpp"
+#include "eval/shown_mesh.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_assets.hpp"
 
@@ -120,6 +123,40 @@ TEST_CASE("reference neighbours: the nearest other training meshes, never itself
     CHECK(back.rows[r].distances[0] == Approx(table.rows[r].distances[0]).epsilon(1e-8));
     CHECK(back.rows[r].neighbours.size() == 2);
   }
+
+  // --retrieval-fit stretch: each row's neighbours fitted to that row's own cloud, in a dataset the
+  // loader reads (their uids name neighbour and row), and a table naming them there.
+  ShowOptions show;
+  show.fit = "stretch";
+  const ReferenceNeighbours fitted = write_fitted_neighbours(table, train, index, show, dir.path("refs.h5"), 1);
+  const DatasetReader refs(dir.path("refs.h5"));
+  REQUIRE(refs.size() == 14);
+  std::map<std::string, long> ref_at;
+  for (long i = 0; i < refs.size(); ++i) ref_at.emplace(refs.read(i).uid, i);
+  REQUIRE(fitted.rows.size() == table.rows.size());
+  bool some_stretched = false;
+  for (std::size_t r = 0; r < fitted.rows.size(); ++r) {
+    INFO(table.rows[r].uid);
+    CHECK(fitted.rows[r].uid == table.rows[r].uid);
+    CHECK(fitted.rows[r].distances == table.rows[r].distances);
+    const PointCloud own = DatasetReader(train).read(static_cast<long>(r)).points;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::string& n = fitted.rows[r].neighbours[k];
+      CHECK(n == fitted_uid(table.rows[r].neighbours[k], static_cast<long>(r)));
+      REQUIRE(ref_at.count(n) == 1);
+      // What was written is that neighbour as shown to this row: fitted to its cloud.
+      const ShownMesh expect = shown_mesh(index, [&] {
+        for (long i = 0; i < index.size(); ++i)
+          if (index.uid(i) == table.rows[r].neighbours[k]) return i;
+        return -1L;
+      }(), own, show);
+      const Mesh got = refs.read(ref_at[n]).mesh;
+      REQUIRE(got.vertices.rows() == expect.mesh.vertices.rows());
+      CHECK(got.vertices.isApprox(expect.mesh.vertices, 1e-6));
+      if ((expect.factors.array() - expect.factors(0)).abs().maxCoeff() > 0.02) some_stretched = true;
+    }
+  }
+  CHECK(some_stretched);  // the shapes differ in proportions, so some fits must stretch
 
   // A training split that holds a held-out uid is refused, naming it.
   dir.file("leak/.keep", "");

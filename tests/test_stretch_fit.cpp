@@ -85,7 +85,7 @@ TEST_CASE("stretch fit: the references file gives the loader back the bins the m
   DatasetLayout layout;
   layout.sampling.points = 256;
   const std::string path = dir.path("references.h5");
-  write_shown_meshes(path, shown, layout);
+  write_shown_meshes(path, shown, {fitted_uid("train-0", 0), fitted_uid("train-1", 1), fitted_uid("train-2", 2)}, layout);
   const DatasetReader reader(path);
   REQUIRE(reader.size() == 3);
   for (long i = 0; i < 3; ++i) {

@@ -123,12 +123,16 @@ void check_against_data(const RunConfig& c) {
 // without the option.
 LoaderConfig with_references(LoaderConfig l, const RunConfig& c, const std::string& data) {
   if (!c.model.has_reference()) return l;
-  const std::string table = neighbours_path_for(data);
+  const std::string& fit = l.reference_fit;
+  const std::string table = fit == "none" ? neighbours_path_for(data) : fitted_neighbours_path_for(data, fit);
+  const std::string references = fit == "none" ? c.train.train_data : fitted_references_path_for(data, fit);
   const bool training = data == c.train.train_data;
-  MESHLM_CHECK(fs::exists(table), "model.reference: nearest: " << data << " has no neighbours file " << table
-                                      << "; make it with: meshlm neighbours --data " << data
-                                      << (training ? " --held-out EVAL.h5" : " --references " + c.train.train_data));
-  l.reference_data = c.train.train_data;
+  const std::string make = "meshlm neighbours --data " + data + (training ? " --held-out EVAL.h5" : " --references " + c.train.train_data) +
+                           (fit == "none" ? "" : " --retrieval-fit " + fit);
+  MESHLM_CHECK(fs::exists(table), "model.reference: nearest: " << data << " has no neighbours file " << table << "; make it with: " << make);
+  MESHLM_CHECK(fs::exists(references), "loader.reference_fit: " << fit << ": " << data << " has no fitted references " << references
+                                                                 << "; make them with: " << make);
+  l.reference_data = references;
   l.reference_table = ReferenceNeighbours::read(table);
   return l;
 }
