@@ -19,6 +19,8 @@ struct ProbeRequest {
   // The training split for a model.reference run: retrieval's pick from it
   // is each probed shape's reference ("" for other models).
   std::string retrieval;
+  // How its references are fitted (loader.reference_fit: eval --retrieval-fit).
+  std::string retrieval_fit = "none";
   // "" for the held-out set (RUN/probe/, probe.jsonl), "seen" for the
   // training shapes (RUN/probe-seen/, probe-seen.jsonl).
   std::string set;

@@ -24,6 +24,7 @@ void run_probe(const ProbeRequest& r) {
   e.progress = false;
   e.sampling.greedy = r.greedy;
   e.retrieval = r.retrieval;
+  e.retrieval_fit = r.retrieval_fit;
   const EvalSummary s = run_evaluation(e);
 
   ProbeLine line;

@@ -439,9 +439,9 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   CHECK(std::filesystem::exists(dir.path("run/probe.jsonl")));
   // loader.reference_fit: stretch trains on the neighbours fitted to each mesh's cloud, from the files
   // beside each split; until they exist it is refused, naming the command that makes them.
-  std::vector<std::string> fit_on = on;
+  std::vector<std::string> fit_on = probed;
   fit_on.push_back("loader.reference_fit=stretch");
-  CHECK_THROWS_WITH(run_training({config, dir.path("run-fit"), false, fit_on, true, 0}),
+  CHECK_THROWS_WITH(run_training({config, dir.path("run-fit"), false, fit_on, true, 0}, run_probe),
                     Catch::Contains("meshlm neighbours --data " + train) && Catch::Contains("--retrieval-fit stretch"));
   {
     ShowOptions show;
@@ -452,9 +452,11 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
                               fitted_references_path_for(split, "stretch"), 1)
           .write(fitted_neighbours_path_for(split, "stretch"));
   }
-  const TrainSummary fit_run = run_training({config, dir.path("run-fit"), false, fit_on, true, 0});
+  const TrainSummary fit_run = run_training({config, dir.path("run-fit"), false, fit_on, true, 0}, run_probe);
   CHECK(fit_run.steps == 4);
   CHECK(std::isfinite(fit_run.best_val_loss));
+  // Its probe shows the references fitted as training fits them.
+  CHECK(nlohmann::json::parse(slurp(dir.path("run-fit/probe/step_4/summary.json")))["retrieval"]["fit"] == "stretch");
   CHECK_THROWS_WITH(run_training({config, dir.path("run-bad"), false, {"model.reference=nearest", "train.pack=true", "loader.reference_fit=squash"}, true, 0}),
                     Catch::Contains("loader.reference_fit must be none or stretch"));
 

@@ -466,7 +466,10 @@ TrainSummary run_training(const TrainRunOptions& o, const ProbeHook& probe) {
       p.shapes = c.train.probe_shapes;
       p.samples = c.train.probe_samples;
       p.greedy = c.train.probe_greedy;
-      if (c.model.has_reference()) p.retrieval = c.train.train_data;  // the probe's references
+      if (c.model.has_reference()) {
+        p.retrieval = c.train.train_data;  // the probe's references, fitted as training fits them
+        p.retrieval_fit = c.loader.reference_fit;
+      }
       p.threads = threads;
       probe(p);
       if (!c.train.probe_seen_data.empty()) {
