@@ -93,11 +93,7 @@ int run_generate(const GenerateOptions& o) {
   MESHLM_CHECK(is_retrieval_fit(o.retrieval_fit), "--retrieval-fit must be " << kRetrievalFits << ", got '" << o.retrieval_fit << "'");
   MESHLM_CHECK(o.retrieval_fit == "none" || retrieval,
                "--retrieval-fit " << o.retrieval_fit << " fits the retrieved mesh: give the training split with --retrieval TRAIN.h5");
-  ShowOptions show;
-  show.fit = o.retrieval_fit;
-  show.stretch.max_scale = o.retrieval_fit_scale;
-  show.stretch.bins = generator.config().bins;
-  show.stretch.seed = o.sampling.seed;
+  const ShowOptions show = show_options(o.retrieval_fit, o.retrieval_fit_scale, generator.config().bins, o.sampling.seed);
   // Each input's nearest training mesh, looked up (and fitted) once: the
   // hybrid's extra candidate, and for model.reference the mesh the input edits.
   std::vector<ShownMesh> retrieved;

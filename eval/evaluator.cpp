@@ -247,12 +247,7 @@ EvalOptions resolve_options(const EvalOptions& options) {
 }
 
 ShowOptions show_options(const EvalOptions& o, const ModelConfig& config) {
-  ShowOptions show;
-  show.fit = o.retrieval_fit;
-  show.stretch.max_scale = o.retrieval_fit_scale;
-  show.stretch.bins = config.bins;
-  show.stretch.seed = o.sampling.seed;
-  return show;
+  return meshlm::show_options(o.retrieval_fit, o.retrieval_fit_scale, config.bins, o.sampling.seed);
 }
 
 // The retrieval baseline for one record: the training mesh nearest its

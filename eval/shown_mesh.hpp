@@ -28,6 +28,16 @@ struct ShowOptions {
   StretchFitOptions stretch;
 };
 
+// What eval and generate fit with: their --retrieval-fit, its scale, the model's bins, the sampling seed.
+inline ShowOptions show_options(const std::string& fit, double max_scale, int bins, std::uint64_t seed) {
+  ShowOptions show;
+  show.fit = fit;
+  show.stretch.max_scale = max_scale;
+  show.stretch.bins = bins;
+  show.stretch.seed = seed;
+  return show;
+}
+
 // Training record `record` of `index` shown for a shape whose stored cloud
 // (the [-0.5, 0.5] frame) is `cloud`. A record that does not survive
 // cleaning at these bins is shown as stored, unfitted, with no quantized
