@@ -36,19 +36,17 @@ std::function<int()> add_neighbours_command(CLI::App& app) {
     MESHLM_CHECK(is_retrieval_fit(o->fit), "--retrieval-fit must be " << kRetrievalFits << ", got '" << o->fit << "'");
     const std::string out = o->out.empty() ? neighbours_path_for(o->data) : o->out;
     const RetrievalOptions options{o->points, 0, o->threads};
+    const std::string train = o->references.empty() ? o->data : o->references;
+    const RetrievalIndex index(train, options);  // built once: the fit below reads it too
     const ReferenceNeighbours table = o->references.empty()
-                                          ? find_reference_neighbours(o->data, o->held_out, o->k, options)
-                                          : find_reference_neighbours(o->references, o->held_out, o->k, options, o->data);
+                                          ? find_reference_neighbours(index, train, o->held_out, o->k)
+                                          : find_reference_neighbours(index, train, o->held_out, o->k, o->data);
     table.write(out);
-    std::printf("neighbours: %zu meshes of %s, %d each from %s, in %s\n", table.rows.size(), o->data.c_str(), o->k,
-                (o->references.empty() ? o->data : o->references).c_str(), out.c_str());
+    std::printf("neighbours: %zu meshes of %s, %d each from %s, in %s\n", table.rows.size(), o->data.c_str(), o->k, train.c_str(),
+                out.c_str());
     if (o->fit != "none") {
       // Each row's neighbours fitted to that row's own stored cloud (loader.reference_fit).
-      const RetrievalIndex index(o->references.empty() ? o->data : o->references, options);
-      ShowOptions show;
-      show.fit = o->fit;
-      show.stretch.max_scale = o->fit_scale;
-      show.stretch.bins = o->bins;
+      const ShowOptions show = show_options(o->fit, o->fit_scale, o->bins, StretchFitOptions{}.seed);
       const std::string refs = fitted_references_path_for(o->data, o->fit), fitted_table = fitted_neighbours_path_for(o->data, o->fit);
       write_fitted_neighbours(table, o->data, index, show, refs, o->threads).write(fitted_table);
       std::printf("neighbours: the same fitted to each mesh's cloud (%s): %s, named in %s\n", o->fit.c_str(), refs.c_str(),

@@ -252,12 +252,15 @@ ShowOptions show_options(const EvalOptions& o, const ModelConfig& config) {
 
 // The retrieval baseline for one record: the training mesh nearest its
 // cloud, as the model would emit it (quantized, cleaned, fitted to the cloud
-// with --retrieval-fit), against the target.
+// with --retrieval-fit), against the target. `reference`, the mesh a
+// reference model was shown, is reused where it is the same record: shown
+// for the same cloud with the same options, it is the same mesh.
 void add_retrieval(SampleResult* row, const DatasetRecord& record, const PointCloud& input, const Mesh& truth,
                    const RetrievalIndex& index, const ModelConfig& config, const EvalOptions& o, const MetricOptions& metric_options,
-                   std::uint64_t score_seed, const std::string& mesh_path) {
+                   std::uint64_t score_seed, const std::string& mesh_path, const std::optional<ShownMesh>& reference) {
   const RetrievalMatch m = index.nearest_cloud(record.points);
-  const ShownMesh shown = shown_mesh(index, m.index, record.points, show_options(o, config));
+  const ShownMesh shown =
+      reference && reference->index == m.index ? *reference : shown_mesh(index, m.index, record.points, show_options(o, config));
   const Mesh& retrieved = shown.mesh;
   if (shown.fitted) row->retrieval_factors = shown.factors;
   row->has_retrieval = true;
@@ -350,7 +353,7 @@ SampleResult finish_sample(PendingSample& p, const CandidateSet& candidates, con
   }
   if (retrieval) {
     add_retrieval(&row, p.record, input, gt.mesh, *retrieval, config, o, metric_options, score_seed,
-                  (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string());
+                  (fs::path(o.out) / "meshes" / (stem + ".ret.obj")).string(), p.reference);
     *metric_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_metric).count();
   }
   if (!g.mesh) {

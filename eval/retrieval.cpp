@@ -138,12 +138,16 @@ RetrievalMatch RetrievalIndex::nearest_mesh(const Mesh& mesh) const { return nea
 
 ReferenceNeighbours find_reference_neighbours(const std::string& train_h5, const std::vector<std::string>& held_out, int k,
                                               const RetrievalOptions& options, const std::string& queries_h5) {
+  return find_reference_neighbours(RetrievalIndex(train_h5, options), train_h5, held_out, k, queries_h5);
+}
+
+ReferenceNeighbours find_reference_neighbours(const RetrievalIndex& index, const std::string& train_h5,
+                                              const std::vector<std::string>& held_out, int k, const std::string& queries_h5) {
   std::map<std::string, std::string> held;  // uid -> its held-out file
   for (const std::string& h : held_out) {
     const DatasetReader reader(h);
     for (long i = 0; i < reader.size(); ++i) held.emplace(reader.read(i).uid, h);
   }
-  const RetrievalIndex index(train_h5, options);
   for (long i = 0; i < index.size(); ++i) {
     auto it = held.find(index.uid(i));
     MESHLM_CHECK(it == held.end(), train_h5 << ": record " << i << " ('" << index.uid(i) << "') is also in the held-out split "

@@ -83,5 +83,8 @@ class RetrievalIndex {
 // references), each with its k nearest training records.
 ReferenceNeighbours find_reference_neighbours(const std::string& train_h5, const std::vector<std::string>& held_out, int k,
                                               const RetrievalOptions& options = {}, const std::string& queries_h5 = "");
+// The same over an index already built from `train_h5`.
+ReferenceNeighbours find_reference_neighbours(const RetrievalIndex& index, const std::string& train_h5,
+                                              const std::vector<std::string>& held_out, int k, const std::string& queries_h5 = "");
 
 }  // namespace meshlm
