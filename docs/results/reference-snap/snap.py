@@ -51,32 +51,46 @@ def chamfer(p, q):
     return nearest(p, q).values.mean().item() + nearest(q, p).values.mean().item()
 
 
-rows = {}
-for ret in sorted(glob.glob(sys.argv[1] + "/meshes/*.ret.obj")):
-    vertices, faces = load_obj(ret)
-    truth = load_obj(ret.replace(".ret.obj", ".gt.obj"))
-    cloud = sample(*truth, 4096, 1)
-    truth_points = sample(*truth, 4000, 2)
-    retrieved_points = sample(vertices, faces, 4000, 3)
-    rows.setdefault("stretched retrieval", []).append((chamfer(retrieved_points, truth_points), 1.0))
-    floor = chamfer(retrieved_points, sample(vertices, faces, 4000, 4))
+def snapped(vertices, cloud, d=0.01):
+    """The vertices farther than d from the cloud, moved to their nearest cloud point."""
     to_cloud = nearest(vertices, cloud)
-    moves = {f"snap d={d}": to_cloud.values.numpy() > d for d in (0.01, 0.02, 0.04)}
-    moves.update({f"all, t={t}": t for t in (0.5, 1.0)})
-    for name, move in moves.items():
-        moved = vertices.copy()
-        target = cloud[to_cloud.indices.numpy()]
-        if isinstance(move, float):
-            moved = vertices + move * (target - vertices)
-        else:
-            moved[move] = target[move]
-        points = sample(moved, faces, 4000, 3)
-        rows.setdefault(name, []).append((chamfer(points, truth_points), chamfer(points, retrieved_points) / floor))
-base = np.array([cd for cd, _ in rows["stretched retrieval"]])
-print("| 64 unseen shapes | CD x10^-2 (this script's) | nearer than the stretched retrieval | to the stretched retrieval / a copy's |")
-print("|---|---|---|---|")
-for name, values in rows.items():
-    cd = np.array([v[0] for v in values])
-    ratio = np.array([v[1] for v in values])
-    nearer = "" if name == "stretched retrieval" else f"{int((cd < base).sum())} of {len(cd)}"
-    print(f"| {name} | {100 * cd.mean():.2f} | {nearer} | {ratio.mean():.2f}x |")
+    far = to_cloud.values.numpy() > d
+    moved = vertices.copy()
+    moved[far] = cloud[to_cloud.indices.numpy()[far]]
+    return moved
+
+
+def main():
+    rows = {}
+    for ret in sorted(glob.glob(sys.argv[1] + "/meshes/*.ret.obj")):
+        vertices, faces = load_obj(ret)
+        truth = load_obj(ret.replace(".ret.obj", ".gt.obj"))
+        cloud = sample(*truth, 4096, 1)
+        truth_points = sample(*truth, 4000, 2)
+        retrieved_points = sample(vertices, faces, 4000, 3)
+        rows.setdefault("stretched retrieval", []).append((chamfer(retrieved_points, truth_points), 1.0))
+        floor = chamfer(retrieved_points, sample(vertices, faces, 4000, 4))
+        to_cloud = nearest(vertices, cloud)
+        moves = {f"snap d={d}": to_cloud.values.numpy() > d for d in (0.01, 0.02, 0.04)}
+        moves.update({f"all, t={t}": t for t in (0.5, 1.0)})
+        for name, move in moves.items():
+            moved = vertices.copy()
+            target = cloud[to_cloud.indices.numpy()]
+            if isinstance(move, float):
+                moved = vertices + move * (target - vertices)
+            else:
+                moved[move] = target[move]
+            points = sample(moved, faces, 4000, 3)
+            rows.setdefault(name, []).append((chamfer(points, truth_points), chamfer(points, retrieved_points) / floor))
+    base = np.array([cd for cd, _ in rows["stretched retrieval"]])
+    print("| 64 unseen shapes | CD x10^-2 (this script's) | nearer than the stretched retrieval | to the stretched retrieval / a copy's |")
+    print("|---|---|---|---|")
+    for name, values in rows.items():
+        cd = np.array([v[0] for v in values])
+        ratio = np.array([v[1] for v in values])
+        nearer = "" if name == "stretched retrieval" else f"{int((cd < base).sum())} of {len(cd)}"
+        print(f"| {name} | {100 * cd.mean():.2f} | {nearer} | {ratio.mean():.2f}x |")
+
+
+if __name__ == "__main__":
+    main()
