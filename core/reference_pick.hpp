@@ -18,9 +18,17 @@ inline bool is_reference_pick(const std::string& pick) {
 // How eval shows the retrieved mesh and the reference (`eval
 // --retrieval-fit`, a sweep's `eval: retrieval_fit:`): "none", as stored;
 // "stretch", stretched per axis toward the shape's input cloud
-// (eval/stretch_fit.hpp).
-inline constexpr const char* kRetrievalFits = "none or stretch";
+// (eval/stretch_fit.hpp); "stretch-snap", stretched and then its vertices
+// far from the cloud moved onto it (eval/snap_fit.hpp).
+inline constexpr const char* kRetrievalFits = "none, stretch or stretch-snap";
 
-inline bool is_retrieval_fit(const std::string& fit) { return fit == "none" || fit == "stretch"; }
+inline bool is_retrieval_fit(const std::string& fit) { return fit == "none" || fit == "stretch" || fit == "stretch-snap"; }
+
+// What a fit did to the retrieved mesh, for the reports ("" for none).
+inline std::string retrieval_fit_phrase(const std::string& fit) {
+  if (fit == "stretch") return "stretched per axis to the input cloud";
+  if (fit == "stretch-snap") return "stretched per axis to the input cloud, its vertices far from the cloud moved onto it";
+  return "";
+}
 
 }  // namespace meshlm

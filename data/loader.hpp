@@ -68,7 +68,8 @@ struct LoaderConfig {
   // "stretch": the neighbours are read fitted to each row's own cloud, from
   // the files `meshlm neighbours --retrieval-fit stretch` writes beside the
   // split (data/reference_neighbours.hpp), as eval shows them with
-  // --retrieval-fit stretch; "none": as stored. The trainer picks the files.
+  // --retrieval-fit stretch (likewise "stretch-snap"); "none": as stored.
+  // The trainer picks the files.
   std::string reference_fit = "none";
   ReferenceCorruption reference_corruption;  // how those copies are changed
   bool reference_draw = true;  // one of a row's neighbours drawn per sample; false: the nearest

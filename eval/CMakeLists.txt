@@ -1,5 +1,5 @@
 # meshlm_metrics: the mesh metrics, the retrieval baseline and eval summaries side by side, torch-free.
-add_library(meshlm_metrics metrics.cpp bootstrap.cpp condition_accuracy.cpp summary_compare.cpp retrieval.cpp stretch_fit.cpp shown_mesh.cpp)
+add_library(meshlm_metrics metrics.cpp bootstrap.cpp condition_accuracy.cpp summary_compare.cpp retrieval.cpp stretch_fit.cpp snap_fit.cpp shown_mesh.cpp)
 target_link_libraries(meshlm_metrics PUBLIC meshlm_mesh meshlm_data PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(meshlm_metrics PUBLIC ${PROJECT_SOURCE_DIR})
 

@@ -36,7 +36,9 @@ struct EvalOptions {
   int retrieval_points = 1024;  // per cloud / surface compared
   // "stretch": the retrieved mesh, and a model.reference model's reference,
   // stretched per axis toward the shape's input cloud (eval/stretch_fit.hpp),
-  // by factors in [1 / (1 + scale), 1 + scale]; "none": as stored.
+  // by factors in [1 / (1 + scale), 1 + scale]; "stretch-snap": then its
+  // vertices far from the cloud moved onto it (eval/snap_fit.hpp); "none":
+  // as stored.
   std::string retrieval_fit = "none";
   double retrieval_fit_scale = StretchFitOptions{}.max_scale;
   // model.reference: which training mesh each shape edits

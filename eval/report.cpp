@@ -11,7 +11,9 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/number_format.hpp"
+#include "core/reference_pick.hpp"
 #include "eval/report_html.hpp"
+#include "eval/snap_fit.hpp"
 
 namespace meshlm {
 
@@ -172,11 +174,15 @@ nlohmann::json summary_json(const EvalSummary& s, const EvalOptions& o) {
                       {"fit", s.retrieval_fit},
                       {"method", "the training mesh whose stored cloud is nearest the evaluated cloud (Chamfer on " +
                                      std::to_string(o.retrieval_points) + " points), quantized and cleaned as a generation" +
-                                     (s.retrieval_fit == "stretch"
+                                     (s.retrieval_fit != "none"
                                           ? ", then stretched per axis (factors within 1 / " + format_fixed(1 + o.retrieval_fit_scale, 2) +
                                                 " .. " + format_fixed(1 + o.retrieval_fit_scale, 2) +
-                                                ") to lie nearest the input cloud (never the truth); a model.reference "
-                                                "model is shown its reference stretched the same way"
+                                                ") to lie nearest the input cloud (never the truth)" +
+                                                (s.retrieval_fit == "stretch-snap"
+                                                     ? ", then each vertex farther than " + format_fixed(SnapFitOptions{}.max_distance, 3) +
+                                                           " from the cloud moved to its nearest cloud point"
+                                                     : std::string()) +
+                                                "; a model.reference model is shown its reference fitted the same way"
                                           : std::string())}};
   if (s.has_reference)
     j["reference"] = {{"pick", s.reference_pick},
@@ -278,7 +284,7 @@ void write_eval_report(const EvalSummary& s, const EvalOptions& o) {
         summary_cell(s, "floor_ecd", s.floor_ecd, 100, 3) + " | " + summary_cell(s, "floor_nc", s.floor_nc, 1, 3) +
         " | | | | | | | |\n";
   if (s.has_retrieval)
-    md += std::string("| retrieval (nearest training cloud") + (s.retrieval_fit == "stretch" ? ", stretched to the input cloud" : "") + ") | " + summary_cell(s, "retrieval_cd", s.retrieval_cd, 100, 3) + " | " +
+    md += std::string("| retrieval (nearest training cloud") + (s.retrieval_fit != "none" ? ", " + retrieval_fit_phrase(s.retrieval_fit) : "") + ") | " + summary_cell(s, "retrieval_cd", s.retrieval_cd, 100, 3) + " | " +
           summary_cell(s, "retrieval_ecd", s.retrieval_ecd, 100, 3) + " | " + summary_cell(s, "retrieval_nc", s.retrieval_nc, 1, 3) +
           " | | " + summary_cell(s, "retrieval_num_f", s.retrieval_num_f, 1, 1) + " | | " +
           summary_cell(s, "retrieval_f_ratio", s.retrieval_f_ratio, 1, 3) + " | | | |\n";

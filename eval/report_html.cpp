@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/number_format.hpp"
+#include "core/reference_pick.hpp"
 #include "data/io/mesh_io.hpp"
 #include "eval/mesh_viewer.hpp"
 #include "eval/report.hpp"
@@ -33,7 +34,7 @@ std::string metrics_table(const EvalSummary& s) {
         << td("retrieval_nc", s.retrieval_nc, 1, 3) << "<td></td>" << td("retrieval_num_f", s.retrieval_num_f, 1, 1) << "<td></td>"
         << td("retrieval_f_ratio", s.retrieval_f_ratio, 1, 3)
         << "<td colspan=3>the training mesh whose cloud is nearest the evaluated cloud"
-        << (s.retrieval_fit == "stretch" ? ", stretched per axis to the input cloud" : "") << ": the lookup table to beat</td></tr>";
+        << (s.retrieval_fit != "none" ? ", " + retrieval_fit_phrase(s.retrieval_fit) : "") << ": the lookup table to beat</td></tr>";
   if (s.candidates > 1)
     out << "<tr><td>oracle of " << s.candidates << " candidates</td>" << td("oracle_cd", s.oracle_cd, 100, 3)
         << "<td colspan=9>the candidate nearest the ground truth: an upper bound, which needs the truth</td></tr>";

@@ -22,12 +22,23 @@ ShownMesh shown_mesh(const RetrievalIndex& index, long record, const PointCloud&
     s.mesh = index.mesh(record);
     return s;
   }
-  if (o.fit == "stretch") {
-    StretchFit fit = fit_stretch(s.mesh, cloud, o.stretch, s.uid);
-    s.quantized = std::move(fit.quantized);
-    s.mesh = std::move(fit.mesh);
-    s.factors = fit.factors;
-    s.fitted = true;
+  if (o.fit == "none") return s;
+  StretchFit fit = fit_stretch(s.mesh, cloud, o.stretch, s.uid);
+  s.quantized = std::move(fit.quantized);
+  s.mesh = std::move(fit.mesh);
+  s.factors = fit.factors;
+  s.fitted = true;
+  if (o.fit == "stretch-snap") {
+    // Snapped vertices may merge when quantized; a mesh that loses every
+    // face that way keeps its stretch alone.
+    try {
+      QuantizedMesh snapped = quantize_and_clean(snap_to_cloud(s.mesh, cloud, o.snap), o.stretch.bins, s.uid);
+      if (snapped.faces.rows() > 0) {
+        s.quantized = std::move(snapped);
+        s.mesh = dequantize(s.quantized);
+      }
+    } catch (const Error&) {
+    }
   }
   return s;
 }

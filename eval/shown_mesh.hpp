@@ -1,7 +1,8 @@
 // The training mesh eval shows beside a shape (the retrieval row) or to a
 // model.reference model (its reference): as a generation would be emitted,
 // quantized and cleaned, and with `eval --retrieval-fit stretch` stretched
-// per axis toward the shape's input cloud (eval/stretch_fit.hpp).
+// per axis toward the shape's input cloud (eval/stretch_fit.hpp); with
+// stretch-snap, its vertices far from the cloud then moved onto it.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include "core/reference_pick.hpp"
 #include "data/dataset.hpp"
 #include "eval/retrieval.hpp"
+#include "eval/snap_fit.hpp"
 #include "eval/stretch_fit.hpp"
 
 namespace meshlm {
@@ -26,6 +28,7 @@ struct ShownMesh {
 struct ShowOptions {
   std::string fit = "none";  // kRetrievalFits (core/reference_pick.hpp)
   StretchFitOptions stretch;
+  SnapFitOptions snap;  // "stretch-snap"
 };
 
 // What eval and generate fit with: their --retrieval-fit, its scale, the model's bins, the sampling seed.

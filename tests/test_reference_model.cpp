@@ -458,7 +458,7 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   // Its probe shows the references fitted as training fits them.
   CHECK(nlohmann::json::parse(slurp(dir.path("run-fit/probe/step_4/summary.json")))["retrieval"]["fit"] == "stretch");
   CHECK_THROWS_WITH(run_training({config, dir.path("run-bad"), false, {"model.reference=nearest", "train.pack=true", "loader.reference_fit=squash"}, true, 0}),
-                    Catch::Contains("loader.reference_fit must be none or stretch"));
+                    Catch::Contains("loader.reference_fit must be none, stretch or stretch-snap"));
 
   EvalOptions o;
   o.checkpoint = dir.path("run");
@@ -503,9 +503,26 @@ TEST_CASE("model.reference: train, validate and eval with the retrieval's pick, 
   }
   CHECK(nlohmann::json::parse(slurp(dir.path("eval-fit/summary.json")))["retrieval"]["fit"] == "stretch");
   CHECK_THAT(slurp(dir.path("eval-fit/samples.csv")), Catch::Contains(",retrieval_factors,reference_factors"));
-  CHECK_THAT(slurp(dir.path("eval-fit/summary.md")), Catch::Contains("stretched to the input cloud"));
+  CHECK_THAT(slurp(dir.path("eval-fit/summary.md")), Catch::Contains("stretched per axis to the input cloud"));
+  // stretch-snap: the same stretch, then vertices far from each cloud moved onto it.
+  o.retrieval_fit = "stretch-snap";
+  o.out = dir.path("eval-snap");
+  const EvalSummary snapped = run_evaluation(o);
+  CHECK(snapped.retrieval_fit == "stretch-snap");
+  REQUIRE(snapped.rows.size() == fitted.rows.size());
+  int moved = 0;
+  for (std::size_t i = 0; i < snapped.rows.size(); ++i) {
+    const SampleResult& r = snapped.rows[i];
+    INFO(r.uid);
+    CHECK(r.retrieved_uid == fitted.rows[i].retrieved_uid);
+    CHECK(r.reference_uid == r.retrieved_uid);
+    CHECK(r.retrieval_factors == fitted.rows[i].retrieval_factors);
+    if (r.retrieval.cd != fitted.rows[i].retrieval.cd) ++moved;
+  }
+  CHECK(moved > 0);
+  CHECK_THAT(slurp(dir.path("eval-snap/summary.md")), Catch::Contains("vertices far from the cloud moved onto it"));
   o.retrieval_fit = "squash";
-  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--retrieval-fit must be none or stretch"));
+  CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--retrieval-fit must be none, stretch or stretch-snap"));
   o.retrieval_fit = "stretch";
   o.retrieval.clear();
   CHECK_THROWS_WITH(run_evaluation(o), Catch::Contains("--retrieval-fit stretch") && Catch::Contains("--retrieval TRAIN.h5"));

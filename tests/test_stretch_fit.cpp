@@ -1,4 +1,4 @@
-// eval --retrieval-fit stretch: a retrieved mesh stretched per axis toward
+// eval --retrieval-fit stretch (and stretch-snap): a retrieved mesh stretched per axis toward
 // the input cloud, and the file that hands the stretched meshes to the
 // loader as references.
 #include <catch2/catch.hpp>
@@ -9,7 +9,9 @@
 #include "data/io/load_quantized.hpp"
 #include "data/mesh/quantize.hpp"
 #include "data/mesh/surface_sampling.hpp"
+#include "data/mesh/point_index.hpp"
 #include "eval/shown_mesh.hpp"
+#include "eval/snap_fit.hpp"
 #include "eval/stretch_fit.hpp"
 #include "tests/temp_dir.hpp"
 #include "tests/test_assets.hpp"
@@ -94,5 +96,38 @@ TEST_CASE("stretch fit: the references file gives the loader back the bins the m
     const QuantizedMesh again = quantize_and_clean(r.mesh, 128, r.uid);
     CHECK(again.vertices == shown[i].quantized.vertices);
     CHECK(again.faces == shown[i].quantized.faces);
+  }
+}
+
+TEST_CASE("snap fit: vertices far from the cloud move onto it, the rest and the faces stay", "[retrieval][stretch]") {
+  const Mesh truth = unit_box(test::icosphere());
+  const PointCloud cloud = sample_surface(truth, 4096, 5);
+  Mesh displaced = truth;
+  displaced.vertices.row(0) *= 1.3;  // pushed off the surface, 0.1 or more away
+  const Eigen::RowVector3d home = truth.vertices.row(0);
+  SnapFitOptions o;
+  o.max_distance = 0.01;
+  const Mesh snapped = snap_to_cloud(displaced, cloud, o);
+  const Points3 points = cloud.leftCols<3>();
+  const PointIndex index(points);
+  CHECK(snapped.faces == displaced.faces);
+  CHECK((snapped.vertices.row(0) - home).norm() < 0.05);
+  CHECK((displaced.vertices.row(0) - home).norm() > 0.1);
+  auto to_cloud = [&](const Mesh& m, Eigen::Index v) {
+    const Eigen::RowVector3f p = m.vertices.row(v).cast<float>();
+    return index.nearest(p(0), p(1), p(2)).distance;
+  };
+  for (Eigen::Index v = 0; v < displaced.vertices.rows(); ++v) {
+    const double before = to_cloud(displaced, v), after = to_cloud(snapped, v);
+    INFO("vertex " << v << ": " << before << " -> " << after);
+    if (before <= o.max_distance)
+      CHECK(snapped.vertices.row(v) == displaced.vertices.row(v));
+    else
+      CHECK(after == Approx(0.0).margin(1e-6));
+  }
+  SECTION("bad input is refused by name") {
+    CHECK_THROWS_WITH(snap_to_cloud(displaced, PointCloud(), o), Catch::Contains("cloud"));
+    o.max_distance = -1;
+    CHECK_THROWS_WITH(snap_to_cloud(displaced, cloud, o), Catch::Contains("max_distance"));
   }
 }
