@@ -44,3 +44,7 @@ print(f"plain pick minus retrieval: {paired(column(unfitted, 'cd'), column(unfit
 print(f"plain pick minus stretched pick: {paired(column(unfitted, 'cd'), column(fitted, 'cd'))}")
 for v in (fitted, random, unfitted, "stretch-neighbours-seen-self"):
     print(f"{v}: to its reference / a copy's {copy_ratio(v)}")
+snap = "stretch-neighbours-unseen-snap"  # eval --retrieval-fit stretch-snap, after the sweep
+print(f"stretch-snap pick minus the stretch-snap lookup: {paired(column(snap, 'cd'), column(snap, 'retrieval_cd'))}")
+print(f"stretch-snap pick minus stretched pick: {paired(column(snap, 'cd'), column(fitted, 'cd'))}")
+print(f"{snap}: to its reference / a copy's {copy_ratio(snap)}")
