@@ -5,25 +5,23 @@ shapes: per-shape CD differences, percentile bootstrap of their mean, 10000
 resamples, numpy seed 0; CD x10^-2. Run from the repository's root:
     /usr/bin/python3 docs/results/reference-fit/paired_snap.py
 """
-import csv
+import sys
+
 import numpy as np
 
+sys.path.insert(0, "scripts")
+from paired_cd import column as read_column, paired as paired_with  # noqa: E402
+
 HERE = "docs/results/reference-fit/variants"
-
-
-def column(variant, name):
-    return {r["uid"]: float(r[name]) for r in csv.DictReader(open(f"{HERE}/{variant}/samples.csv")) if r[name] not in ("", "n/a")}
-
-
 rng = np.random.default_rng(0)
 
 
+def column(variant, name):
+    return read_column(f"{HERE}/{variant}/samples.csv", name)
+
+
 def paired(a, b):
-    uids = sorted(set(a) & set(b))
-    d = 100 * np.array([a[u] - b[u] for u in uids])
-    means = [d[rng.integers(0, len(d), len(d))].mean() for _ in range(10000)]
-    lo, hi = np.percentile(means, [2.5, 97.5])
-    return f"{d.mean():+.2f} [{lo:.2f}, {hi:.2f}], {int((d < 0).sum())} of {len(d)} nearer"
+    return paired_with(a, b, rng)
 
 
 plain, stretched, snapped = (column(v, "retrieval_cd") for v in ("copier-unseen", "copier-unseen-fit", "copier-unseen-snap"))

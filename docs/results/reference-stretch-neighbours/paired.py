@@ -7,9 +7,15 @@ root with Debian's numpy:
     /usr/bin/python3 docs/results/reference-stretch-neighbours/paired.py
 """
 import csv
+import sys
+
 import numpy as np
 
+sys.path.insert(0, "scripts")
+from paired_cd import column as read_column, paired as paired_with  # noqa: E402
+
 HERE = "docs/results/reference-stretch-neighbours/variants"
+rng = np.random.default_rng(0)
 
 
 def rows(variant):
@@ -17,18 +23,11 @@ def rows(variant):
 
 
 def column(variant, name):
-    return {r["uid"]: float(r[name]) for r in rows(variant) if r[name] not in ("", "n/a")}
-
-
-rng = np.random.default_rng(0)
+    return read_column(f"{HERE}/{variant}/samples.csv", name)
 
 
 def paired(a, b):
-    uids = sorted(set(a) & set(b))
-    d = 100 * np.array([a[u] - b[u] for u in uids])
-    means = [d[rng.integers(0, len(d), len(d))].mean() for _ in range(10000)]
-    lo, hi = np.percentile(means, [2.5, 97.5])
-    return f"{d.mean():+.2f} [{lo:.2f}, {hi:.2f}], {int((d < 0).sum())} of {len(d)} nearer"
+    return paired_with(a, b, rng)
 
 
 def copy_ratio(variant):
