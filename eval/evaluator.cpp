@@ -420,8 +420,10 @@ void print_sample(long i, long count, const SampleResult& row, double elapsed) {
 }
 
 // Perplexity under teacher forcing on the whole split (not only --limit),
-// with the generator's model (loaded once).
-void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const EvalOptions& o, const RetrievalIndex* retrieval) {
+// with the generator's model (loaded once). `shown[i]`, where set, is the
+// reference record i's generation was shown, reused rather than fitted again.
+void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const EvalOptions& o, const RetrievalIndex* retrieval,
+                    const std::vector<std::optional<ShownMesh>>& shown_before) {
   const ModelConfig& config = generator.config();
   MeshLM model(generator.model());
   LoaderConfig lc = config.loader_settings();
@@ -437,7 +439,10 @@ void add_perplexity(EvalSummary* summary, const MeshGenerator& generator, const 
     for (long i = 0; i < data.size(); ++i) {
       const DatasetRecord r = data.read(i);
       uids.push_back(r.uid);
-      shown.push_back(shown_mesh(*retrieval, reference_record(*retrieval, r.uid, r.points, i, o), r.points, show));
+      const auto before = static_cast<std::size_t>(i);
+      shown.push_back(before < shown_before.size() && shown_before[before]
+                          ? *shown_before[before]
+                          : shown_mesh(*retrieval, reference_record(*retrieval, r.uid, r.points, i, o), r.points, show));
     }
     lc.reference_data = (fs::path(o.out) / "references.h5").string();
     std::vector<std::string> fitted_uids;
@@ -520,6 +525,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
   summary.data = o.data;
   const long count = o.limit > 0 ? std::min(o.limit, dataset.size()) : dataset.size();
   std::vector<Mesh> truths(static_cast<std::size_t>(count));
+  std::vector<std::optional<ShownMesh>> shown_references(static_cast<std::size_t>(count));  // reused by perplexity
   std::vector<std::optional<Mesh>> generations(static_cast<std::size_t>(count));
   const ModelConfig& config = generator.config();
   MetricOptions metric_options;
@@ -553,6 +559,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
                      "eval: the reference of '" << p.record.uid << "', training mesh '" << p.reference->uid
                                                 << "', has no face left after cleaning at " << config.bins << " bins");
         references.push_back(p.reference->quantized);
+        shown_references[static_cast<std::size_t>(i)] = p.reference;
       }
     }
     SamplingOptions sampling = o.sampling;
@@ -585,7 +592,7 @@ EvalSummary run_evaluation(const EvalOptions& options) {
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
     }
   }
-  add_perplexity(&summary, generator, o, retrieval.get());
+  add_perplexity(&summary, generator, o, retrieval.get(), shown_references);
   match_all_conditions(&summary, truths, generations, o);
   summarize(&summary, o.bootstrap);
   write_eval_report(summary, o);

@@ -30,13 +30,10 @@ ShownMesh shown_mesh(const RetrievalIndex& index, long record, const PointCloud&
   s.fitted = true;
   if (o.fit == "stretch-snap") {
     // Snapped vertices may merge when quantized; a mesh that loses every
-    // face that way keeps its stretch alone.
+    // face that way (quantize_and_clean refuses it) keeps its stretch alone.
     try {
-      QuantizedMesh snapped = quantize_and_clean(snap_to_cloud(s.mesh, cloud, o.snap), o.stretch.bins, s.uid);
-      if (snapped.faces.rows() > 0) {
-        s.quantized = std::move(snapped);
-        s.mesh = dequantize(s.quantized);
-      }
+      s.quantized = quantize_and_clean(snap_to_cloud(s.mesh, cloud, o.snap), o.stretch.bins, s.uid);
+      s.mesh = dequantize(s.quantized);
     } catch (const Error&) {
     }
   }
